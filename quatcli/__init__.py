@@ -1,0 +1,67 @@
+"""quatcli: convert, compose, interpolate and apply 3D rotations.
+
+The Python API is the core the command line uses, vectorised over arrays of
+shape (N, ...). Quaternions are (w, x, y, z), Hamilton, active rotations;
+angles in degrees unless ``degrees=False``; see each module's notes.
+
+>>> import numpy as np, quatcli
+>>> q = quatcli.quat_from_axis_angle([0, 0, 1], 90)
+>>> np.allclose(quatcli.rotate_points(q, [1, 0, 0]), [0, 1, 0])
+True
+"""
+
+__version__ = "0.1.0"
+
+from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
+from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
+from .interpolate import ambiguous, resample, slerp
+from .matrix import check_matrix, matrix_defects, matrix_from_quat, nearest_rotation, quat_from_matrix
+from .quaternion import (
+    InvalidRotationError,
+    angle,
+    canonical,
+    check_quat,
+    conjugate,
+    continuous,
+    distance,
+    from_scalar_last,
+    identity,
+    inverse,
+    multiply,
+    normalize,
+    rotate_points,
+    to_scalar_last,
+)
+
+__all__ = [
+    "InvalidRotationError",
+    "SEQUENCES",
+    "ambiguous",
+    "angle",
+    "axis_angle_from_quat",
+    "canonical",
+    "check_matrix",
+    "check_quat",
+    "conjugate",
+    "continuous",
+    "distance",
+    "euler_from_quat",
+    "from_scalar_last",
+    "gimbal_margin",
+    "identity",
+    "inverse",
+    "matrix_defects",
+    "matrix_from_quat",
+    "multiply",
+    "nearest_rotation",
+    "normalize",
+    "quat_from_axis_angle",
+    "quat_from_euler",
+    "quat_from_matrix",
+    "quat_from_rotvec",
+    "resample",
+    "rotate_points",
+    "rotvec_from_quat",
+    "slerp",
+    "to_scalar_last",
+]

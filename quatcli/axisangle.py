@@ -1,0 +1,118 @@
+"""Axis-angle and rotation vectors ⇄ unit quaternions (..., 4), scalar first.
+
+* Axis-angle: a unit axis â (..., 3) and an angle θ (...): the active,
+  right-handed rotation by θ about â. The axis need not be given unit length.
+* Rotation vector: θ·â (..., 3), its length the angle.
+
+Angles are in degrees unless ``degrees=False``. Conversions to a
+representation return θ in [0°, 180°] (the rotation's own angle, from the
+canonical w ≥ 0 sign); the identity has axis (1, 0, 0) and angle 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._angles import from_radians, sin_cos
+from .quaternion import FloatArray, InvalidRotationError
+
+
+def _vectors(v: ArrayLike, name: str) -> FloatArray:
+    arr = np.asarray(v, dtype=np.float64)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(f"Expected {name} with shape (..., 3), got {arr.shape}")
+    return arr
+
+
+def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = True) -> FloatArray:
+    """Unit quaternions (cos θ/2, sin θ/2 · â) for axes (..., 3) and angles (...).
+
+    A zero axis is the identity when its angle is 0 and an error otherwise,
+    as is NaN or infinity anywhere.
+
+    >>> import numpy as np
+    >>> np.allclose(quat_from_axis_angle([0, 0, 2], 90), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    True
+    """
+    axis = _vectors(axis, "axis")
+    theta = np.asarray(angle, dtype=np.float64)
+    axis, theta = np.broadcast_arrays(axis, theta[..., None])
+    theta = theta[..., 0]
+    length = np.sqrt(np.sum(axis * axis, axis=-1))
+    finite = np.isfinite(axis).all(axis=-1) & np.isfinite(theta)
+    bad = ~finite | ((length == 0) & (theta != 0))
+    if bad.any():
+        flat_finite = finite.reshape(-1)
+        raise InvalidRotationError.where(
+            bad.reshape(-1),
+            lambda i: "axis and angle must be finite, found NaN or infinity"
+            if not flat_finite[i]
+            else f"a rotation axis must be non-zero, found (0, 0, 0) with angle {theta.reshape(-1)[i]:g}",
+        )
+    s, c = sin_cos(theta / 2.0, degrees=degrees)
+    unit = axis / np.where(length == 0, 1.0, length)[..., None]
+    return np.concatenate((c[..., None], s[..., None] * unit), axis=-1)
+
+
+def axis_angle_from_quat(q: ArrayLike, *, degrees: bool = True) -> tuple[FloatArray, FloatArray]:
+    """Unit axes (..., 3) and angles (...) in [0, 180°] of unit quaternions.
+
+    >>> import numpy as np
+    >>> axis, angle = axis_angle_from_quat([0.0, 0.0, 0.0, -1.0])   # 180° about −z
+    >>> axis.tolist(), float(angle)
+    ([0.0, 0.0, -1.0], 180.0)
+    """
+    q = np.asarray(q, dtype=np.float64)
+    # The sign with w ≥ 0 gives the angle in [0, π]; the axis follows the sign.
+    q = np.where(q[..., :1] < 0, -q, q)
+    v = q[..., 1:]
+    vnorm = np.sqrt(np.sum(v * v, axis=-1))
+    theta = 2.0 * np.arctan2(vnorm, q[..., 0])
+    identity_axis = np.broadcast_to(np.array([1.0, 0.0, 0.0]), v.shape)
+    axis = np.where((vnorm > 0)[..., None], v / np.where(vnorm > 0, vnorm, 1.0)[..., None], identity_axis)
+    return axis, from_radians(theta, degrees=degrees)
+
+
+def quat_from_rotvec(rotvec: ArrayLike, *, degrees: bool = True) -> FloatArray:
+    """Unit quaternions of rotation vectors (..., 3) (direction the axis,
+    length the angle).
+
+    sin(θ/2)/θ keeps full relative precision for tiny angles (sin does) and
+    takes its limit at the identity instead of 0/0.
+
+    >>> import numpy as np
+    >>> np.allclose(quat_from_rotvec([0, 0, 90]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    True
+    """
+    r = _vectors(rotvec, "rotation vector")
+    flat = r.reshape(-1, 3)
+    bad = ~np.isfinite(flat).all(axis=-1)
+    if bad.any():
+        raise InvalidRotationError.where(bad, lambda i: "a rotation vector must be finite, found NaN or infinity")
+    theta = np.sqrt(np.sum(r * r, axis=-1))
+    s, c = sin_cos(theta / 2.0, degrees=degrees)
+    # sin(θ/2)/θ tends to ½ (in radians) at the identity, where 0/0 would be NaN.
+    limit = 0.5 * (np.pi / 180.0 if degrees else 1.0)
+    positive = theta > 0
+    scale = np.where(positive, s / np.where(positive, theta, 1.0), limit)
+    return np.concatenate((c[..., None], scale[..., None] * r), axis=-1)
+
+
+def rotvec_from_quat(q: ArrayLike, *, degrees: bool = True) -> FloatArray:
+    """Rotation vectors (..., 3), length in [0, 180°], of unit quaternions.
+
+    θ/sin(θ/2) is computed as 2·atan2(|v|, w)/|v|, exact for tiny |v| (atan2
+    keeps relative precision) and 2/w at |v| = 0.
+
+    >>> import numpy as np
+    >>> np.allclose(rotvec_from_quat([np.sqrt(0.5), 0, 0, np.sqrt(0.5)]), [0, 0, 90])
+    True
+    """
+    q = np.asarray(q, dtype=np.float64)
+    q = np.where(q[..., :1] < 0, -q, q)
+    v = q[..., 1:]
+    vnorm = np.sqrt(np.sum(v * v, axis=-1))
+    nonzero = vnorm > 0
+    scale = np.where(nonzero, 2.0 * np.arctan2(vnorm, q[..., 0]) / np.where(nonzero, vnorm, 1.0), 2.0)
+    return from_radians(scale[..., None] * v, degrees=degrees)

@@ -1,0 +1,189 @@
+"""Euler angles ⇄ unit quaternions (..., 4), scalar first, in all 24 conventions.
+
+A sequence is three axis letters with no letter repeated next to itself:
+the 6 Tait–Bryan sequences (XYZ XZY YXZ YZX ZXY ZYX, three different axes)
+and the 6 proper Euler sequences (XYX XZX YXY YZY ZXZ ZYZ). As in scipy,
+UPPER case means intrinsic (each turn about the axes as already rotated) and
+lower case extrinsic (each turn about the fixed world axes). Angles are
+listed in the order of the letters: intrinsic ``ZYX`` with (yaw, pitch,
+roll) is R = Rz(yaw)·Ry(pitch)·Rx(roll), the same rotation as extrinsic
+``xyz`` with (roll, pitch, yaw).
+
+Ranges of :func:`euler_from_quat`: the first and third angle in (−180°, 180°];
+the middle one in [−90°, 90°] (Tait–Bryan) or [0°, 180°] (proper Euler).
+
+Gimbal lock: when the middle angle is ±90° (Tait–Bryan) or 0°/180° (proper
+Euler) the first and third axes coincide and only their sum (or difference)
+is defined. The decomposition stays exact up to that point; only where the
+middle angle is within :data:`DEGENERATE_RADIANS` of lock, so that the split
+no longer changes the rotation in float64, is the third angle set to 0 and
+the whole turn given to the first (scipy's rule).
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._blocks import blockwise
+from ._angles import sin_cos, wrap_pi
+from .quaternion import FloatArray, InvalidRotationError, multiply
+
+TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
+PROPER = ("XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
+#: All 24 conventions: the 12 sequences intrinsic (upper case), then extrinsic.
+SEQUENCES = TAIT_BRYAN + PROPER + tuple(s.lower() for s in TAIT_BRYAN + PROPER)
+
+#: Middle angles this close to lock (radians) split the remaining turn in a
+#: way float64 cannot see: setting the third angle to 0 there moves the
+#: rotation by at most about twice this.
+DEGENERATE_RADIANS = 5e-16
+
+_AXIS = {"X": 0, "Y": 1, "Z": 2}
+
+
+def check_seq(seq: str) -> str:
+    """Return ``seq`` if it is one of :data:`SEQUENCES`, else raise ValueError."""
+    if seq not in SEQUENCES:
+        raise ValueError(
+            f"Expected an Euler sequence of 3 axes such as ZYX (intrinsic) or xyz "
+            f"(extrinsic), one of {' '.join(SEQUENCES)}; got {seq!r}"
+        )
+    return seq
+
+
+def is_proper(seq: str) -> bool:
+    """True for proper Euler sequences (first and last axis the same)."""
+    return check_seq(seq)[0] == seq[2]
+
+
+def _elementary(axis: int, sin: FloatArray, cos: FloatArray) -> FloatArray:
+    q = np.zeros(sin.shape + (4,))
+    q[..., 0] = cos
+    q[..., axis + 1] = sin
+    return q
+
+
+def _from_euler_kernel(angles: FloatArray, out: FloatArray, *, seq: str, degrees: bool) -> None:
+    s, c = sin_cos(angles / 2.0, degrees=degrees)
+    first, second, third = (_elementary(_AXIS[letter], s[:, n], c[:, n]) for n, letter in enumerate(seq.upper()))
+    if seq.isupper():
+        # Intrinsic: each turn is about the already rotated axes, so it acts first.
+        out[:] = multiply(multiply(first, second), third)
+    else:
+        out[:] = multiply(third, multiply(second, first))
+
+
+def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:
+    """Unit quaternions of Euler angles (..., 3), listed in the order of ``seq``.
+
+    >>> import numpy as np
+    >>> np.allclose(quat_from_euler([90, 0, 0]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])  # yaw 90°
+    True
+    >>> np.allclose(quat_from_euler([10, 20, 30], seq="ZYX"),
+    ...             quat_from_euler([30, 20, 10], seq="xyz"))
+    True
+    """
+    check_seq(seq)
+    a = np.asarray(angles, dtype=np.float64)
+    if a.ndim == 0 or a.shape[-1] != 3:
+        raise ValueError(f"Expected Euler angles with shape (..., 3), got {a.shape}")
+    flat = a.reshape(-1, 3)
+    bad = ~np.isfinite(flat).all(axis=-1)
+    if bad.any():
+        raise InvalidRotationError.where(bad, lambda i: "Euler angles must be finite, found NaN or infinity")
+    out = blockwise(partial(_from_euler_kernel, seq=seq, degrees=degrees), (flat,), 4)
+    return out.reshape(a.shape[:-1] + (4,))
+
+
+def _to_euler_kernel(q: FloatArray, out: FloatArray, *, seq: str, degrees: bool) -> None:
+    extrinsic = seq.islower()
+    axes = [_AXIS[letter] for letter in seq.upper()]
+    # The method is stated for extrinsic sequences; an intrinsic one is the
+    # reversed extrinsic sequence with its angles reversed.
+    i, j, k = axes if extrinsic else axes[::-1]
+    symmetric = i == k
+    if symmetric:
+        k = 3 - i - j
+    sign = (i - j) * (j - k) * (k - i) // 2
+    w, qi, qj, qk = q[:, 0], q[:, i + 1], q[:, j + 1], q[:, k + 1] * sign
+    if symmetric:
+        a, b, c, d = w, qi, qj, qk
+    else:
+        a, b, c, d = w - qj, qi + qk, qj + w, qk - qi
+    half_sum = np.arctan2(b, a)
+    half_diff = np.arctan2(d, c)
+    middle = 2.0 * np.arctan2(np.sqrt(c * c + d * d), np.sqrt(a * a + b * b))
+    at_zero = middle <= DEGENERATE_RADIANS
+    at_pi = np.abs(middle - np.pi) <= DEGENERATE_RADIANS
+    degenerate = at_zero | at_pi
+
+    first, third = (0, 2) if extrinsic else (2, 0)
+    out[:, first] = half_sum - half_diff
+    out[:, third] = half_sum + half_diff
+    if not symmetric:
+        out[:, third] *= sign
+    if degenerate.any():
+        locked = np.where(at_zero, 2.0 * half_sum, 2.0 * half_diff * (-1.0 if extrinsic else 1.0))
+        if not symmetric and not extrinsic:
+            locked = locked * sign
+        out[:, 0] = np.where(degenerate, locked, out[:, 0])
+        out[:, 2] = np.where(degenerate, 0.0, out[:, 2])
+    out[:, 0] = wrap_pi(out[:, 0])
+    out[:, 2] = wrap_pi(out[:, 2])
+    out[:, 1] = middle if symmetric else middle - np.pi / 2.0
+    if degrees:
+        out[:, :3] = np.rad2deg(out[:, :3])
+    out[:, 3] = degenerate
+
+
+def euler_from_quat(
+    q: ArrayLike, *, seq: str = "ZYX", degrees: bool = True, return_degenerate: bool = False
+) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
+    """Euler angles (..., 3) in the order of ``seq`` of unit quaternions (..., 4).
+
+    The direct method of Bernardes & Viollet (2022), as in scipy: the middle
+    angle comes from atan2 of two norms, never from asin or acos, so it stays
+    accurate up to gimbal lock. With ``return_degenerate`` also returns the
+    mask of rows where the third angle was set to 0 (see the module's notes).
+
+    >>> import numpy as np
+    >>> q = quat_from_euler([10, 20, 30], seq="ZYX")
+    >>> np.allclose(euler_from_quat(q, seq="ZYX"), [10, 20, 30])
+    True
+    >>> euler_from_quat(quat_from_euler([10, 90, 20]), return_degenerate=True)[1]
+    array(True)
+    """
+    check_seq(seq)
+    q = np.asarray(q, dtype=np.float64)
+    if q.ndim == 0 or q.shape[-1] != 4:
+        raise ValueError(f"Expected quaternion with shape (..., 4), got {q.shape}")
+    # Column 3 carries the degenerate flag out of the kernel.
+    out = blockwise(partial(_to_euler_kernel, seq=seq, degrees=degrees), (q.reshape(-1, 4),), 4)
+    angles = out[:, :3].reshape(q.shape[:-1] + (3,))
+    if return_degenerate:
+        return angles, out[:, 3].astype(bool).reshape(q.shape[:-1])
+    return angles
+
+
+def gimbal_margin(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:
+    """How far (in the angles' unit) the middle angle of Euler angles (..., 3)
+    is from gimbal lock: from ±90° for Tait–Bryan, from 0° or 180° for proper
+    Euler sequences. Works on any angles, not only those in the ranges of
+    :func:`euler_from_quat`.
+
+    >>> float(gimbal_margin([0, 89.5, 0], seq="ZYX"))
+    0.5
+    >>> float(gimbal_margin([0, 179.0, 0], seq="ZXZ"))
+    1.0
+    """
+    middle = np.asarray(angles, dtype=np.float64)[..., 1]
+    half_turn = 180.0 if degrees else np.pi
+    # Lock is where cos (Tait–Bryan) or sin (proper) of the middle angle is 0:
+    # the margin is the distance to the nearest such zero, in the input's own
+    # unit so that 89.5° is exactly 0.5° away.
+    offset = 0.0 if is_proper(seq) else half_turn / 2.0
+    m = np.remainder(middle - offset, half_turn)
+    return np.minimum(m, half_turn - m)
