@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._angles import from_radians, sin_cos
-from .quaternion import FloatArray, InvalidRotationError
+from .quaternion import FloatArray, InvalidRotationError, unit_and_norm
 
 
 def _vectors(v: ArrayLike, name: str) -> FloatArray:
@@ -39,8 +39,8 @@ def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = T
     theta = np.asarray(angle, dtype=np.float64)
     axis, theta = np.broadcast_arrays(axis, theta[..., None])
     theta = theta[..., 0]
-    length = np.sqrt(np.sum(axis * axis, axis=-1))
     finite = np.isfinite(axis).all(axis=-1) & np.isfinite(theta)
+    unit, length = unit_and_norm(np.where(finite[..., None], axis, 0.0))
     bad = ~finite | ((length == 0) & (theta != 0))
     if bad.any():
         flat_finite = finite.reshape(-1)
@@ -51,7 +51,6 @@ def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = T
             else f"a rotation axis must be non-zero, found (0, 0, 0) with angle {theta.reshape(-1)[i]:g}",
         )
     s, c = sin_cos(theta / 2.0, degrees=degrees)
-    unit = axis / np.where(length == 0, 1.0, length)[..., None]
     return np.concatenate((c[..., None], s[..., None] * unit), axis=-1)
 
 
@@ -67,10 +66,10 @@ def axis_angle_from_quat(q: ArrayLike, *, degrees: bool = True) -> tuple[FloatAr
     # The sign with w ≥ 0 gives the angle in [0, π]; the axis follows the sign.
     q = np.where(q[..., :1] < 0, -q, q)
     v = q[..., 1:]
-    vnorm = np.sqrt(np.sum(v * v, axis=-1))
+    unit, vnorm = unit_and_norm(v)
     theta = 2.0 * np.arctan2(vnorm, q[..., 0])
     identity_axis = np.broadcast_to(np.array([1.0, 0.0, 0.0]), v.shape)
-    axis = np.where((vnorm > 0)[..., None], v / np.where(vnorm > 0, vnorm, 1.0)[..., None], identity_axis)
+    axis = np.where((vnorm > 0)[..., None], unit, identity_axis)
     return axis, from_radians(theta, degrees=degrees)
 
 

@@ -56,6 +56,18 @@ def _as_float(q: ArrayLike, width: int, name: str) -> FloatArray:
     return arr
 
 
+def unit_and_norm(a: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Unit vectors and Euclidean norms over the last axis of finite arrays,
+    without the overflow (1e308) or underflow (1e-160, subnormals) of summing
+    squares: each row is divided by its largest component first. Zero rows
+    give a zero vector and norm 0."""
+    scale = np.max(np.abs(a), axis=-1, keepdims=True)
+    scaled = a / np.where(scale > 0, scale, 1.0)
+    length = np.sqrt(np.sum(scaled * scaled, axis=-1, keepdims=True))
+    unit = scaled / np.where(length > 0, length, 1.0)
+    return unit, (scale * length)[..., 0]
+
+
 def identity(n: int | None = None) -> FloatArray:
     """The identity rotation, shape (4,) or (n, 4).
 
@@ -139,12 +151,8 @@ def check_quat(q: ArrayLike) -> FloatArray:
     q = _as_float(q, 4, "quaternion")
     flat = q.reshape(-1, 4)
     finite = np.isfinite(flat).all(axis=-1)
-    # Scaling by the largest component keeps 1e308 and subnormal inputs from
-    # overflowing or underflowing to a spurious zero.
-    scale = np.max(np.abs(np.where(finite[:, None], flat, 0.0)), axis=-1)
-    safe = np.where(scale > 0, scale, 1.0)
-    norms = safe * np.sqrt(np.sum((flat / safe[:, None]) ** 2, axis=-1))
-    bad = ~finite | (scale == 0)
+    _, norms = unit_and_norm(np.where(finite[:, None], flat, 0.0))
+    bad = ~finite | (norms == 0)
     if bad.any():
         raise InvalidRotationError.where(
             bad,
@@ -162,10 +170,8 @@ def normalize(q: ArrayLike) -> FloatArray:
     [0.0, 0.0, 0.0, 1.0]
     """
     q = _as_float(q, 4, "quaternion")
-    scale = np.max(np.abs(q), axis=-1, keepdims=True)
     check_quat(q)
-    scaled = q / scale
-    return scaled / np.sqrt(np.sum(scaled * scaled, axis=-1, keepdims=True))
+    return unit_and_norm(q)[0]
 
 
 def canonical(q: ArrayLike) -> FloatArray:
