@@ -1,0 +1,72 @@
+"""The command line: a thin layer that parses, calls the core, and formats."""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+import click
+
+from .. import __version__
+from ..quaternion import InvalidRotationError
+from .completion import completion
+from .compose import compose
+from .convert import convert
+from .euler import euler
+from .rotate import rotate
+from .runtime import DataError, ExitStatus
+from .slerp import slerp
+
+
+class QuatcliGroup(click.Group):
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except InvalidRotationError as exc:  # a core check that no command caught
+            raise DataError(str(exc)) from None
+
+
+@click.group(cls=QuatcliGroup, context_settings={"help_option_names": ["-h", "--help"]}, epilog="""\b
+Examples:
+  quatcli convert aa:0,0,1,90 --to quat
+  quatcli compose aa:0,0,1,90 aa:1,0,0,90 --to euler
+  quatcli slerp identity aa:0,0,1,90 --steps 5
+  quatcli rotate aa:0,0,1,90 1,0,0
+  quatcli euler q:0.5,0.5,0.5,0.5 --seq xyz
+""")
+@click.version_option(__version__, prog_name="quatcli")
+def cli():
+    """Convert, compose, interpolate and apply 3D rotations.
+
+    Conventions: Hamilton quaternions w,x,y,z (--scalar-last for x,y,z,w),
+    active right-handed rotations, degrees (--radians), Euler ZYX intrinsic
+    (--seq), compose A B C = C·B·A (A first, about world axes).
+    """
+
+
+for command in (convert, compose, slerp, rotate, euler, completion):
+    cli.add_command(command)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: exit statuses of SPEC §6, no tracebacks."""
+    # As csvkit does: with SIGPIPE at its default, `quatcli … | head -1` ends
+    # quietly the moment head exits, instead of raising BrokenPipeError from
+    # whatever write was in flight.
+    if hasattr(signal, "SIGPIPE"):
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    try:
+        cli.main(args=argv, prog_name="quatcli", standalone_mode=False)
+        code = ExitStatus.OK
+    except click.exceptions.Exit as exc:
+        code = exc.exit_code
+    except click.ClickException as exc:
+        exc.show()
+        code = exc.exit_code
+    except (click.exceptions.Abort, KeyboardInterrupt):
+        click.echo("", err=True)
+        code = ExitStatus.INTERRUPTED
+    except Exception as exc:  # never a traceback: say what broke, as a bug
+        click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it", err=True)
+        code = ExitStatus.BAD_DATA
+    sys.exit(int(code))

@@ -1,0 +1,123 @@
+"""Options shared by the commands, defined once and stacked as decorators."""
+
+from __future__ import annotations
+
+import functools
+import re
+
+import click
+from click.shell_completion import CompletionItem
+
+from ..euler import SEQUENCES
+from ..kinds import Conventions
+from ..literal import ALIASES, INPUT_KINDS, KINDS
+from ..table import FORMATS
+from .runtime import Settings
+
+# Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
+# space makes it a positional argument, and every number parser here
+# ignores surrounding whitespace.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+class QuatcliCommand(click.Command):
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        return super().parse_args(ctx, [" " + a if _NEGATIVE_NUMBER.match(a) else a for a in args])
+
+
+class KindList(click.ParamType):
+    """``--to``: comma-separated kinds or aliases, or ``all``."""
+
+    name = "KIND[,KIND…]"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        names = [v.strip().lower() for v in str(value).split(",") if v.strip()]
+        if names == ["all"]:
+            return KINDS
+        out = []
+        for name in names:
+            kind = ALIASES.get(name, name)
+            if kind not in KINDS:
+                self.fail(f"{name!r} is not a kind: expected all, or a list of {', '.join(KINDS)} "
+                          f"(aliases {', '.join(ALIASES)})", param, ctx)
+            out.append(kind)
+        if not out:
+            self.fail("expected at least one kind", param, ctx)
+        return tuple(out)
+
+    def shell_complete(self, ctx, param, incomplete):
+        head, _, last = incomplete.rpartition(",")
+        prefix = head + "," if head else ""
+        return [CompletionItem(prefix + k) for k in (*KINDS, "all") if k.startswith(last)]
+
+
+class Precision(click.ParamType):
+    name = "N|exact"
+
+    def convert(self, value, param, ctx):
+        if value is None or isinstance(value, int):
+            return value
+        if str(value).strip().lower() == "exact":
+            return "exact"
+        try:
+            n = int(value)
+        except ValueError:
+            self.fail(f"expected a number of decimals or 'exact', found {value!r}", param, ctx)
+        if not 0 <= n <= 17:
+            self.fail(f"expected 0 to 17 decimals, found {n}", param, ctx)
+        return n
+
+    def shell_complete(self, ctx, param, incomplete):
+        return [CompletionItem("exact")] if "exact".startswith(incomplete) else []
+
+
+SEQ_CHOICE = click.Choice(SEQUENCES, case_sensitive=True)
+
+
+def to_option(default: str):
+    return click.option(
+        "--to", "targets", type=KindList(), default=default, show_default=True,
+        help="Output representation(s), comma-separated, or all: quat, matrix, axis-angle, rotvec, euler.",
+    )
+
+
+def shared_options(func):
+    """The switches of SPEC §1, §5 and §6, gathered into one ``settings``
+    argument so that each command's signature stays about its own job."""
+
+    @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False),
+                  help="Kind of bare numbers (default: 4 are a quat, 9 or 16 a matrix).")
+    @click.option("--seq", default="ZYX", show_default=True, type=SEQ_CHOICE,
+                  help="Euler sequence of output, and of input that names none. "
+                       "UPPER = intrinsic (rotating axes), lower = extrinsic (fixed axes).")
+    @click.option("--in-seq", type=SEQ_CHOICE, help="Euler sequence of the input only.")
+    @click.option("--scalar-last", is_flag=True, help="Quaternions are x,y,z,w (ROS, scipy, Unity, Eigen), in and out.")
+    @click.option("--radians", is_flag=True, help="Angles in radians instead of degrees, in and out.")
+    @click.option("--no-canonical", is_flag=True, help="Keep each quaternion's sign (default: w ≥ 0).")
+    @click.option("--orthonormalize", is_flag=True, help="Project input matrices to the nearest rotation (SVD).")
+    @click.option("--format", "fmt", type=click.Choice(FORMATS),
+                  help="Output format [default: table on a terminal, csv otherwise].")
+    @click.option("--precision", type=Precision(), default=9, show_default=True,
+                  help="Decimals (trailing zeros stripped), or exact for the shortest round-trip form.")
+    @click.option("--header", is_flag=True, help="Write a header line for csv/tsv output.")
+    @click.option("--quiet", "-q", is_flag=True, help="Silence warnings.")
+    @click.option("--strict", is_flag=True, help="Turn every warning into an error (exit 1).")
+    @functools.wraps(func)
+    def wrapper(*args, source_kind, seq, in_seq, scalar_last, radians, no_canonical, orthonormalize, fmt,
+                precision, header, quiet, strict, **kwargs):
+        settings = Settings(
+            conv=Conventions(seq=seq, in_seq=in_seq, degrees=not radians, scalar_last=scalar_last,
+                             canonical=not no_canonical, orthonormalize=orthonormalize),
+            source_kind=source_kind.lower() if source_kind else None,
+            fmt=fmt,
+            precision=None if precision == "exact" else precision,
+            header=header,
+            quiet=quiet,
+            strict=strict,
+        )
+        settings.source_kind = ALIASES.get(settings.source_kind, settings.source_kind)
+        return func(*args, settings=settings, **kwargs)
+
+    return wrapper

@@ -1,0 +1,203 @@
+"""What every command shares at run time: exit statuses, data errors,
+warnings, reading rotation arguments, and writing results."""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import IntEnum
+
+import click
+import numpy as np
+
+from .. import kinds
+from ..literal import LiteralError, parse_numbers, parse_rotation
+from ..euler import SEQUENCES
+from ..quaternion import FloatArray, InvalidRotationError, angle
+from ..table import Block, write
+
+
+class ExitStatus(IntEnum):
+    OK = 0
+    BAD_DATA = 1
+    BAD_USAGE = 2
+    INTERRUPTED = 130
+
+
+class DataError(click.ClickException):
+    """Bad data (exit 1), shown as ``quatcli: error: …``."""
+
+    exit_code = ExitStatus.BAD_DATA
+
+    def show(self, file=None) -> None:
+        click.echo(f"quatcli: error: {self.message}", file=file or sys.stderr)
+
+
+@dataclass
+class Settings:
+    """The shared switches of one invocation (SPEC §1, §3, §5, §6)."""
+
+    conv: kinds.Conventions
+    source_kind: str | None
+    fmt: str | None
+    precision: int | None
+    header: bool
+    quiet: bool
+    strict: bool
+
+    @property
+    def output_format(self) -> str:
+        return self.fmt or ("table" if sys.stdout.isatty() else "csv")
+
+
+class Reporter:
+    """The one way to warn: ``quatcli: warning: …`` on stderr, counted,
+    silenced by --quiet, turned into an error (exit 1) by --strict."""
+
+    def __init__(self, settings: Settings):
+        self.quiet = settings.quiet
+        self.strict = settings.strict
+        self.count = 0
+
+    def warn(self, message: str) -> None:
+        self.count += 1
+        if self.strict:
+            raise DataError(f"{message} (--strict makes warnings errors)")
+        if not self.quiet:
+            click.echo(f"quatcli: warning: {message}", err=True)
+
+
+def argument_label(i: int) -> str:
+    return f"argument {i + 1}"
+
+
+def resolve_kind(numbers: Sequence[float], given: str | None, source_kind: str | None, label: str, text: str) -> str:
+    """The kind of a literal: its own prefix, else --from, else by count."""
+    kind = given or source_kind
+    if kind is None:
+        if len(numbers) == 4:
+            return "quat"
+        if len(numbers) in (9, 16):
+            return "matrix"
+        if len(numbers) == 3:
+            raise click.UsageError(
+                f"{label}: 3 bare numbers ({text.strip()!r}) could be Euler angles or a rotation vector: "
+                "say which with --from euler or --from rotvec, or write e:… or rv:…"
+            )
+        raise DataError(
+            f"{label}: expected a rotation (4 numbers for a quaternion, 9 for a matrix, or KIND:NUMBERS), "
+            f"found {len(numbers)} numbers ({text.strip()!r})"
+        )
+    return kind
+
+
+def check_count(kind: str, numbers: Sequence[float], label: str, text: str) -> None:
+    wanted = kinds.count(kind)
+    if len(numbers) not in wanted:
+        need = " or ".join(str(n) for n in wanted)
+        raise DataError(f'{label}: {kind} needs {need} numbers, found {len(numbers)} ("{text.strip()}")')
+
+
+def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter) -> FloatArray:
+    """Unit quaternions (N, 4) of rotation arguments, in order. Arguments of
+    the same kind are converted together, through the core's vectorised path."""
+    groups: dict[tuple[str, str | None, int], list[int]] = {}
+    rows: list[tuple[float, ...]] = []
+    for i, text in enumerate(texts):
+        label = argument_label(i)
+        try:
+            lit = parse_rotation(text)
+        except LiteralError as exc:
+            raise DataError(f"{label}: {exc}") from None
+        kind = resolve_kind(lit.numbers, lit.kind, settings.source_kind, label, text)
+        check_count(kind, lit.numbers, label, text)
+        seq = lit.seq
+        if seq is not None and seq not in SEQUENCES:
+            raise click.UsageError(f"{label}: unknown Euler sequence {seq!r}: expected one of {' '.join(SEQUENCES)}")
+        groups.setdefault((kind, seq, len(lit.numbers)), []).append(i)
+        rows.append(lit.numbers)
+    out = np.empty((len(texts), 4))
+    for (kind, seq, _), members in groups.items():
+        values = np.array([rows[i] for i in members], dtype=np.float64).reshape(len(members), -1)
+        try:
+            q, warnings = kinds.to_quat(kind, values, settings.conv, seq=seq)
+        except InvalidRotationError as exc:
+            raise DataError(f"{argument_label(members[exc.rows[0]])}: {exc.reasons[0]}") from None
+        for row, message in warnings:
+            reporter.warn(f"{argument_label(members[row])}: {message}")
+        out[members] = q
+    return out
+
+
+def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
+    points = []
+    for i, text in enumerate(texts):
+        label = argument_label(first_label + i)
+        try:
+            numbers = parse_numbers(text)
+        except LiteralError as exc:
+            raise DataError(f"{label}: {exc}") from None
+        if len(numbers) != 3:
+            raise DataError(f'{label}: a point needs 3 numbers x,y,z, found {len(numbers)} ("{text.strip()}")')
+        if not np.isfinite(numbers).all():
+            raise DataError(f'{label}: a point must be finite, found "{text.strip()}"')
+        points.append(numbers)
+    return np.array(points, dtype=np.float64).reshape(-1, 3)
+
+
+ALL = ("quat", "matrix", "axis-angle", "rotvec", "euler")
+
+
+def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions) -> list[Block]:
+    blocks = []
+    for kind in targets:
+        blocks.append(Block(kind, kinds.columns(kind, conv), kinds.from_quat(kind, q, conv), seq=conv.seq))
+    return blocks
+
+
+def emit(blocks: Sequence[Block], settings: Settings) -> None:
+    fmt = settings.output_format
+    if fmt == "table":
+        from ..render import print_table
+
+        print_table(blocks, settings.precision, no_color=_no_color())
+    else:
+        write(sys.stdout, blocks, fmt, settings.precision, with_header=settings.header)
+
+
+def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, leading: Sequence[Block] = ()) -> None:
+    """Write rotations in the asked representations; ``--to all`` on a
+    terminal shows one panel per rotation instead."""
+    if tuple(targets) == ALL and settings.fmt in (None, "table") and sys.stdout.isatty():
+        panels(q, settings)
+        return
+    emit([*leading, *representation_blocks(q, targets, settings.conv)], settings)
+
+
+def panels(q: FloatArray, settings: Settings) -> None:
+    from ..render import print_panels
+    from ..table import format_numbers
+
+    conv = settings.conv
+    unit = "°" if conv.degrees else " rad"
+    sections = []
+    for kind in ALL:
+        values = format_numbers(kinds.from_quat(kind, q, conv), settings.precision)
+        sections.append((kind, kinds.columns(kind, conv), values))
+    turn = angle(q)
+    angles = format_numbers((np.degrees(turn) if conv.degrees else turn)[:, None], settings.precision)
+    titles, bodies = [], []
+    for i in range(len(q)):
+        lines = [("angle", angles[i][0] + unit)]
+        for kind, names, values in sections:
+            label = f"euler {conv.seq}" if kind == "euler" else kind
+            lines.append((label, "  ".join(f"{n}={v}" for n, v in zip(names, values[i]))))
+        titles.append(f"rotation {i + 1}")
+        bodies.append(lines)
+    print_panels(titles, bodies, no_color=_no_color())
+
+
+def _no_color() -> bool:
+    return "NO_COLOR" in os.environ

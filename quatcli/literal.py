@@ -1,0 +1,89 @@
+"""Rotations and numbers as users type them: ``aa:0,0,1,90``, ``e:ZYX:10,20,30``,
+``[0.5, 0.5, 0.5, 0.5]``, ``identity``."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+KINDS = ("quat", "matrix", "axis-angle", "rotvec", "euler")
+ALIASES = {"q": "quat", "m": "matrix", "aa": "axis-angle", "rv": "rotvec", "e": "euler"}
+#: Input names: every kind, its alias, and identity (which takes no numbers).
+INPUT_KINDS = KINDS + tuple(ALIASES) + ("identity",)
+
+_SEPARATORS = re.compile(r"[\s,]+")
+_BRACKETS = "[]()"
+
+
+class LiteralError(ValueError):
+    """Text that is no rotation or no list of numbers; the message says what
+    was expected and what was found."""
+
+
+@dataclass(frozen=True)
+class Literal:
+    """One rotation as written: its kind (``None`` when bare numbers leave it
+    open), the Euler sequence it names (if any), and its numbers."""
+
+    kind: str | None
+    numbers: tuple[float, ...]
+    seq: str | None = None
+
+
+def kind_name(name: str) -> str:
+    """The canonical kind for a name or alias, e.g. ``aa`` → ``axis-angle``."""
+    lowered = name.strip().lower()
+    lowered = ALIASES.get(lowered, lowered)
+    if lowered not in KINDS and lowered != "identity":
+        raise LiteralError(
+            f"unknown rotation kind {name!r}: expected one of quat (q), matrix (m), "
+            "axis-angle (aa), rotvec (rv), euler (e), identity"
+        )
+    return lowered
+
+
+def parse_numbers(text: str) -> tuple[float, ...]:
+    """Numbers separated by commas and/or spaces, brackets ignored.
+
+    >>> parse_numbers("[0.5, 0.5 0.5,0.5]")
+    (0.5, 0.5, 0.5, 0.5)
+    """
+    cleaned = text.translate({ord(c): " " for c in _BRACKETS}).strip(" ,\t\n")
+    if not cleaned:
+        return ()
+    out = []
+    for field in _SEPARATORS.split(cleaned):
+        try:
+            out.append(float(field))
+        except ValueError:
+            raise LiteralError(f"expected a number, found {field!r} in {text.strip()!r}") from None
+    return tuple(out)
+
+
+def parse_rotation(text: str) -> Literal:
+    """Split ``KIND:NUMBERS`` (or ``euler:SEQ:NUMBERS``, or bare numbers).
+
+    >>> parse_rotation("aa:0,0,1,90")
+    Literal(kind='axis-angle', numbers=(0.0, 0.0, 1.0, 90.0), seq=None)
+    >>> parse_rotation("e:xyz:10 20 30").seq
+    'xyz'
+    """
+    stripped = text.strip()
+    if stripped.lower() == "identity":
+        return Literal("identity", ())
+    head, colon, rest = stripped.partition(":")
+    if not colon:
+        return Literal(None, parse_numbers(stripped))
+    kind = kind_name(head)
+    seq = None
+    if kind == "euler":
+        maybe_seq, colon, numbers = rest.partition(":")
+        if colon:
+            seq, rest = maybe_seq.strip(), numbers
+    elif ":" in rest:
+        raise LiteralError(f"only euler takes a sequence before its numbers, found {text.strip()!r}")
+    if kind == "identity":
+        if parse_numbers(rest):
+            raise LiteralError(f"identity takes no numbers, found {text.strip()!r}")
+        return Literal("identity", ())
+    return Literal(kind, parse_numbers(rest), seq)

@@ -1,0 +1,28 @@
+"""Running quatcli the two ways users do: in-process through click's
+CliRunner, and as a real process for pipes, exit codes and signals."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+from click.testing import CliRunner
+
+from quatcli.cli import cli
+
+
+def run(*args: str, input: str | None = None):
+    return CliRunner().invoke(cli, list(args), input=input)
+
+
+def numbers(text: str) -> np.ndarray:
+    """The numeric rows of csv output, as a 2-D array."""
+    rows = [line.split(",") for line in text.strip().splitlines() if line]
+    return np.array(rows, dtype=float)
+
+
+def process(*args: str, input: str | bytes | None = None, **kwargs) -> subprocess.CompletedProcess:
+    data = input.encode() if isinstance(input, str) else input
+    return subprocess.run([sys.executable, "-m", "quatcli", *args], input=data, capture_output=True, timeout=120,
+                          **kwargs)
