@@ -40,5 +40,9 @@ def from_radians(angle: FloatArray, *, degrees: bool) -> FloatArray:
 
 
 def wrap_pi(angle: FloatArray) -> FloatArray:
-    """Wrap radians into (−π, π]: +π stays +π, −π becomes +π."""
-    return np.pi - np.remainder(np.pi - angle, 2.0 * np.pi)
+    """Wrap radians in [−2π, 2π] into (−π, π]: +π stays +π, −π becomes +π.
+
+    One conditional turn leaves in-range angles untouched; a remainder-based
+    wrap would round every small angle through π ± angle.
+    """
+    return np.where(angle > np.pi, angle - 2.0 * np.pi, np.where(angle <= -np.pi, angle + 2.0 * np.pi, angle))

@@ -26,19 +26,20 @@ def _as_matrix(R: ArrayLike, size: int = 3) -> FloatArray:
 
 def _matrix_kernel(q: FloatArray, out: FloatArray) -> None:
     w, x, y, z = q.T
-    x2, y2, z2 = x + x, y + y, z + z
-    xx, yy, zz = x * x2, y * y2, z * z2
-    xy, xz, yz = x * y2, x * z2, y * z2
-    wx, wy, wz = w * x2, w * y2, w * z2
-    out[:, 0] = 1.0 - (yy + zz)
-    out[:, 1] = xy - wz
-    out[:, 2] = xz + wy
-    out[:, 3] = xy + wz
-    out[:, 4] = 1.0 - (xx + zz)
-    out[:, 5] = yz - wx
-    out[:, 6] = xz - wy
-    out[:, 7] = yz + wx
-    out[:, 8] = 1.0 - (xx + yy)
+    ww, xx, yy, zz = w * w, x * x, y * y, z * z
+    # The homogeneous diagonal w² + x² − y² − z² has half the error of
+    # 1 − 2(y² + z²) on unit inputs (against mpmath, benchmarks/accuracy.py).
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    out[:, 0] = xx - yy - zz + ww
+    out[:, 1] = 2.0 * (xy - wz)
+    out[:, 2] = 2.0 * (xz + wy)
+    out[:, 3] = 2.0 * (xy + wz)
+    out[:, 4] = -xx + yy - zz + ww
+    out[:, 5] = 2.0 * (yz - wx)
+    out[:, 6] = 2.0 * (xz - wy)
+    out[:, 7] = 2.0 * (yz + wx)
+    out[:, 8] = -xx - yy + zz + ww
 
 
 def matrix_from_quat(q: ArrayLike) -> FloatArray:

@@ -35,8 +35,9 @@ def euler(rotations, all_seqs, gimbal_tol, targets, settings):
     tol = gimbal_tol if conv.degrees else np.radians(gimbal_tol)
     for i, text in enumerate(rotations):
         lit = parse_rotation(text)
-        if (lit.kind or settings.source_kind) == "euler":
-            seq = lit.seq or conv.input_seq
+        seq = lit.seq or conv.input_seq
+        # In the output's own sequence the result's warning says the same.
+        if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
             _warn_gimbal(reporter, f"{argument_label(i)} (input, {seq})", np.array(lit.numbers), seq, tol,
                          False, conv.degrees)
     seqs = SEQUENCES if all_seqs else (conv.seq,)

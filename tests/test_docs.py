@@ -1,0 +1,108 @@
+"""The README and --help tell the truth: every ```console example in the
+README is run and must print exactly what is shown; every command has a
+README section and examples in its --help; completions/ is what the CLI
+generates now."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from quatcli.cli import cli
+from quatcli.cli.completion import SHELLS, completion_script
+
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+COMMANDS = sorted(cli.commands)
+
+
+def console_examples(text: str) -> list[tuple[str, str]]:
+    """(command line, expected output) for each ``$ quatcli`` line in the
+    README's console blocks, skipping lines that read stdin from a file."""
+    examples = []
+    for block in re.findall(r"```console\n(.*?)```", text, flags=re.S):
+        current, output = None, []
+        for line in block.splitlines():
+            if line.startswith("$ "):
+                if current:
+                    examples.append((current, "\n".join(output)))
+                current, output = line[2:], []
+            else:
+                output.append(line)
+        if current:
+            examples.append((current, "\n".join(output)))
+    return examples
+
+
+def run_example(command: str) -> str:
+    words = shlex.split(command)
+    assert words[0] == "quatcli", command
+    stdin = None
+    if "<" in words:
+        at = words.index("<")
+        stdin = (ROOT / words[at + 1]).read_text()
+        words = words[:at] + words[at + 2:]
+    result = CliRunner().invoke(cli, words[1:], input=stdin, env={"COLUMNS": "100"})
+    return result.output.rstrip("\n")
+
+
+EXAMPLES = console_examples(README.read_text(encoding="utf-8"))
+
+
+def test_readme_has_examples():
+    assert len(EXAMPLES) >= 10
+
+
+@pytest.mark.parametrize("command, expected", EXAMPLES, ids=[c for c, _ in EXAMPLES])
+def test_readme_example_output_is_current(command, expected):
+    assert run_example(command) == expected.rstrip("\n")
+
+
+@pytest.mark.parametrize("name", COMMANDS)
+def test_every_command_has_help_examples_and_a_readme_section(name):
+    result = CliRunner().invoke(cli, [name, "--help"])
+    assert result.exit_code == 0
+    assert "Examples:" in result.output and f"quatcli {name} " in result.output.split("Examples:")[1]
+    assert f"### `quatcli {name}`" in README.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("shell", SHELLS)
+def test_completions_are_in_sync(shell):
+    committed = (ROOT / "completions" / f"quatcli.{shell}").read_text()
+    assert committed == completion_script(cli, shell), (
+        f"completions/quatcli.{shell} is stale: regenerate with `quatcli completion {shell} > completions/quatcli.{shell}`"
+    )
+
+
+def test_completion_knows_the_choices(monkeypatch):
+    from click.shell_completion import ShellComplete
+
+    complete = ShellComplete(cli, {}, "quatcli", "_QUATCLI_COMPLETE")
+    assert {c.value for c in complete.get_completions(["convert", "--to"], "m")} == {"matrix"}
+    assert "ZXZ" in {c.value for c in complete.get_completions(["euler", "--seq"], "Z")}
+    assert {c.value for c in complete.get_completions(["convert", "--format"], "j")} == {"json", "jsonl"}
+    assert {c.value for c in complete.get_completions(["convert", "--to"], "quat,r")} == {"quat,rotvec"}
+
+
+def rewrite_readme() -> None:
+    """For maintainers: ``python -m tests.test_docs`` refills every README
+    example's output from the CLI; review the diff before committing."""
+    text = README.read_text(encoding="utf-8")
+
+    def fill(match: re.Match) -> str:
+        lines = []
+        for line in match.group(1).splitlines():
+            if line.startswith("$ "):
+                lines.append(line)
+                lines.append(run_example(line[2:]))
+        return "```console\n" + "\n".join(lines) + "\n```"
+
+    README.write_text(re.sub(r"```console\n(.*?)```", fill, text, flags=re.S), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    rewrite_readme()
