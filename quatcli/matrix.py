@@ -26,24 +26,26 @@ def _as_matrix(R: ArrayLike, size: int = 3) -> FloatArray:
 
 def _matrix_kernel(q: FloatArray, out: FloatArray) -> None:
     w, x, y, z = q.T
-    ww, xx, yy, zz = w * w, x * x, y * y, z * z
-    # The homogeneous diagonal w² + x² − y² − z² has half the error of
-    # 1 − 2(y² + z²) on unit inputs (against mpmath, benchmarks/accuracy.py).
+    xx, yy, zz = x * x, y * y, z * z
+    # Dividing by |q|² makes the matrix that of q/|q|: a float64 "unit"
+    # quaternion is off by an ulp, and this halves the error against mpmath
+    # (benchmarks/accuracy.py) for five more operations.
+    s = 2.0 / ((w * w + xx) + (yy + zz))
     xy, xz, yz = x * y, x * z, y * z
     wx, wy, wz = w * x, w * y, w * z
-    out[:, 0] = xx - yy - zz + ww
-    out[:, 1] = 2.0 * (xy - wz)
-    out[:, 2] = 2.0 * (xz + wy)
-    out[:, 3] = 2.0 * (xy + wz)
-    out[:, 4] = -xx + yy - zz + ww
-    out[:, 5] = 2.0 * (yz - wx)
-    out[:, 6] = 2.0 * (xz - wy)
-    out[:, 7] = 2.0 * (yz + wx)
-    out[:, 8] = -xx - yy + zz + ww
+    out[:, 0] = 1.0 - s * (yy + zz)
+    out[:, 1] = s * (xy - wz)
+    out[:, 2] = s * (xz + wy)
+    out[:, 3] = s * (xy + wz)
+    out[:, 4] = 1.0 - s * (xx + zz)
+    out[:, 5] = s * (yz - wx)
+    out[:, 6] = s * (xz - wy)
+    out[:, 7] = s * (yz + wx)
+    out[:, 8] = 1.0 - s * (xx + yy)
 
 
 def matrix_from_quat(q: ArrayLike) -> FloatArray:
-    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4).
+    """Rotation matrices (..., 3, 3) of quaternions (..., 4), read as q/|q|.
 
     >>> import numpy as np
     >>> z90 = [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]

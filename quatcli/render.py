@@ -13,7 +13,8 @@ from .table import Block, cells, header
 
 
 def _console(no_color: bool) -> Console:
-    return Console(no_color=no_color, highlight=False, soft_wrap=False)
+    # NO_COLOR means no escapes at all, not only no colour: bold is off too.
+    return Console(color_system=None if no_color else "auto", highlight=False, soft_wrap=False)
 
 
 def print_table(blocks: Sequence[Block], precision: int | None, *, no_color: bool = False) -> None:

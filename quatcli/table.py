@@ -8,7 +8,6 @@ number of rows.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -98,6 +97,7 @@ def json_objects(blocks: Sequence[Block], precision: int | None) -> list[str]:
 
 
 def _json_members(block: Block, row: list[str]) -> list[str]:
+    import json  # only JSON output needs it: kept off the start-up path
     numbers = "[" + ", ".join(row) + "]"
     if block.kind == "quat":
         return [f'"quat": {numbers}']

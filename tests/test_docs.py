@@ -17,7 +17,7 @@ from quatcli.cli.completion import SHELLS, completion_script
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
-COMMANDS = sorted(cli.commands)
+COMMANDS = cli.list_commands(None)
 
 
 def console_examples(text: str) -> list[tuple[str, str]]:

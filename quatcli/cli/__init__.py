@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import signal
 import sys
 
@@ -9,16 +10,22 @@ import click
 
 from .. import __version__
 from ..quaternion import InvalidRotationError
-from .completion import completion
-from .compose import compose
-from .convert import convert
-from .euler import euler
-from .rotate import rotate
 from .runtime import DataError, ExitStatus
-from .slerp import slerp
+
+#: Each command lives in its own module, imported only when it runs (or when
+#: help and completion list them): a one-liner pays for one command's imports.
+COMMANDS = {name: f"quatcli.cli.{name}" for name in ("convert", "compose", "slerp", "rotate", "euler", "completion")}
 
 
 class QuatcliGroup(click.Group):
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return list(COMMANDS)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name not in COMMANDS:
+            return None
+        return getattr(importlib.import_module(COMMANDS[name]), name)
+
     def invoke(self, ctx: click.Context):
         try:
             return super().invoke(ctx)
@@ -42,10 +49,6 @@ def cli():
     active right-handed rotations, degrees (--radians), Euler ZYX intrinsic
     (--seq), compose A B C = C·B·A (A first, about world axes).
     """
-
-
-for command in (convert, compose, slerp, rotate, euler, completion):
-    cli.add_command(command)
 
 
 def main(argv: list[str] | None = None) -> None:
