@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .quaternion import FloatArray
 
@@ -36,23 +37,111 @@ class Block:
         return len(self.values)
 
 
+_ZERO = np.uint8(0)  # a byte no output contains: marks the slots a number leaves empty
+
+
+# "00", "01", …, "99" as one uint16 each: numbers are spelled two digits per
+# division, and np.take on a flat table is far faster than 2-D fancy indexing.
+_PAIRS = np.array([[48 + i // 10, 48 + i % 10] for i in range(100)], dtype=np.uint8).view(np.uint16).reshape(-1)
+_ZERO_DIGIT = np.uint8(ord("0"))
+
+
+def number_bytes(values: FloatArray, precision: int) -> NDArray[np.uint8] | None:
+    """Numbers (m,) as fixed-width ASCII slots, vectorised: an (m, W) uint8
+    array whose non-zero bytes, in order, spell each number. ``None`` when
+    some value is too large for the integer path (|x|·10^precision ≥ 2^53)
+    or not finite; callers then format the values one by one.
+
+    Rounds half to even at the last decimal, strips trailing zeros and the
+    point, and never writes ``-0``. Work is column by column over 1-D
+    arrays: numpy's reductions along a short axis are ten times slower.
+    """
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    product = v * 10.0**precision
+    scaled = np.round(product)
+    if not np.all(np.abs(scaled) < 2.0**53):
+        return None
+    # The product is off by up to half an ulp, which can move a value across
+    # a rounding tie: those few cells are rounded exactly, as format() does.
+    near_tie = np.flatnonzero(np.abs(np.abs(product - scaled) - 0.5) <= np.abs(product) * 2.0**-52)
+    if near_tie.size:
+        from fractions import Fraction  # rarely needed: kept off start-up
+
+        for i in near_tie:
+            scaled[i] = round(Fraction(float(v[i])) * 10**precision)
+    magnitude = np.abs(scaled).astype(np.int64)
+    whole = magnitude // 10**precision
+    width = max(1, len(str(int(whole.max(initial=0)))))
+    total = width + precision
+    pairs = (total + 1) // 2
+    spelled = np.empty((len(v), pairs), dtype=np.uint16)
+    rest = magnitude
+    for k in range(pairs - 1, -1, -1):
+        rest, pair = np.divmod(rest, 100)
+        spelled[:, k] = np.take(_PAIRS, pair)
+    digits = spelled.view(np.uint8)[:, 2 * pairs - total:]
+
+    out = np.zeros((len(v), total + 2), dtype=np.uint8)
+    out[:, 0] = (scaled < 0) * np.uint8(ord("-"))  # rounding first: −4e-10 gives 0, not −0
+    # The whole part from its first significant digit (a lone 0 stays).
+    for j in range(width):
+        shown = whole >= 10 ** (width - 1 - j) if j < width - 1 else True
+        out[:, 1 + j] = digits[:, j] * shown
+    # The fraction up to its last non-zero digit, and the point only before one.
+    later_nonzero = np.zeros(len(v), dtype=bool)
+    for j in range(total - 1, width - 1, -1):
+        later_nonzero |= digits[:, j] != _ZERO_DIGIT
+        out[:, 2 + j] = digits[:, j] * later_nonzero
+    if precision:
+        out[:, 1 + width] = later_nonzero * np.uint8(ord("."))
+    return out
+
+
 def format_numbers(values: FloatArray, precision: int | None) -> list[list[str]]:
     """Numbers as text: ``precision`` decimals with trailing zeros stripped
     (``None`` means the shortest string that round-trips the float64), never
     ``-0``, never ``1e-17`` noise.
 
-    >>> format_numbers(np.array([[0.70710678118654757, -1e-17, 90.0, 1.5e-12]]), 9)
-    [['0.707106781', '0', '90', '0']]
+    >>> format_numbers(np.array([[0.70710678118654757, -1e-17, 90.0, 1.5e-12, -2.5]]), 9)
+    [['0.707106781', '0', '90', '0', '-2.5']]
     >>> format_numbers(np.array([[0.1, -0.0, 90.0]]), None)
     [['0.1', '0', '90']]
     """
-    values = np.asarray(values, dtype=np.float64)
+    values = np.asarray(values, dtype=np.float64).reshape(len(values), -1)
     if precision is None:
         # repr is the shortest round-trip form; + 0.0 turns −0.0 into 0.0.
         return [[_strip_point_zero(repr(v + 0.0)) for v in row] for row in values.tolist()]
-    rounded = np.round(values, precision) + 0.0  # the + 0.0 drops the sign of −0
-    spec = f".{precision}f"
-    return [[_strip(format(v, spec)) for v in row] for row in rounded.tolist()]
+    slots = number_bytes(values, precision)
+    if slots is None:
+        spec = f".{precision}f"
+        return [[_strip(format(v, spec)) for v in row] for row in values.tolist()]
+    n, k = values.shape
+    texts = [bytes(cell[cell != _ZERO]).decode("ascii") for cell in slots]
+    return [texts[i * k:(i + 1) * k] for i in range(n)]
+
+
+def format_lines(values: FloatArray, precision: int | None, delimiter: str) -> bytes:
+    """Rows of numbers (N, k) as delimited text lines, without one Python
+    call per number when ``precision`` is a number of decimals: this is the
+    path a million-row stream takes.
+
+    >>> format_lines(np.array([[1.0, -0.5], [0.25, 1e-12]]), 9, ",")
+    b'1,-0.5\\n0.25,0\\n'
+    """
+    values = np.asarray(values, dtype=np.float64)
+    n, k = values.shape
+    if n == 0:
+        return b""
+    slots = number_bytes(values, precision) if precision is not None else None
+    if slots is None:
+        lines = [delimiter.join(row) for row in format_numbers(values, precision)]
+        return ("\n".join(lines) + "\n").encode() if lines else b""
+    with_sep = np.zeros((n, k, slots.shape[-1] + 1), dtype=np.uint8)
+    with_sep[..., :-1] = slots.reshape(n, k, -1)
+    with_sep[:, :-1, -1] = ord(delimiter)
+    with_sep[:, -1, -1] = ord("\n")
+    flat = with_sep.reshape(-1)
+    return flat[flat != _ZERO].tobytes()
 
 
 def _strip_point_zero(text: str) -> str:

@@ -1,0 +1,49 @@
+import json
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from quatcli.table import Block, format_lines, format_numbers, write
+
+
+def reference(v: float, precision: int) -> str:
+    """Python's own correctly rounded fixed-point text, stripped the same way."""
+    text = format(round(v, precision) + 0.0, f".{precision}f")
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e7, max_value=1e7)
+
+
+@given(st.lists(finite, min_size=1, max_size=30), st.integers(0, 9))
+def test_vectorised_numbers_match_python_formatting(values, precision):
+    out = format_numbers(np.array([values]), precision)[0]
+    assert out == [reference(v, precision) for v in values]
+
+
+def test_no_negative_zero_or_noise():
+    assert format_numbers(np.array([[-0.0, -1e-17, 6.123e-17, -4e-10, -6e-10]]), 9) == [["0", "0", "0", "0", "-0.000000001"]]
+
+
+def test_huge_values_fall_back_to_exact_text():
+    assert format_numbers(np.array([[1e20, -3.5e16]]), 9) == [["100000000000000000000", "-35000000000000000"]]
+
+
+def test_lines_and_formats():
+    values = np.array([[1.0, -0.5], [0.25, 2.0]])
+    assert format_lines(values, 9, ",") == b"1,-0.5\n0.25,2\n"
+    assert format_lines(values, None, "\t") == b"1\t-0.5\n0.25\t2\n"
+    assert format_lines(np.zeros((0, 2)), 9, ",") == b""
+
+
+def test_json_shapes():
+    import io
+
+    blocks = [Block("time", ["time"], np.array([[0.5]])), Block("text", ["name"], [["a\"b"]]),
+              Block("euler", ["Z1", "Y2", "X3"], np.array([[1.0, 2, 3]]), seq="ZYX")]
+    out = io.StringIO()
+    write(out, blocks, "json", 9, with_header=False)
+    assert json.loads(out.getvalue()) == [{"time": 0.5, "name": "a\"b", "euler": {"seq": "ZYX", "angles": [1, 2, 3]}}]
