@@ -17,8 +17,9 @@ def _console(no_color: bool) -> Console:
     return Console(color_system=None if no_color else "auto", highlight=False, soft_wrap=False)
 
 
-def print_table(blocks: Sequence[Block], precision: int | None, *, no_color: bool = False) -> None:
-    table = Table(box=None, header_style="bold", pad_edge=False)
+def print_table(blocks: Sequence[Block], precision: int | None, *, no_color: bool = False,
+                show_header: bool = True) -> None:
+    table = Table(box=None, header_style="bold", pad_edge=False, show_header=show_header)
     for name in header(blocks):
         table.add_column(name, justify="right")
     for row in cells(blocks, precision):

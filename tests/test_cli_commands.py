@@ -240,7 +240,7 @@ def test_gimbal_tolerance_only_decides_the_warning():
 def test_gimbal_input_and_exact_lock():
     result = run("euler", "e:ZYX:10,90,20")
     assert result.stderr.count("gimbal lock") == 1
-    assert "argument 1 (input, ZYX)" in run("euler", "e:ZYX:10,90,20", "--seq", "XYZ").stderr
+    assert "argument 1: input near gimbal lock (ZYX)" in run("euler", "e:ZYX:10,90,20", "--seq", "XYZ").stderr
     assert "third angle is set to 0" in result.stderr
     np.testing.assert_allclose(numbers(result.stdout), [[-10, 90, 0]], atol=1e-9)
     proper = run("euler", "identity", "--seq", "ZXZ")

@@ -1,8 +1,9 @@
 import click
 
 from ..quaternion import multiply, normalize
-from .options import QuatcliCommand, shared_options, to_option
-from .runtime import Reporter, emit_rotations, read_rotations
+from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks, representation_names
+from .streaming import quats_of, run_rows, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -10,21 +11,52 @@ Examples:
   quatcli compose aa:0,0,1,90 aa:1,0,0,90          # z first, then world x
   quatcli compose aa:0,0,1,90 aa:1,0,0,90 --body   # z first, then body x
   quatcli compose e:ZYX:30,0,0 e:ZYX:0,10,0 --to euler
+  quatcli compose --before aa:0,0,1,90 --after aa:1,0,0,180 < poses.csv
 """)
-@click.argument("rotations", nargs=-1, required=True)
+@click.argument("rotations", nargs=-1)
 @click.option("--body", is_flag=True, help="Each next rotation is about the moving (body) axes: A·B·C.")
+@click.option("--before", "before_text", metavar="ROT", help="On stdin rows: applied before each row (row·B).")
+@click.option("--after", "after_text", metavar="ROT", help="On stdin rows: applied after each row (A·row).")
 @to_option("quat")
+@continuous_option
+@stream_options
 @shared_options
-def compose(rotations, body, targets, settings):
+def compose(rotations, body, before_text, after_text, targets, continuous, stream, settings):
     """Compose ROTATIONS into one.
 
     compose A B C applies A first, then B, then C, each about the fixed
     (world) axes: the result is C·B·A. With --body each next rotation turns
-    about the axes as already rotated: A·B·C.
+    about the axes as already rotated: A·B·C. On stdin rows, --before B
+    --after A gives A·row·B for each row (B first, then the row, then A: a
+    sensor's mounting offset, a change of frame).
     """
-    q = read_rotations(rotations, settings, Reporter(settings))
+    reporter = Reporter(settings)
+    hemisphere = Hemisphere() if continuous else None
+    wrappers = [t for t in (before_text, after_text) if t is not None]
+    fixed = read_rotations(wrappers, settings, reporter) if wrappers else None
+    before = fixed[0] if before_text is not None else None
+    after = fixed[-1] if after_text is not None else None
+
+    def wrap(q):
+        if before is not None:
+            q = multiply(q, before)
+        if after is not None:
+            q = multiply(after, q)
+        return normalize(q)
+
+    if wants_stream(rotations):
+        def step(layout, values):
+            q, warnings = quats_of(layout, values, settings.conv)
+            return representation_blocks(wrap(q), targets, settings.conv, hemisphere), warnings
+
+        run_rows(settings, reporter, stream, role="rotation",
+                 names_for=lambda layout: representation_names(targets, settings.conv), step=step)
+        return
+    if not rotations:
+        raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin with --before/--after")
+    q = read_rotations(rotations, settings, reporter)
     result = q[:1]
     for nxt in q[1:]:
         result = multiply(result, nxt) if body else multiply(nxt, result)
     # Renormalising keeps a long chain from drifting off unit length.
-    emit_rotations(normalize(result), targets, settings)
+    emit_rotations(wrap(result), targets, settings, hemisphere=hemisphere)

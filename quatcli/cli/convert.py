@@ -1,7 +1,8 @@
 import click
 
-from .options import QuatcliCommand, shared_options, to_option
-from .runtime import Reporter, emit_rotations, read_rotations
+from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks, representation_names
+from .streaming import quats_of, run_rows, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -10,17 +11,32 @@ Examples:
   quatcli convert e:ZYX:30,0,0 --to matrix,rotvec
   quatcli convert --from quat -0.5,0.5,0.5,0.5 --to euler --seq xyz
   quatcli convert q:0,0,0,1 --to all
+  quatcli convert --to euler < flight.csv > angles.csv
 """)
-@click.argument("rotations", nargs=-1, required=True)
+@click.argument("rotations", nargs=-1)
 @to_option("quat")
+@continuous_option
+@stream_options
 @shared_options
-def convert(rotations, targets, settings):
+def convert(rotations, targets, continuous, stream, settings):
     """Write every ROTATION in the asked representation(s).
 
     A ROTATION is KIND:NUMBERS (quat, matrix, axis-angle, rotvec, euler, or
     their aliases q, m, aa, rv, e; euler:SEQ:NUMBERS names a sequence),
     bare NUMBERS with --from KIND, or identity. Quaternions are w,x,y,z
-    (Hamilton, active); angles in degrees.
+    (Hamilton, active); angles in degrees. With no ROTATION (or -), rows
+    are read from stdin and other columns are passed through.
     """
     reporter = Reporter(settings)
-    emit_rotations(read_rotations(rotations, settings, reporter), targets, settings)
+    hemisphere = Hemisphere() if continuous else None
+    if wants_stream(rotations):
+        def step(layout, values):
+            q, warnings = quats_of(layout, values, settings.conv)
+            return representation_blocks(q, targets, settings.conv, hemisphere), warnings
+
+        run_rows(settings, reporter, stream, role="rotation",
+                 names_for=lambda layout: representation_names(targets, settings.conv), step=step)
+        return
+    if not rotations:
+        raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
+    emit_rotations(read_rotations(rotations, settings, reporter), targets, settings, hemisphere=hemisphere)

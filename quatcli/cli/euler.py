@@ -4,8 +4,9 @@ import numpy as np
 from ..euler import SEQUENCES, euler_from_quat, gimbal_margin, is_proper
 from ..literal import parse_rotation
 from ..table import Block
-from .options import QuatcliCommand, shared_options, to_option
-from .runtime import Reporter, argument_label, emit, emit_rotations, read_rotations
+from .options import QuatcliCommand, shared_options, stream_options, to_option
+from .runtime import Reporter, argument_label, emit, emit_rotations, read_rotations, representation_names
+from .streaming import quats_of, run_rows, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -14,40 +15,64 @@ Examples:
   quatcli euler e:XYZ:10,20,30 --seq ZYX        # sequence to sequence
   quatcli euler aa:0,1,0,89.5 --gimbal-tol 1    # warns: near gimbal lock
   quatcli euler m:0,-1,0,1,0,0,0,0,1 --all-seqs
+  quatcli euler --unwrap < attitude.csv > angles.csv
 """)
-@click.argument("rotations", nargs=-1, required=True)
+@click.argument("rotations", nargs=-1)
 @click.option("--all-seqs", is_flag=True, help="List the angles in all 24 conventions.")
 @click.option("--gimbal-tol", type=click.FloatRange(min=0), default=1.0, show_default=True,
               help="Warn when the middle angle is within this many degrees of gimbal lock.")
+@click.option("--unwrap", is_flag=True, help="On a stream, keep each angle continuous across ±180° from row to row.")
 @to_option("euler")
+@stream_options
 @shared_options
-def euler(rotations, all_seqs, gimbal_tol, targets, settings):
+def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     """Euler angles of any ROTATIONS, in --seq (default ZYX: yaw, pitch, roll).
 
     Ranges: first and third angle in (−180°, 180°]; middle in [−90°, 90°]
     (Tait–Bryan) or [0°, 180°] (proper Euler). Near gimbal lock (middle
     ±90°, or 0°/180° for proper Euler) a warning names the middle angle; at
-    exact lock the third angle is set to 0.
+    exact lock the third angle is set to 0. With no ROTATION (or -), rows
+    are read from stdin and warnings name their lines.
     """
     reporter = Reporter(settings)
-    q = read_rotations(rotations, settings, reporter)
     conv = settings.conv
     tol = gimbal_tol if conv.degrees else np.radians(gimbal_tol)
+    if wants_stream(rotations):
+        if all_seqs:
+            raise click.UsageError("--all-seqs takes rotation arguments, not a stream")
+        unwrapper = Unwrapper(360.0 if conv.degrees else 2 * np.pi) if unwrap else None
+
+        def step(layout, values):
+            q, warnings = quats_of(layout, values, conv)
+            if layout.kind == "euler" and layout.seq != conv.seq:
+                rotation = values[:, 1:] if layout.has_time else values
+                warnings += [(i, m) for i, m in gimbal_notes(rotation, layout.seq, tol, None, conv.degrees, "input ")]
+            angles, degenerate = euler_from_quat(q, seq=conv.seq, degrees=conv.degrees, return_degenerate=True)
+            warnings += gimbal_notes(angles, conv.seq, tol, degenerate, conv.degrees)
+            if unwrapper is not None:
+                angles = unwrapper(angles)
+            return [Block("euler", representation_names(["euler"], conv), angles, seq=conv.seq)], warnings
+
+        run_rows(settings, reporter, stream, role="rotation",
+                 names_for=lambda layout: representation_names(["euler"], conv), step=step)
+        return
+    if not rotations:
+        raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
+    q = read_rotations(rotations, settings, reporter)
     for i, text in enumerate(rotations):
         lit = parse_rotation(text)
         seq = lit.seq or conv.input_seq
         # In the output's own sequence the result's warning says the same.
         if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
-            _warn_gimbal(reporter, f"{argument_label(i)} (input, {seq})", np.array(lit.numbers), seq, tol,
-                         False, conv.degrees)
+            for _, message in gimbal_notes(np.array([lit.numbers]), seq, tol, None, conv.degrees, "input "):
+                reporter.warn(f"{argument_label(i)}: {message}")
     seqs = SEQUENCES if all_seqs else (conv.seq,)
     results = {}
     for seq in seqs:
         angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
         results[seq] = angles
-        for i in range(len(q)):
-            _warn_gimbal(reporter, argument_label(i) + (f" ({seq})" if all_seqs else ""), angles[i], seq, tol,
-                         bool(degenerate[i]), conv.degrees)
+        for i, message in gimbal_notes(angles, seq, tol, degenerate, conv.degrees):
+            reporter.warn(f"{argument_label(i)}: {message}" + (f" (in {seq})" if all_seqs else ""))
     if all_seqs:
         rows = [[seq] for _ in range(len(q)) for seq in seqs]
         stacked = np.array([results[seq][i] for i in range(len(q)) for seq in seqs])
@@ -56,14 +81,41 @@ def euler(rotations, all_seqs, gimbal_tol, targets, settings):
         emit_rotations(q, targets, settings)
 
 
-def _warn_gimbal(reporter: Reporter, label: str, angles, seq: str, tol: float, degenerate: bool, degrees: bool) -> None:
-    margin = float(gimbal_margin(angles, seq=seq, degrees=degrees))
-    if margin > tol and not degenerate:
-        return
+def gimbal_notes(angles, seq: str, tol: float, degenerate, degrees: bool, what: str = "") -> list[tuple[int, str]]:
+    """(row, message) for each row of Euler angles (N, 3) within ``tol`` of
+    gimbal lock, or where the decomposition was degenerate."""
+    margin = gimbal_margin(angles, seq=seq, degrees=degrees)
+    near = margin <= tol
+    if degenerate is not None:
+        near |= degenerate
     unit = "°" if degrees else " rad"
     lock = "0° or 180°" if is_proper(seq) else "±90°"
-    message = (f"{label}: near gimbal lock: middle angle {seq[1]}2 = {float(angles[1]):.6g}{unit}, "
-               f"{margin:.3g}{unit} from {lock}; the first and third angles are nearly one axis")
-    if degenerate:
-        message += "; at lock only their sum is defined, so the third angle is set to 0"
-    reporter.warn(message)
+    notes = []
+    for i in np.flatnonzero(near):
+        message = (f"{what}near gimbal lock ({seq}): middle angle {seq[1]}2 = {float(angles[i, 1]):.6g}{unit}, "
+                   f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
+        if degenerate is not None and degenerate[i]:
+            message += "; at lock only their sum is defined, so the third angle is set to 0"
+        notes.append((int(i), message))
+    return notes
+
+
+class Unwrapper:
+    """--unwrap: adds whole turns so that no angle jumps by more than half a
+    turn from one row to the next, across the chunks of a stream."""
+
+    def __init__(self, period: float):
+        self.period = period
+        self.last = None
+
+    def __call__(self, angles):
+        if len(angles) == 0:
+            return angles
+        series = angles if self.last is None else np.vstack((self.last, angles))
+        # np.unwrap keeps the first row as it is: here the previous chunk's
+        # last row, already unwrapped, so the chunks join without a jump.
+        out = np.unwrap(series, period=self.period, axis=0)
+        if self.last is not None:
+            out = out[1:]
+        self.last = out[-1]
+        return out

@@ -13,6 +13,7 @@ from ..kinds import Conventions
 from ..literal import ALIASES, INPUT_KINDS, KINDS
 from ..table import FORMATS
 from .runtime import Settings
+from .streaming import StreamOptions
 
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
 # space makes it a positional argument, and every number parser here
@@ -121,3 +122,23 @@ def shared_options(func):
         return func(*args, settings=settings, **kwargs)
 
     return wrapper
+
+
+def stream_options(func):
+    """The switches of SPEC §4 for rows read from stdin."""
+
+    @click.option("--columns", metavar="A,B,…", help="Which input columns hold the rotation (names or 1-based indices).")
+    @click.option("--on-error", type=click.Choice(("fail", "skip")), default="fail", show_default=True,
+                  help="A bad row stops the stream (exit 1, after the good rows before it), or is reported and skipped.")
+    @click.option("--line-buffered", is_flag=True, help="Process and flush each line as it arrives (live pipes).")
+    @functools.wraps(func)
+    def wrapper(*args, columns, on_error, line_buffered, **kwargs):
+        return func(*args, stream=StreamOptions(columns, on_error, line_buffered), **kwargs)
+
+    return wrapper
+
+
+continuous_option = click.option(
+    "--continuous", is_flag=True,
+    help="Keep each output quaternion in the hemisphere of the one before it (no sign jumps along a series).",
+)

@@ -15,7 +15,7 @@ import numpy as np
 from .. import kinds
 from ..literal import LiteralError, parse_numbers, parse_rotation
 from ..euler import SEQUENCES
-from ..quaternion import FloatArray, InvalidRotationError, angle
+from ..quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
 from ..table import Block, write
 
 
@@ -61,11 +61,14 @@ class Reporter:
         self.strict = settings.strict
         self.count = 0
 
-    def warn(self, message: str) -> None:
+    def warn(self, message: str, *, strict_applies: bool = True, always: bool = False) -> None:
+        """``strict_applies=False`` for the reports of --on-error skip, which
+        are the asked-for handling, not a doubt; ``always`` for the count of
+        skipped rows, which --quiet must not hide."""
         self.count += 1
-        if self.strict:
+        if self.strict and strict_applies:
             raise DataError(f"{message} (--strict makes warnings errors)")
-        if not self.quiet:
+        if always or not self.quiet:
             click.echo(f"quatcli: warning: {message}", err=True)
 
 
@@ -150,10 +153,34 @@ def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
 ALL = ("quat", "matrix", "axis-angle", "rotvec", "euler")
 
 
-def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions) -> list[Block]:
+class Hemisphere:
+    """--continuous: each output quaternion in the hemisphere of the one
+    before it, across arguments and across the chunks of a stream."""
+
+    def __init__(self) -> None:
+        self.last: FloatArray | None = None
+
+    def __call__(self, q: FloatArray) -> FloatArray:
+        out = continuous(q, previous=self.last)
+        if len(out):
+            self.last = out[-1]
+        return out
+
+
+def representation_names(targets: Sequence[str], conv: kinds.Conventions) -> list[str]:
+    return [name for kind in targets for name in kinds.columns(kind, conv)]
+
+
+def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
+                          hemisphere: Hemisphere | None = None) -> list[Block]:
     blocks = []
     for kind in targets:
-        blocks.append(Block(kind, kinds.columns(kind, conv), kinds.from_quat(kind, q, conv), seq=conv.seq))
+        if kind == "quat" and hemisphere is not None:
+            values = hemisphere(q)
+            values = to_scalar_last(values) if conv.scalar_last else values
+        else:
+            values = kinds.from_quat(kind, q, conv)
+        blocks.append(Block(kind, kinds.columns(kind, conv), values, seq=conv.seq))
     return blocks
 
 
@@ -167,13 +194,14 @@ def emit(blocks: Sequence[Block], settings: Settings) -> None:
         write(sys.stdout, blocks, fmt, settings.precision, with_header=settings.header)
 
 
-def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, leading: Sequence[Block] = ()) -> None:
+def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, leading: Sequence[Block] = (),
+                   hemisphere: Hemisphere | None = None) -> None:
     """Write rotations in the asked representations; ``--to all`` on a
     terminal shows one panel per rotation instead."""
     if tuple(targets) == ALL and settings.fmt in (None, "table") and sys.stdout.isatty():
         panels(q, settings)
         return
-    emit([*leading, *representation_blocks(q, targets, settings.conv)], settings)
+    emit([*leading, *representation_blocks(q, targets, settings.conv, hemisphere)], settings)
 
 
 def panels(q: FloatArray, settings: Settings) -> None:

@@ -1,10 +1,14 @@
 import click
 import numpy as np
 
-from ..interpolate import ambiguous, slerp as slerp_core
+from ..interpolate import ambiguous, check_times, grid, resample, slerp as slerp_core
+from ..literal import LiteralError, parse_numbers
+from ..quaternion import InvalidRotationError
 from ..table import Block
-from .options import QuatcliCommand, shared_options, to_option
-from .runtime import Reporter, emit_rotations, read_rotations
+from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
+                      representation_names)
+from .streaming import RowAccounting, Writer, open_stream, output_names, parse_rows, quats_of, write_header_only
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -12,27 +16,181 @@ Examples:
   quatcli slerp identity aa:0,0,1,90 --t 0.5
   quatcli slerp identity aa:0,0,1,90 --steps 5 --to euler
   quatcli slerp q:1,0,0,0 aa:0,0,1,270 --steps 3 --long
+  quatcli slerp --fps 60 < keys.csv
+  quatcli slerp --at 0.5,1.25 --extrapolate hold < keys.csv
 """)
-@click.argument("start")
-@click.argument("end")
+@click.argument("start", required=False)
+@click.argument("end", required=False)
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
 @click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path.")
+@click.option("--at", "at_times", metavar="T,T,…", help="Keyframes on stdin: sample at these times.")
+@click.option("--step", "time_step", type=click.FloatRange(min=0, min_open=True),
+              help="Keyframes on stdin: sample every DT from the first key time.")
+@click.option("--fps", type=click.FloatRange(min=0, min_open=True), help="Keyframes on stdin: sample F times a second.")
+@click.option("--extrapolate", type=click.Choice(("error", "hold")), default="error", show_default=True,
+              help="Query times outside the keyframes: an error, or hold the first and last keyframe.")
 @to_option("quat")
+@continuous_option
+@stream_options
 @shared_options
-def slerp(start, end, ts, steps, long_path, targets, settings):
-    """Spherical linear interpolation from START to END.
+def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, targets, continuous, stream,
+          settings):
+    """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
     Constant angular speed along the shortest path (at most 180°) unless
-    --long. Output starts with a t column. Two rotations 180° apart have no
-    unique shortest path: a warning says so.
+    --long. Output starts with a t column. On stdin, rows are keyframes with
+    a time column (header t or time, or the first column) and are resampled
+    with --at, --step or --fps; output is time, then the rotation. Two
+    rotations 180° apart have no unique shortest path: a warning says so.
     """
+    reporter = Reporter(settings)
+    hemisphere = Hemisphere() if continuous else None
+    if start is None or start == "-":
+        sampling = [o for o in (at_times, time_step, fps) if o is not None]
+        if len(sampling) != 1:
+            raise click.UsageError("keyframes on stdin need one of --at T,T,…, --step DT or --fps F")
+        resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path, at_text=at_times,
+                        step=time_step or (1.0 / fps if fps else None), extrapolate=extrapolate)
+        return
+    if end is None:
+        raise click.UsageError("slerp needs START and END rotations, or keyframes on stdin")
     if bool(ts) == bool(steps):
         raise click.UsageError("give the fractions with --t T (repeatable) or --steps N, one of the two")
-    reporter = Reporter(settings)
     q = read_rotations([start, end], settings, reporter)
     t = np.array(ts, dtype=np.float64) if ts else np.linspace(0.0, 1.0, steps) if steps > 1 else np.zeros(1)
     if not long_path and ambiguous(q[0], q[1]):
         reporter.warn("the two rotations are 180° apart: no unique shortest path, took the one their signs give")
     out = slerp_core(q[0], q[1], t, shortest=not long_path)
-    emit_rotations(out, targets, settings, leading=[Block("t", ["t"], t[:, None])])
+    emit_rotations(out, targets, settings, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere)
+
+
+def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
+    """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
+    with --step/--fps; --at keeps the keyframes, which it may need all of)."""
+    conv = settings.conv
+    own = ["time", *representation_names(targets, conv)]
+    reader, layout = open_stream(settings, stream, "keyframes")
+    if layout is None:
+        if reader.header is not None:
+            write_header_only(reader, settings, stream, "keyframes", lambda _: own[1:])
+        return
+    writer = Writer(settings, output_names(layout, own), with_header=settings.header or layout.header is not None,
+                    flush_each=stream.line_buffered)
+    accounting = RowAccounting(reporter, stream.on_error)
+    at = None
+    if at_text is not None:
+        try:
+            at = np.array(parse_numbers(at_text), dtype=np.float64)
+        except LiteralError as exc:
+            raise click.UsageError(f"--at: {exc}") from None
+    kept_t, kept_q = [], []
+    last = None  # (time, quat, line) of the newest good keyframe
+    next_sample = 0  # index of the next grid sample, from the first key time
+    first_time = None
+
+    def emit(times, q):
+        if len(times):
+            writer.write([Block("time", ["time"], times[:, None]), *representation_blocks(q, targets, conv, hemisphere)])
+
+    try:
+        for lines, rows in reader.chunks():
+            chunk = parse_rows(rows, lines, layout)
+            accounting.seen += len(rows)
+            times, keys, key_lines, failures = _good_keys(chunk, layout, conv, accounting, reporter, settings, last)
+            if not len(times):
+                _report(accounting, failures)
+                continue
+            if first_time is None:
+                first_time = times[0]
+            seg_t = times if last is None else np.concatenate(([last[0]], times))
+            seg_q = keys if last is None else np.concatenate((last[1][None], keys))
+            seg_lines = key_lines if last is None else [last[2], *key_lines]
+            if not long_path:
+                for i in np.flatnonzero(ambiguous(seg_q[:-1], seg_q[1:])):
+                    reporter.warn(f"lines {seg_lines[i]}–{seg_lines[i + 1]}: keyframes 180° apart: no unique "
+                                  "shortest path, took the one their signs give")
+            if at is not None:
+                kept_t.append(times)
+                kept_q.append(keys)
+            else:
+                samples = grid(first_time, seg_t[-1], step)[next_sample:]
+                # Only the last keyframe of the stream may take a sample that
+                # rounds past it; inside the stream, the next chunk will.
+                if not (failures and accounting.on_error == "fail"):
+                    samples = samples[samples < seg_t[-1]]
+                next_sample += len(samples)
+                emit(samples, _interpolate(seg_t, seg_q, samples, long_path))
+            last = (times[-1], keys[-1], key_lines[-1])
+            _report(accounting, failures)  # after the good samples before them are out
+        if last is None:
+            return
+        if at is not None:
+            all_t, all_q = np.concatenate(kept_t), np.concatenate(kept_q)
+            try:
+                q = resample(all_t, all_q, at, extrapolate=extrapolate) if not long_path else \
+                    _interpolate(all_t, all_q, np.clip(at, all_t[0], all_t[-1]), long_path, check=at)
+            except ValueError as exc:
+                raise DataError(f"--at: {exc}") from None
+            emit(at, q)
+        else:
+            tail = grid(first_time, last[0], step)[next_sample:]
+            emit(tail, _interpolate(np.array([last[0]]), last[1][None], tail, long_path))
+    finally:
+        writer.close()
+    accounting.finish()
+
+
+def _interpolate(times, keys, query, long_path, check=None):
+    if check is not None and ((check < times[0]) | (check > times[-1])).any():
+        raise ValueError(f"query time outside the keyframes' [{times[0]:g}, {times[-1]:g}]")
+    if not long_path or len(times) == 1:
+        return resample(times, keys, query) if len(query) else np.zeros((0, 4))
+    seg = np.clip(np.searchsorted(times, query, side="right") - 1, 0, len(times) - 2)
+    local = (query - times[seg]) / (times[seg + 1] - times[seg])
+    return slerp_core(keys[seg], keys[seg + 1], local, shortest=False)
+
+
+def _good_keys(chunk, layout, conv, accounting, reporter, settings, last):
+    """The chunk's good keyframes (times, unit quaternions, line numbers);
+    bad rows, and times that do not increase, go to the row accounting."""
+    bad = dict(chunk.errors)
+    rows = [i for i in range(len(chunk.lines)) if i not in bad]
+    while True:
+        good = np.array([i for i in rows if i not in bad], dtype=np.intp)
+        try:
+            q, warnings = quats_of(layout, chunk.values[good], conv) if len(good) else (np.zeros((0, 4)), [])
+            break
+        except InvalidRotationError as exc:
+            for row, reason in zip(exc.rows, exc.reasons):
+                bad[int(good[row])] = reason
+    for row, message in warnings:
+        if settings.strict:
+            bad[int(good[row])] = message + " (--strict makes warnings errors)"
+        else:
+            reporter.warn(f"line {chunk.lines[good[row]]}: {message}")
+    times = chunk.values[good, 0]
+    previous = last[0] if last is not None else -np.inf
+    keep = np.ones(len(good), dtype=bool)
+    for j, i in enumerate(good):
+        if i in bad:
+            keep[j] = False
+            continue
+        if not np.isfinite(times[j]):
+            bad[int(i)] = f"a keyframe time must be finite, found {times[j]}"
+        elif times[j] <= previous:
+            bad[int(i)] = (f"keyframe times must increase strictly, found {times[j]:g} after {previous:g}")
+        else:
+            previous = times[j]
+            continue
+        keep[j] = False
+    first_bad = min(bad) if bad else None
+    if accounting.on_error == "fail" and first_bad is not None:
+        keep &= good < first_bad
+    failures = [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)]
+    return times[keep], q[keep], [int(chunk.lines[i]) for i in good[keep]], failures
+
+
+def _report(accounting, failures):
+    for line, message in failures:
+        accounting.bad(line, message)  # raises at the first in --on-error fail
