@@ -9,6 +9,7 @@ Targets: quatcli ≤ 0.4× the scipy one-liner and ≤ 1.25× numpy+click.
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -27,11 +28,14 @@ def main() -> None:
                             "print(*R.from_rotvec([0, 0, 90], degrees=True).as_euler('ZYX', degrees=True), sep=',')"],
         "python -c 'import numpy, click'": [sys.executable, "-c", "import numpy, click"],
     }
+    # As after a normal `pip install`, byte-compiled modules are used: a
+    # PYTHONDONTWRITEBYTECODE environment would recompile quatcli each run.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     times: dict[str, list[float]] = {name: [] for name in commands}
     for _ in range(rounds + 1):
         for name, argv in commands.items():
             start = time.perf_counter()
-            subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+            subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, env=env)
             times[name].append(time.perf_counter() - start)
     med = {name: statistics.median(t[1:]) for name, t in times.items()}  # the first round warms caches
     ours, scipy_t, base = med.values()

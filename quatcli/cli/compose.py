@@ -2,8 +2,15 @@ import click
 
 from ..quaternion import multiply, normalize
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks, representation_names
-from .streaming import quats_of, run_rows, wants_stream
+from .runtime import (
+    Hemisphere,
+    Reporter,
+    emit_rotations,
+    read_rotations,
+    representation_blocks,
+    representation_names,
+    wants_stream,
+)
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -45,6 +52,9 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
         return normalize(q)
 
     if wants_stream(rotations):
+
+        from .streaming import quats_of, run_rows  # only streams pay for the reader
+
         def step(layout, values):
             q, warnings = quats_of(layout, values, settings.conv)
             return representation_blocks(wrap(q), targets, settings.conv, hemisphere), warnings

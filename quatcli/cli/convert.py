@@ -1,8 +1,15 @@
 import click
 
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks, representation_names
-from .streaming import quats_of, run_rows, wants_stream
+from .runtime import (
+    Hemisphere,
+    Reporter,
+    emit_rotations,
+    read_rotations,
+    representation_blocks,
+    representation_names,
+    wants_stream,
+)
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -30,6 +37,8 @@ def convert(rotations, targets, continuous, stream, settings):
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     if wants_stream(rotations):
+        from .streaming import quats_of, run_rows  # only streams pay for the reader
+
         def step(layout, values):
             q, warnings = quats_of(layout, values, settings.conv)
             return representation_blocks(q, targets, settings.conv, hemisphere), warnings

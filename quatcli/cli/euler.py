@@ -5,8 +5,15 @@ from ..euler import SEQUENCES, euler_from_quat, gimbal_margin, is_proper
 from ..literal import parse_rotation
 from ..table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
-from .runtime import Reporter, argument_label, emit, emit_rotations, read_rotations, representation_names
-from .streaming import quats_of, run_rows, wants_stream
+from .runtime import (
+    Reporter,
+    argument_label,
+    emit,
+    emit_rotations,
+    read_rotations,
+    representation_names,
+    wants_stream,
+)
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -38,6 +45,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     conv = settings.conv
     tol = gimbal_tol if conv.degrees else np.radians(gimbal_tol)
     if wants_stream(rotations):
+        from .streaming import quats_of, run_rows  # only streams pay for the reader
+
         if all_seqs:
             raise click.UsageError("--all-seqs takes rotation arguments, not a stream")
         unwrapper = Unwrapper(360.0 if conv.degrees else 2 * np.pi) if unwrap else None

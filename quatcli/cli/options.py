@@ -12,8 +12,7 @@ from ..euler import SEQUENCES
 from ..kinds import Conventions
 from ..literal import ALIASES, INPUT_KINDS, KINDS
 from ..table import FORMATS
-from .runtime import Settings
-from .streaming import StreamOptions
+from .runtime import Settings, StreamOptions
 
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
 # space makes it a positional argument, and every number parser here

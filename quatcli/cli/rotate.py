@@ -5,8 +5,7 @@ from ..literal import LiteralError, parse_numbers
 from ..quaternion import InvalidRotationError, conjugate, rotate_points
 from ..table import Block
 from .options import QuatcliCommand, shared_options, stream_options
-from .runtime import DataError, Reporter, emit, read_points, read_rotations
-from .streaming import run_rows, wants_stream
+from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -45,6 +44,9 @@ def rotate(rotation, points, inverse, about, stream, settings):
         return [Block("points", ["x", "y", "z"], rotate_points(q, p - pivot) + pivot)]
 
     if wants_stream(points):
+
+        from .streaming import run_rows  # only streams pay for the reader
+
         def step(layout, values):
             bad = ~np.isfinite(values).all(axis=1)
             if bad.any():

@@ -52,6 +52,22 @@ class Settings:
         return self.fmt or ("table" if sys.stdout.isatty() else "csv")
 
 
+@dataclass
+class StreamOptions:
+    """The switches of SPEC §4 for rows read from stdin."""
+
+    columns: str | None = None
+    on_error: str = "fail"
+    line_buffered: bool = False
+
+
+def wants_stream(args: Sequence[str]) -> bool:
+    """No rotation argument while stdin is not a terminal, or ``-``."""
+    if list(args) == ["-"]:
+        return True
+    return not args and not sys.stdin.isatty()
+
+
 class Reporter:
     """The one way to warn: ``quatcli: warning: …`` on stderr, counted,
     silenced by --quiet, turned into an error (exit 1) by --strict."""

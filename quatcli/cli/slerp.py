@@ -8,7 +8,6 @@ from ..table import Block
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
                       representation_names)
-from .streaming import RowAccounting, Writer, open_stream, output_names, parse_rows, quats_of, write_header_only
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -68,6 +67,8 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
     """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
     with --step/--fps; --at keeps the keyframes, which it may need all of)."""
+    from .streaming import RowAccounting, Writer, open_stream, output_names, parse_rows, quats_of, write_header_only
+
     conv = settings.conv
     own = ["time", *representation_names(targets, conv)]
     reader, layout = open_stream(settings, stream, "keyframes")
@@ -154,6 +155,8 @@ def _interpolate(times, keys, query, long_path, check=None):
 def _good_keys(chunk, layout, conv, accounting, reporter, settings, last):
     """The chunk's good keyframes (times, unit quaternions, line numbers);
     bad rows, and times that do not increase, go to the row accounting."""
+    from .streaming import quats_of
+
     bad = dict(chunk.errors)
     rows = [i for i in range(len(chunk.lines)) if i not in bad]
     while True:

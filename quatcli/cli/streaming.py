@@ -8,7 +8,6 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import click
 import numpy as np
@@ -17,25 +16,11 @@ from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse_rows
 from ..table import Block, format_lines, json_objects
-from .runtime import DataError, Reporter, Settings
+from .runtime import DataError, Reporter, Settings, StreamOptions
 
 #: What a row-wise step returns for the n good rows it was given: the output
 #: blocks, and warnings as (row index, message).
 Processed = tuple[list[Block], list[tuple[int, str]]]
-
-
-@dataclass
-class StreamOptions:
-    columns: str | None = None
-    on_error: str = "fail"
-    line_buffered: bool = False
-
-
-def wants_stream(args: Sequence[str]) -> bool:
-    """No rotation argument while stdin is not a terminal, or ``-``."""
-    if list(args) == ["-"]:
-        return True
-    return not args and not sys.stdin.isatty()
 
 
 def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[RowReader, Layout] | tuple[RowReader, None]:
