@@ -250,6 +250,56 @@ class Chunk:
     text: list[list[str]] | None
 
 
+@dataclass
+class RawRows:
+    """Data rows as the reader found them: either ``rows`` (strings) with
+    their line numbers, or, for a block of only data lines, the block's
+    bytes (``blob``, complete lines)."""
+
+    lines: np.ndarray
+    rows: list[str] | None = None
+    blob: bytes | None = None
+
+    def text_rows(self) -> list[str]:
+        if self.rows is None:
+            self.rows = self.blob.decode("utf-8", errors="replace").split("\n")[:-1]
+        return self.rows
+
+
+def parse(raw: RawRows, layout: Layout) -> Chunk:
+    """Parse a block of rows: at C speed when every field is a number in
+    place, row by row (naming each bad row) otherwise."""
+    if raw.blob is not None and _fast_layout(layout):
+        values = _parse_blob(raw.blob, layout, len(raw.lines))
+        if values is not None:
+            return Chunk(raw.lines, values, {}, None)
+    return parse_rows(raw.text_rows(), raw.lines, layout)
+
+
+def _fast_layout(layout: Layout) -> bool:
+    return (not layout.passthrough and layout.delimiter in (",", "\t")
+            and layout.value_columns == list(range(layout.n_fields)))
+
+
+def _parse_blob(blob: bytes, layout: Layout, n: int) -> FloatArray | None:
+    """All rows of a blob at once, or None when any row is not exactly
+    n_fields numbers (the row-by-row path then says which)."""
+    k = layout.n_fields
+    codes = np.frombuffer(blob, dtype=np.uint8)
+    separators = np.flatnonzero((codes == ord(layout.delimiter)) | (codes == 10))
+    # Well-formed rows put a newline at every k-th separator, and only there.
+    if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
+        return None
+    text = blob.replace(b"\n", b",") if layout.delimiter == "," else blob
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            flat = np.fromstring(text, sep="," if layout.delimiter == "," else " ")
+        except ValueError:  # numpy ≥ 2.x raises where it used to warn
+            return None
+    return flat.reshape(n, k) if flat.size == n * k else None
+
+
 def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
     """Split and parse data lines. A row with the wrong number of fields or
     a non-number where a number belongs gets an error naming what was
@@ -258,19 +308,6 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
     k = len(layout.value_columns)
     values = np.full((n, k), np.nan)
     errors: dict[int, str] = {}
-    fast = not layout.passthrough and layout.delimiter == "," and layout.value_columns == list(range(layout.n_fields))
-    if fast and n:
-        # One C-level parse of the whole chunk; any surprise (a wrong count,
-        # a stray word) falls back to the row-by-row path that names it.
-        if all(r.count(",") == k - 1 for r in rows):
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                try:
-                    flat = np.fromstring(",".join(rows), sep=",")
-                except ValueError:  # numpy ≥ 2.x raises where it used to warn
-                    flat = np.empty(0)
-            if flat.size == n * k:
-                return Chunk(np.array(lines), flat.reshape(n, k), errors, None)
     text: list[list[str]] | None = [] if layout.passthrough else None
     for r, row in enumerate(rows):
         fields = split(row, layout.delimiter)
@@ -295,15 +332,17 @@ def _excerpt(text: str, limit: int = 60) -> str:
 
 class RowReader:
     """Reads a binary stream: skips comments and blank lines, finds the
-    header, and yields the data rows in chunks with their line numbers.
+    header, and yields the data rows in blocks with their line numbers.
 
     CRLF endings and a UTF-8 byte-order mark are accepted; bytes that are not
     UTF-8 are replaced, so they reach the row checks (and their errors)
     instead of stopping the stream. ``line_buffered`` reads and yields one
-    line at a time, for live pipes; otherwise the stream is read in blocks.
+    line at a time, for live pipes. Otherwise the stream is read in blocks of
+    about 1 MB, and a block of only data lines is passed on as bytes, never
+    split into Python strings.
     """
 
-    BLOCK_BYTES = 1 << 22
+    BLOCK_BYTES = 1 << 20
 
     def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False):
         self.stream = stream
@@ -311,17 +350,19 @@ class RowReader:
         self.line_buffered = line_buffered
         self.header: list[str] | None = None
         self.delimiter: str | None = None
-        self._lines = self._numbered_lines()
-        self._first: tuple[int, str] | None = None
+        self.first_line = 0  # the line number of the first data row
+        self._next_line = 1  # the number of the next line to be read
+        self._blocks = self._byte_blocks()
+        self._carry: list[RawRows] = []
 
-    def _raw_blocks(self) -> Iterator[list[str]]:
-        """Lists of complete lines, without their endings."""
+    def _byte_blocks(self) -> Iterator[bytes]:
+        """Blocks of complete lines, each ending in a newline."""
         if self.line_buffered:
             while True:
-                raw = self.stream.readline()
-                if not raw:
+                line = self.stream.readline()
+                if not line:
                     return
-                yield [raw.decode("utf-8", errors="replace").rstrip("\r\n")]
+                yield line if line.endswith(b"\n") else line + b"\n"
         tail = b""
         while True:
             block = self.stream.read(self.BLOCK_BYTES)
@@ -331,53 +372,70 @@ class RowReader:
             cut = block.rfind(b"\n") + 1
             block, tail = block[:cut], block[cut:]
             if block:
-                text = block.decode("utf-8", errors="replace")
-                if "\r" in text:
-                    text = text.replace("\r\n", "\n")
-                yield text.split("\n")[:-1]
+                yield block
         if tail:
-            yield [tail.decode("utf-8", errors="replace").rstrip("\r")]
+            yield tail + b"\n"
 
-    def _numbered_lines(self) -> Iterator[list[tuple[int, str]]]:
-        """Blocks of (line number, data or header line), comments and blanks dropped."""
-        number = 0
-        first = True
-        for lines in self._raw_blocks():
-            if first and lines:
-                lines[0] = lines[0].lstrip("\ufeff")
-                first = False
-            kept = [(number + i, line) for i, line in enumerate(lines, start=1)
-                    if line and line[0] != "#" and line.strip() and not line.lstrip().startswith("#")]
-            number += len(lines)
-            if kept:
-                yield kept
+    def _rows_of(self, block: bytes) -> RawRows | None:
+        """The data rows of a block, comments and blank lines dropped."""
+        start = self._next_line
+        count = block.count(b"\n")
+        self._next_line += count
+        if start == 1 and block.startswith(b"\xef\xbb\xbf"):
+            block = block[3:]
+        if (b"#" not in block and b"\r" not in block and block.isascii() and b"\n\n" not in block
+                and not block.startswith(b"\n") and b" \n" not in block and b"\t\n" not in block):
+            # No comment, no CR, no line of only blanks (which would end in
+            # "\n\n", " \n" or "\t\n"): every line is a data row.
+            return RawRows(np.arange(start, start + count), blob=block)
+        lines = block.decode("utf-8", errors="replace").split("\n")[:-1]
+        kept = [(start + i, line.rstrip("\r")) for i, line in enumerate(lines)
+                if line.strip() and not line.lstrip().startswith("#")]
+        if not kept:
+            return None
+        numbers, rows = zip(*kept)
+        return RawRows(np.array(numbers), rows=list(rows))
 
     def start(self) -> list[str] | None:
-        """Read up to the first data row; return its fields (None if there is none)."""
-        for block in self._lines:
-            for i, (number, line) in enumerate(block):
-                fields = split(line, detect_delimiter(line))
-                if self.header is None and is_header(fields):
-                    self.header, self.delimiter = fields, detect_delimiter(line)
-                    continue
-                if self.header is None:
-                    self.delimiter = detect_delimiter(line)
-                self._first_block = block[i:]
-                return split(line, self.delimiter)
+        """Read up to the first data row and return its fields (None if
+        there is none); a header before it is kept in ``header``."""
+        for block in self._blocks:
+            raw = self._rows_of(block)
+            if raw is None:
+                continue
+            rows = raw.text_rows()
+            skip = 0
+            if self.header is None:
+                self.delimiter = detect_delimiter(rows[0])
+                fields = split(rows[0], self.delimiter)
+                if is_header(fields):
+                    self.header, skip = fields, 1
+            if skip == len(rows):
+                continue
+            rest = RawRows(raw.lines[skip:], rows=rows[skip:])
+            if raw.blob is not None:
+                # Stay on the bytes path: the blob without the header line.
+                rest = RawRows(raw.lines[skip:], blob=raw.blob.split(b"\n", skip)[-1] if skip else raw.blob)
+            self._carry = [rest]
+            self.first_line = int(rest.lines[0])
+            return split(rows[skip], self.delimiter)
         return None
 
-    def chunks(self) -> Iterator[tuple[list[int], list[str]]]:
-        pending: list[tuple[int, str]] = getattr(self, "_first_block", [])
-        blocks = self._lines
-        while True:
-            while len(pending) < self.chunk_rows:
-                try:
-                    pending.extend(next(blocks))
-                except StopIteration:
-                    blocks = None
-                    break
-            if pending:
-                batch, pending = pending[: self.chunk_rows], pending[self.chunk_rows:]
-                yield [n for n, _ in batch], [line for _, line in batch]
-            if blocks is None and not pending:
-                return
+    def chunks(self) -> Iterator[RawRows]:
+        """Blocks of data rows, at most ``chunk_rows`` each."""
+        for raw in self._carry:
+            yield from self._limit(raw)
+        self._carry = []
+        for block in self._blocks:
+            raw = self._rows_of(block)
+            if raw is not None:
+                yield from self._limit(raw)
+
+    def _limit(self, raw: RawRows) -> Iterator[RawRows]:
+        if len(raw.lines) <= self.chunk_rows:
+            yield raw
+            return
+        rows = raw.text_rows()
+        for i in range(0, len(rows), self.chunk_rows):
+            yield RawRows(raw.lines[i:i + self.chunk_rows], rows=rows[i:i + self.chunk_rows])
+

@@ -301,3 +301,49 @@ def test_line_buffered_answers_each_line_as_it_arrives():
         p.stdin.close()
         p.wait(timeout=60)
     assert p.returncode == 0
+
+
+# --- long streams: many chunks, in one process and in workers --------------------
+
+def long_input(n=5000, bad_every=None):
+    q = random_quats(n, seed=33)
+    rows = [",".join(repr(v) for v in r) for r in q.tolist()]
+    if bad_every:
+        for i in range(bad_every, n, bad_every):
+            rows[i] = "1,0,0"
+    return q, "qw,qx,qy,qz\n" + "\n".join(rows) + "\n"
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_many_chunks_lose_nothing(workers):
+    q, data = long_input()
+    env = {**__import__("os").environ, "QUATCLI_WORKERS": workers}
+    # Small blocks force many chunks; a real process is needed for the workers.
+    code = ("import sys, quatcli.stream as s; s.RowReader.BLOCK_BYTES = 4096; "
+            "from quatcli.cli import main; main(sys.argv[1:])")
+    result = subprocess.run([sys.executable, "-c", code, "convert", "--precision", "exact"], input=data.encode(),
+                            capture_output=True, env=env, timeout=120)
+    assert result.returncode == 0, result.stderr
+    out = numbers(result.stdout.decode().split("\n", 1)[1])
+    assert len(out) == len(q)
+    assert_same_rotation(out, q, atol=2e-15)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_many_chunks_errors_and_skips_like_one_process(workers):
+    _, data = long_input(bad_every=700)
+    env = {**__import__("os").environ, "QUATCLI_WORKERS": workers}
+    code = ("import sys, quatcli.stream as s; s.RowReader.BLOCK_BYTES = 4096; "
+            "from quatcli.cli import main; main(sys.argv[1:])")
+    fail = subprocess.run([sys.executable, "-c", code, "convert"], input=data.encode(), capture_output=True,
+                          env=env, timeout=120)
+    assert fail.returncode == 1
+    assert len(fail.stdout.splitlines()) == 1 + 700  # header + the good rows before line 702
+    assert fail.stderr.decode() == "quatcli: error: line 702: expected 4 fields, found 3 ('1,0,0')\n"
+    skip = subprocess.run([sys.executable, "-c", code, "convert", "--on-error", "skip"], input=data.encode(),
+                          capture_output=True, env=env, timeout=120)
+    assert skip.returncode == 0
+    warnings = skip.stderr.decode().splitlines()
+    assert [w.split(":")[2].strip() for w in warnings[:-1]] == [f"line {i + 2}" for i in range(700, 5000, 700)]
+    assert warnings[-1] == "quatcli: warning: skipped 7 bad rows of 5000"
+    assert len(skip.stdout.splitlines()) == 1 + 5000 - 7

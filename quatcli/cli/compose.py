@@ -60,7 +60,8 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
             return representation_blocks(wrap(q), targets, settings.conv, hemisphere), warnings
 
         run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(targets, settings.conv), step=step)
+                 names_for=lambda layout: representation_names(targets, settings.conv), step=step,
+                 stateless=hemisphere is None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin with --before/--after")

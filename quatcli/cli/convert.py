@@ -44,7 +44,8 @@ def convert(rotations, targets, continuous, stream, settings):
             return representation_blocks(q, targets, settings.conv, hemisphere), warnings
 
         run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(targets, settings.conv), step=step)
+                 names_for=lambda layout: representation_names(targets, settings.conv), step=step,
+                 stateless=hemisphere is None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")

@@ -63,7 +63,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
             return [Block("euler", representation_names(["euler"], conv), angles, seq=conv.seq)], warnings
 
         run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(["euler"], conv), step=step)
+                 names_for=lambda layout: representation_names(["euler"], conv), step=step,
+                 stateless=unwrapper is None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")

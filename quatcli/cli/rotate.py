@@ -53,7 +53,8 @@ def rotate(rotation, points, inverse, about, stream, settings):
                 raise InvalidRotationError.where(bad, lambda i: "a point must be finite, found NaN or infinity")
             return moved(values), []
 
-        run_rows(settings, reporter, stream, role="points", names_for=lambda layout: ["x", "y", "z"], step=step)
+        run_rows(settings, reporter, stream, role="points", names_for=lambda layout: ["x", "y", "z"], step=step,
+                 stateless=True)
         return
     if not points:
         raise click.UsageError("give POINTS as arguments, or pipe rows of x,y,z into stdin")

@@ -67,7 +67,8 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
     """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
     with --step/--fps; --at keeps the keyframes, which it may need all of)."""
-    from .streaming import RowAccounting, Writer, open_stream, output_names, parse_rows, quats_of, write_header_only
+    from .streaming import RowAccounting, Writer, open_stream, output_names, quats_of, write_header_only
+    from ..stream import parse
 
     conv = settings.conv
     own = ["time", *representation_names(targets, conv)]
@@ -95,9 +96,9 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
             writer.write([Block("time", ["time"], times[:, None]), *representation_blocks(q, targets, conv, hemisphere)])
 
     try:
-        for lines, rows in reader.chunks():
-            chunk = parse_rows(rows, lines, layout)
-            accounting.seen += len(rows)
+        for raw in reader.chunks():
+            chunk = parse(raw, layout)
+            accounting.seen += len(chunk.lines)
             times, keys, key_lines, failures = _good_keys(chunk, layout, conv, accounting, reporter, settings, last)
             if not len(times):
                 _report(accounting, failures)

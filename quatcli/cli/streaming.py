@@ -7,14 +7,16 @@ from __future__ import annotations
 
 import os
 import sys
+from collections import deque
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import click
 import numpy as np
 
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
-from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse_rows
+from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
 from ..table import Block, format_lines, json_objects
 from .runtime import DataError, Reporter, Settings, StreamOptions
 
@@ -51,8 +53,27 @@ def write_header_only(reader: RowReader, settings: Settings, options: StreamOpti
 
 
 def reader_first_line(reader: RowReader) -> int:
-    block = getattr(reader, "_first_block", None)
-    return block[0][0] if block else 0
+    return reader.first_line
+
+
+#: Formats whose rows render without knowing the rows around them, so that
+#: chunks can be rendered anywhere (in a worker process) and concatenated.
+STATELESS_FORMATS = ("csv", "tsv", "plain", "jsonl")
+_DELIMITERS = {"csv": ",", "tsv": "\t", "plain": " "}
+
+
+def render_rows(blocks: list[Block], fmt: str, precision: int | None) -> bytes:
+    """Rows of a stateless format as bytes."""
+    if not blocks or not len(blocks[0]):
+        return b""
+    if fmt == "jsonl":
+        return ("\n".join(json_objects(blocks, precision)) + "\n").encode()
+    delimiter = _DELIMITERS[fmt]
+    if all(b.kind != "text" for b in blocks):
+        return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter)
+    from ..table import cells
+
+    return ("\n".join(delimiter.join(r) for r in cells(blocks, precision)) + "\n").encode()
 
 
 class Writer:
@@ -65,8 +86,7 @@ class Writer:
         self.flush_each = flush_each
         self.first_json = True
         self.rows_written = 0
-        delimiter = {"csv": ",", "tsv": "\t", "plain": " "}.get(self.fmt)
-        self.delimiter = delimiter
+        delimiter = _DELIMITERS.get(self.fmt)
         self.names = names
         self.table_header = True
         if delimiter and with_header and self.fmt != "plain":
@@ -83,20 +103,13 @@ class Writer:
         n = len(blocks[0]) if blocks else 0
         if n == 0:
             return
-        if self.delimiter:
-            if all(b.kind != "text" for b in blocks):
-                self.out.write(format_lines(np.hstack([b.values for b in blocks]), self.precision, self.delimiter))
-            else:
-                from ..table import cells
-
-                self.out.write(("\n".join(self.delimiter.join(r) for r in cells(blocks, self.precision)) + "\n").encode())
-        elif self.fmt in ("json", "jsonl"):
+        if self.fmt in STATELESS_FORMATS:
+            self.write_rendered(render_rows(blocks, self.fmt, self.precision), n)
+            return
+        if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
-            if self.fmt == "jsonl":
-                self.out.write(("\n".join(objects) + "\n").encode())
-            else:
-                self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode())
-                self.first_json = False
+            self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode())
+            self.first_json = False
         else:  # table on a terminal
             from ..render import print_table
 
@@ -105,6 +118,12 @@ class Writer:
                         show_header=self.table_header)
             self.table_header = False
         self.rows_written += n
+        self._flush()
+
+    def write_rendered(self, data: bytes, rows: int) -> None:
+        """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""
+        self.out.write(data)
+        self.rows_written += rows
         self._flush()
 
     def close(self) -> None:
@@ -162,9 +181,12 @@ def run_rows(
     role: str,
     names_for: Callable[[Layout], list[str]],
     step: Callable[[Layout, FloatArray], Processed],
+    stateless: bool = False,
 ) -> None:
     """Read rows, and for each chunk call ``step(layout, values)`` on the good
-    rows; write what it returns; account for every row."""
+    rows; write what it returns; account for every row. A ``stateless`` step
+    (each row's output depends on that row alone) may run in worker
+    processes when the stream is long."""
     reader, layout = open_stream(settings, options, role)
     if layout is None:  # empty input, or a header and no rows
         if reader.header is not None:
@@ -174,49 +196,131 @@ def run_rows(
     writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
                     flush_each=options.line_buffered)
     accounting = RowAccounting(reporter, options.on_error)
+    chunks = reader.chunks()
+    parallel = stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS
     try:
-        for lines, rows in reader.chunks():
-            chunk = parse_rows(rows, lines, layout)
-            accounting.seen += len(rows)
+        for raw in chunks:
+            chunk = parse(raw, layout)
+            accounting.seen += len(chunk.lines)
             _process_chunk(chunk, layout, step, settings, writer, accounting)
+            if parallel:
+                # After the first chunk, a long stream goes to the workers.
+                parallel = False
+                from .parallel import workers_wanted
+
+                workers = workers_wanted()
+                if workers > 1:
+                    _run_parallel(chunks, workers, layout, step, settings, writer, accounting)
     finally:
         writer.close()
     accounting.finish()
 
 
-def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, writer: Writer,
-                   accounting: RowAccounting) -> None:
+def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
+                  accounting: RowAccounting) -> None:
+    from .parallel import WorkerPool
+
+    fmt, precision, strict, on_error = writer.fmt, writer.precision, settings.strict, accounting.on_error
+
+    def work(raw):
+        chunk = parse(raw, layout)
+        result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
+        rendered = render_rows(result.blocks, fmt, precision)
+        result.blocks = []
+        return len(chunk.lines), result, rendered
+
+    writer.out.flush()
+    sys.stderr.flush()
+    pool = WorkerPool(workers, work)
+    finished = False
+    try:
+        pending: deque[int] = deque()
+        for worker in range(workers):
+            raw = next(chunks, None)
+            if raw is None:
+                break
+            pool.submit(worker, raw)
+            pending.append(worker)
+        while pending:
+            worker = pending.popleft()
+            seen, result, rendered = pool.result(worker)
+            raw = next(chunks, None)
+            if raw is not None:  # keep the worker busy while this result is written
+                pool.submit(worker, raw)
+                pending.append(worker)
+            accounting.seen += seen
+            apply_result(result, writer, accounting, rendered)
+        finished = True
+    finally:
+        pool.close(kill=not finished)
+
+
+@dataclass
+class ChunkResult:
+    """What became of a chunk's rows: the blocks to write (in row order),
+    warnings and bad rows as (line, message), in line order."""
+
+    blocks: list[Block]
+    rows: int
+    warnings: list[tuple[int, str]]
+    bad: list[tuple[int, str]]
+
+
+def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error: str) -> ChunkResult:
+    """Run ``step`` on the good rows of a chunk and decide, without any I/O,
+    what is written, warned and reported. Pure, so a worker process can do it."""
+    n = len(chunk.lines)
     bad = dict(chunk.errors)
+    ok = np.ones(n, dtype=bool)
+    ok[list(bad)] = False
     while True:
-        good = np.array([i for i in range(len(chunk.lines)) if i not in bad], dtype=np.intp)
+        good = np.flatnonzero(ok)
         try:
             blocks, warnings = step(layout, chunk.values[good]) if len(good) else ([], [])
             break
-        except InvalidRotationError as exc:
+        except InvalidRotationError as exc:  # names every bad row: retry without them
             for row, reason in zip(exc.rows, exc.reasons):
                 bad[int(good[row])] = reason
-    # Rows as the input had them: everything up to the first bad row is
-    # written before that row is reported, so a failure loses nothing good.
-    warned = {}
+            ok[good[exc.rows]] = False
+    warned: dict[int, list[str]] = {}
+    keep = np.ones(len(good), dtype=bool)
     for row, message in warnings:
-        if settings.strict:
+        if strict:
             bad[int(good[row])] = message + " (--strict makes warnings errors)"
+            keep[row] = False
         else:
             warned.setdefault(int(good[row]), []).append(message)
-    keep = np.array([i not in bad for i in good], dtype=bool)
+    # Everything up to the first bad row is written before that row is
+    # reported, so a failure loses nothing good.
     first_bad = min(bad) if bad else None
-    if accounting.on_error == "fail" and first_bad is not None:
+    if on_error == "fail" and first_bad is not None:
         keep &= good < first_bad
-    for i in sorted(warned):
-        if first_bad is None or accounting.on_error != "fail" or i < first_bad:
-            for message in warned[i]:
-                accounting.reporter.warn(f"line {chunk.lines[i]}: {message}")
-    if keep.any():
-        picked = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
+    notes = [(int(chunk.lines[i]), m) for i in sorted(warned) if first_bad is None or on_error != "fail"
+             or i < first_bad for m in warned[i]]
+    if not keep.all():
+        blocks = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
                         [v for v, k in zip(b.values, keep) if k], b.seq) for b in blocks]
-        writer.write(text_blocks(layout, chunk.text, good[keep], picked))
-    for i in sorted(bad):
-        accounting.bad(int(chunk.lines[i]), bad[i])
+    out = text_blocks(layout, chunk.text, good[keep], blocks) if keep.any() else []
+    return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)])
+
+
+def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
+    """Report a chunk's warnings, write its rows, then account for its bad rows
+    (which stops the stream under --on-error fail)."""
+    for line, message in result.warnings:
+        accounting.reporter.warn(f"line {line}: {message}")
+    if rendered is not None:
+        writer.write_rendered(rendered, result.rows)
+    elif result.rows:
+        writer.write(result.blocks)
+    for line, message in result.bad:
+        accounting.bad(line, message)
+
+
+def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, writer: Writer,
+                   accounting: RowAccounting) -> None:
+    result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=accounting.on_error)
+    apply_result(result, writer, accounting)
 
 
 def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, list[tuple[int, str]]]:

@@ -1,0 +1,125 @@
+"""Streams: quatcli against the plain scipy script a user would write, on
+1e6 seeded random quaternions (header w,x,y,z, 17 significant digits).
+
+Paired whole-process runs, medians of several rounds; peak RSS of each
+process (wait4); memory flatness over 1e5, 1e6 (and with --large, 1e7)
+rows; rows/s of euler, rotate and slerp --fps.
+
+    python benchmarks/stream.py [--rounds N] [--large]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+SCIPY_SCRIPT = """
+import sys
+import numpy as np
+from scipy.spatial.transform import Rotation
+q = np.loadtxt(sys.stdin, delimiter=",", skiprows=1)
+e = Rotation.from_quat(q, scalar_first=True).as_euler("ZYX", degrees=True)
+np.savetxt(sys.stdout, e, fmt="%.10g", delimiter=",")
+"""
+
+
+def write_quats(path: Path, n: int, seed: int = 0) -> None:
+    rng = np.random.default_rng(seed)
+    with open(path, "w") as f:
+        f.write("w,x,y,z\n")
+        for start in range(0, n, 500_000):
+            q = rng.normal(size=(min(500_000, n - start), 4))
+            q /= np.linalg.norm(q, axis=1, keepdims=True)
+            np.savetxt(f, q, fmt="%.17g", delimiter=",")
+
+
+def run(argv: list[str], stdin: Path) -> tuple[float, float]:
+    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``."""
+    with open(stdin, "rb") as src, open(os.devnull, "wb") as sink:
+        start = time.perf_counter()
+        pid = os.fork()
+        if pid == 0:
+            os.dup2(src.fileno(), 0)
+            os.dup2(sink.fileno(), 1)
+            os.execvp(argv[0], argv)
+        _, status, usage = os.wait4(pid, 0)
+        elapsed = time.perf_counter() - start
+    if status != 0:
+        sys.exit(f"{' '.join(argv)} failed with status {status}")
+    return elapsed, usage.ru_maxrss / 1024
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--large", action="store_true", help="also 1e7 rows for the memory check (820 MB file)")
+    args = parser.parse_args()
+    quatcli = shutil.which("quatcli") or sys.exit("quatcli is not on PATH: pip install . first")
+    tmp = Path(tempfile.mkdtemp(prefix="quatcli-bench-"))
+    try:
+        script = tmp / "scipy_script.py"
+        script.write_text(SCIPY_SCRIPT)
+        big = tmp / "q1e6.csv"
+        write_quats(big, 1_000_000)
+        ours_cmd = [quatcli, "convert", "--to", "euler"]
+        theirs_cmd = [sys.executable, str(script)]
+        ours, theirs = [], []
+        for _ in range(args.rounds):
+            ours.append(run(ours_cmd, big))
+            theirs.append(run(theirs_cmd, big))
+        t_ours = statistics.median(t for t, _ in ours)
+        t_theirs = statistics.median(t for t, _ in theirs)
+        print(f"1e6 rows, median of {args.rounds} paired rounds\n")
+        print("| command | wall | peak RSS |")
+        print("|---|---:|---:|")
+        print(f"| `quatcli convert --to euler` | {t_ours:.2f} s | {max(m for _, m in ours):.0f} MiB |")
+        print(f"| scipy script (loadtxt → as_euler → savetxt) | {t_theirs:.2f} s | {max(m for _, m in theirs):.0f} MiB |")
+        print(f"\nquatcli / scipy = {t_ours / t_theirs:.2f} (target ≤ 0.33); "
+              f"{1e6 / t_ours:,.0f} rows/s")
+
+        sizes = [100_000, 1_000_000] + ([10_000_000] if args.large else [])
+        print("\n| rows | quatcli peak RSS | wall |")
+        print("|---:|---:|---:|")
+        for n in sizes:
+            path = big if n == 1_000_000 else tmp / f"q{n}.csv"
+            if n != 1_000_000:
+                write_quats(path, n, seed=1)
+            t, rss = run(ours_cmd, path)
+            print(f"| {n:,} | {rss:.0f} MiB | {t:.2f} s |")
+            if path != big:
+                path.unlink()
+
+        points = tmp / "points.csv"
+        rng = np.random.default_rng(2)
+        with open(points, "w") as f:
+            f.write("x,y,z\n")
+            np.savetxt(f, rng.normal(size=(1_000_000, 3)) * 10, fmt="%.17g", delimiter=",")
+        keys = tmp / "keys.csv"
+        with open(keys, "w") as f:
+            f.write("t,qw,qx,qy,qz\n")
+            q = rng.normal(size=(10_000, 4))
+            q /= np.linalg.norm(q, axis=1, keepdims=True)
+            np.savetxt(f, np.column_stack((np.arange(10_000) * 0.1, q)), fmt="%.17g", delimiter=",")
+        print("\n| command | input rows | output rows | wall | rows/s |")
+        print("|---|---:|---:|---:|---:|")
+        for label, argv, path, rows_in, rows_out in [
+            ("`quatcli euler`", [quatcli, "euler"], big, 1_000_000, 1_000_000),
+            ("`quatcli rotate e:ZYX:30,20,10`", [quatcli, "rotate", "e:ZYX:30,20,10"], points, 1_000_000, 1_000_000),
+            ("`quatcli slerp --fps 100`", [quatcli, "slerp", "--fps", "100"], keys, 10_000, 99_991),
+        ]:
+            t = statistics.median(run(argv, path)[0] for _ in range(args.rounds))
+            print(f"| {label} | {rows_in:,} | {rows_out:,} | {t:.2f} s | {rows_out / t:,.0f} |")
+    finally:
+        shutil.rmtree(tmp)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,129 @@
+"""Worker processes for long streams.
+
+Parsing text into floats is most of a stream's cost, and numpy's parser (the
+only correctly rounded one to hand) runs on one core. For stateless commands
+quatcli forks workers that each parse, convert and render whole chunks; the
+parent only reads stdin, hands chunks out in turn, and writes the rendered
+results back in input order, so output, warnings and errors come out exactly
+as a single process would write them.
+
+The protocol is a length-prefixed pickle over two pipes per worker, one task
+in flight per worker. Workers ignore SIGINT (the parent decides), and leave
+with os._exit: a forked child must not flush the parent's buffers or run its
+exit handlers.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import struct
+from collections.abc import Callable
+
+_HEADER = struct.Struct("<Q")
+
+
+def workers_wanted() -> int:
+    """QUATCLI_WORKERS if set (1 turns workers off), else one per core, at most 2."""
+    value = os.environ.get("QUATCLI_WORKERS", "").strip()
+    if value.isdigit() and int(value) >= 1:
+        return int(value)
+    return min(2, os.cpu_count() or 1)
+
+
+def _send(fd: int, obj) -> None:
+    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    view = memoryview(_HEADER.pack(len(payload)) + payload)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _read_exactly(fd: int, n: int) -> bytes | None:
+    parts, got = [], 0
+    while got < n:
+        part = os.read(fd, min(n - got, 1 << 20))
+        if not part:
+            return None
+        parts.append(part)
+        got += len(part)
+    return b"".join(parts)
+
+
+def _recv(fd: int):
+    head = _read_exactly(fd, _HEADER.size)
+    if head is None:
+        return None
+    (size,) = _HEADER.unpack(head)
+    body = _read_exactly(fd, size)
+    if body is None:
+        raise EOFError("a worker process ended in the middle of a reply")
+    return pickle.loads(body)
+
+
+class WorkerPool:
+    """``n`` forked workers, each running ``work(task)`` on the tasks sent to it."""
+
+    def __init__(self, n: int, work: Callable):
+        self.workers: list[tuple[int, int, int]] = []  # (pid, task fd, result fd)
+        for _ in range(n):
+            task_read, task_write = os.pipe()
+            result_read, result_write = os.pipe()
+            pid = os.fork()
+            if pid == 0:
+                os.close(task_write)
+                os.close(result_read)
+                for _, fd_task, fd_result in self.workers:  # siblings' pipes are not ours
+                    os.close(fd_task)
+                    os.close(fd_result)
+                _serve(task_read, result_write, work)
+            os.close(task_read)
+            os.close(result_write)
+            self.workers.append((pid, task_write, result_read))
+
+    def submit(self, worker: int, task) -> None:
+        _send(self.workers[worker][1], task)
+
+    def result(self, worker: int):
+        reply = _recv(self.workers[worker][2])
+        if reply is None:
+            raise RuntimeError("a worker process ended unexpectedly")
+        status, value = reply
+        if status == "error":
+            raise RuntimeError(f"in a worker process: {value}")
+        return value
+
+    def close(self, *, kill: bool = False) -> None:
+        for pid, task_fd, result_fd in self.workers:
+            os.close(task_fd)  # end of tasks: an idle worker exits
+            if kill:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+            os.close(result_fd)
+        for pid, _, _ in self.workers:
+            try:
+                os.waitpid(pid, 0)
+            except ChildProcessError:
+                pass
+        self.workers = []
+
+
+def _serve(task_fd: int, result_fd: int, work: Callable) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    code = 0
+    try:
+        while True:
+            task = _recv(task_fd)
+            if task is None:
+                break
+            try:
+                reply = ("ok", work(task))
+            except Exception as exc:  # sent to the parent, which reports it
+                reply = ("error", f"{type(exc).__name__}: {exc}")
+            _send(result_fd, reply)
+    except BaseException:
+        code = 1
+    os._exit(code)
