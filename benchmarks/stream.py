@@ -42,7 +42,9 @@ def write_quats(path: Path, n: int, seed: int = 0) -> None:
 
 
 def run(argv: list[str], stdin: Path) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``."""
+    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``: the
+    largest of the process and its children (quatcli's workers), each
+    counted alone, as ru_maxrss reports them."""
     with open(stdin, "rb") as src, open(os.devnull, "wb") as sink:
         start = time.perf_counter()
         pid = os.fork()
@@ -54,6 +56,8 @@ def run(argv: list[str], stdin: Path) -> tuple[float, float]:
         elapsed = time.perf_counter() - start
     if status != 0:
         sys.exit(f"{' '.join(argv)} failed with status {status}")
+    # wait4 of the child gives its own peak and, once quatcli has reaped its
+    # workers, theirs folded in as a maximum (RUSAGE_CHILDREN semantics).
     return elapsed, usage.ru_maxrss / 1024
 
 
@@ -111,7 +115,7 @@ def main() -> None:
         print("\n| command | input rows | output rows | wall | rows/s |")
         print("|---|---:|---:|---:|---:|")
         for label, argv, path, rows_in, rows_out in [
-            ("`quatcli euler`", [quatcli, "euler"], big, 1_000_000, 1_000_000),
+            ("`quatcli euler --quiet`", [quatcli, "euler", "--quiet"], big, 1_000_000, 1_000_000),
             ("`quatcli rotate e:ZYX:30,20,10`", [quatcli, "rotate", "e:ZYX:30,20,10"], points, 1_000_000, 1_000_000),
             ("`quatcli slerp --fps 100`", [quatcli, "slerp", "--fps", "100"], keys, 10_000, 99_991),
         ]:

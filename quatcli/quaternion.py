@@ -150,8 +150,18 @@ def check_quat(q: ArrayLike) -> FloatArray:
     """
     q = _as_float(q, 4, "quaternion")
     flat = q.reshape(-1, 4)
-    finite = np.isfinite(flat).all(axis=-1)
-    _, norms = unit_and_norm(np.where(finite[:, None], flat, 0.0))
+    with np.errstate(over="ignore", invalid="ignore"):
+        squares = np.sum(flat * flat, axis=-1)
+    # Summing squares is exact enough unless it overflowed, underflowed or met
+    # NaN: only those rows take the scaled (slower) path.
+    plain = (squares > 1e-290) & (squares < 1e290)
+    norms = np.sqrt(squares)
+    if not plain.all():
+        odd = ~plain
+        finite = np.isfinite(flat[odd]).all(axis=-1)
+        _, norms[odd] = unit_and_norm(np.where(finite[:, None], flat[odd], 0.0))
+        norms[np.flatnonzero(odd)[~finite]] = np.nan
+    finite = np.isfinite(norms)
     bad = ~finite | (norms == 0)
     if bad.any():
         raise InvalidRotationError.where(

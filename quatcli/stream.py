@@ -252,28 +252,36 @@ class Chunk:
 
 @dataclass
 class RawRows:
-    """Data rows as the reader found them: either ``rows`` (strings) with
-    their line numbers, or, for a block of only data lines, the block's
-    bytes (``blob``, complete lines)."""
+    """A block of input lines as the reader found them: ``blob`` (complete
+    lines, the first numbered ``start``), split into data ``rows`` and their
+    line numbers only when the fast path cannot take the block whole."""
 
-    lines: np.ndarray
-    rows: list[str] | None = None
+    start: int
     blob: bytes | None = None
+    rows: list[str] | None = None
+    lines: np.ndarray | None = None
 
-    def text_rows(self) -> list[str]:
+    def split(self) -> RawRows:
+        """Decode and split the blob, dropping comments and blank lines."""
         if self.rows is None:
-            self.rows = self.blob.decode("utf-8", errors="replace").split("\n")[:-1]
-        return self.rows
+            text = self.blob.decode("utf-8", errors="replace").split("\n")[:-1]
+            kept = [(self.start + i, line.rstrip("\r")) for i, line in enumerate(text)
+                    if line.strip() and not line.lstrip().startswith("#")]
+            self.lines = np.array([n for n, _ in kept], dtype=np.int64)
+            self.rows = [line for _, line in kept]
+        return self
 
 
 def parse(raw: RawRows, layout: Layout) -> Chunk:
-    """Parse a block of rows: at C speed when every field is a number in
-    place, row by row (naming each bad row) otherwise."""
-    if raw.blob is not None and _fast_layout(layout):
-        values = _parse_blob(raw.blob, layout, len(raw.lines))
+    """Parse a block of rows: at C speed when every line is a row of numbers
+    in place, row by row (skipping comments, naming each bad row) otherwise."""
+    if raw.rows is None and _fast_layout(layout):
+        n = raw.blob.count(b"\n")
+        values = _parse_blob(raw.blob, layout, n)
         if values is not None:
-            return Chunk(raw.lines, values, {}, None)
-    return parse_rows(raw.text_rows(), raw.lines, layout)
+            return Chunk(np.arange(raw.start, raw.start + n), values, {}, None)
+    raw.split()
+    return parse_rows(raw.rows, raw.lines, layout)
 
 
 def _fast_layout(layout: Layout) -> bool:
@@ -282,8 +290,10 @@ def _fast_layout(layout: Layout) -> bool:
 
 
 def _parse_blob(blob: bytes, layout: Layout, n: int) -> FloatArray | None:
-    """All rows of a blob at once, or None when any row is not exactly
-    n_fields numbers (the row-by-row path then says which)."""
+    """All rows of a blob at once, or None when any line is not exactly
+    n_fields numbers: a comment, a blank line, a bad row (the row-by-row
+    path then skips or names it). A CR before the newline is whitespace
+    to the parser, so CRLF files stay on this path."""
     k = layout.n_fields
     codes = np.frombuffer(blob, dtype=np.uint8)
     separators = np.flatnonzero((codes == ord(layout.delimiter)) | (codes == 10))
@@ -376,66 +386,47 @@ class RowReader:
         if tail:
             yield tail + b"\n"
 
-    def _rows_of(self, block: bytes) -> RawRows | None:
-        """The data rows of a block, comments and blank lines dropped."""
+    def _raw(self, block: bytes) -> RawRows:
         start = self._next_line
-        count = block.count(b"\n")
-        self._next_line += count
+        self._next_line += block.count(b"\n")
         if start == 1 and block.startswith(b"\xef\xbb\xbf"):
             block = block[3:]
-        if (b"#" not in block and b"\r" not in block and block.isascii() and b"\n\n" not in block
-                and not block.startswith(b"\n") and b" \n" not in block and b"\t\n" not in block):
-            # No comment, no CR, no line of only blanks (which would end in
-            # "\n\n", " \n" or "\t\n"): every line is a data row.
-            return RawRows(np.arange(start, start + count), blob=block)
-        lines = block.decode("utf-8", errors="replace").split("\n")[:-1]
-        kept = [(start + i, line.rstrip("\r")) for i, line in enumerate(lines)
-                if line.strip() and not line.lstrip().startswith("#")]
-        if not kept:
-            return None
-        numbers, rows = zip(*kept)
-        return RawRows(np.array(numbers), rows=list(rows))
+        return RawRows(start, blob=block)
 
     def start(self) -> list[str] | None:
         """Read up to the first data row and return its fields (None if
         there is none); a header before it is kept in ``header``."""
         for block in self._blocks:
-            raw = self._rows_of(block)
-            if raw is None:
+            raw = self._raw(block).split()
+            if not raw.rows:
                 continue
-            rows = raw.text_rows()
             skip = 0
             if self.header is None:
-                self.delimiter = detect_delimiter(rows[0])
-                fields = split(rows[0], self.delimiter)
+                self.delimiter = detect_delimiter(raw.rows[0])
+                fields = split(raw.rows[0], self.delimiter)
                 if is_header(fields):
                     self.header, skip = fields, 1
-            if skip == len(rows):
+            if skip == len(raw.rows):
                 continue
-            rest = RawRows(raw.lines[skip:], rows=rows[skip:])
-            if raw.blob is not None:
-                # Stay on the bytes path: the blob without the header line.
-                rest = RawRows(raw.lines[skip:], blob=raw.blob.split(b"\n", skip)[-1] if skip else raw.blob)
+            rest = RawRows(int(raw.lines[skip]), rows=raw.rows[skip:], lines=raw.lines[skip:])
             self._carry = [rest]
-            self.first_line = int(rest.lines[0])
-            return split(rows[skip], self.delimiter)
+            self.first_line = rest.start
+            return split(rest.rows[0], self.delimiter)
         return None
 
     def chunks(self) -> Iterator[RawRows]:
-        """Blocks of data rows, at most ``chunk_rows`` each."""
+        """Blocks of rows; split ones hold at most ``chunk_rows`` rows."""
         for raw in self._carry:
             yield from self._limit(raw)
         self._carry = []
         for block in self._blocks:
-            raw = self._rows_of(block)
-            if raw is not None:
-                yield from self._limit(raw)
+            yield from self._limit(self._raw(block))
 
     def _limit(self, raw: RawRows) -> Iterator[RawRows]:
-        if len(raw.lines) <= self.chunk_rows:
+        if raw.rows is None and raw.blob.count(b"\n") <= self.chunk_rows:
             yield raw
             return
-        rows = raw.text_rows()
-        for i in range(0, len(rows), self.chunk_rows):
-            yield RawRows(raw.lines[i:i + self.chunk_rows], rows=rows[i:i + self.chunk_rows])
-
+        raw.split()
+        for i in range(0, len(raw.rows), self.chunk_rows):
+            lines = raw.lines[i:i + self.chunk_rows]
+            yield RawRows(int(lines[0]), rows=raw.rows[i:i + self.chunk_rows], lines=lines)

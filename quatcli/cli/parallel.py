@@ -32,6 +32,17 @@ def workers_wanted() -> int:
     return min(2, os.cpu_count() or 1)
 
 
+def _widen(fd: int) -> None:
+    """Make a pipe hold a whole chunk (Linux): a 1 MB task then crosses in
+    one write instead of sixteen context switches."""
+    try:
+        import fcntl
+
+        fcntl.fcntl(fd, getattr(fcntl, "F_SETPIPE_SZ", 1031), 1 << 20)
+    except (OSError, ImportError):
+        pass  # the default size works, only slower
+
+
 def _send(fd: int, obj) -> None:
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     view = memoryview(_HEADER.pack(len(payload)) + payload)
@@ -69,6 +80,8 @@ class WorkerPool:
         for _ in range(n):
             task_read, task_write = os.pipe()
             result_read, result_write = os.pipe()
+            for fd in (task_write, result_write):
+                _widen(fd)
             pid = os.fork()
             if pid == 0:
                 os.close(task_write)
