@@ -27,8 +27,13 @@ class QuatcliGroup(click.Group):
         return getattr(importlib.import_module(COMMANDS[name]), name)
 
     def invoke(self, ctx: click.Context):
+        import numpy as np
+
         try:
-            return super().invoke(ctx)
+            # Bad values are checked and reported by name; numpy's own
+            # RuntimeWarnings about them would only be noise on stderr.
+            with np.errstate(all="ignore"):
+                return super().invoke(ctx)
         except InvalidRotationError as exc:  # a core check that no command caught
             raise DataError(str(exc)) from None
 

@@ -56,8 +56,10 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
         raise click.UsageError("slerp needs START and END rotations, or keyframes on stdin")
     if bool(ts) == bool(steps):
         raise click.UsageError("give the fractions with --t T (repeatable) or --steps N, one of the two")
-    q = read_rotations([start, end], settings, reporter)
     t = np.array(ts, dtype=np.float64) if ts else np.linspace(0.0, 1.0, steps) if steps > 1 else np.zeros(1)
+    if not np.isfinite(t).all():
+        raise click.BadParameter(f"expected finite fractions, found {', '.join(map(str, ts))}", param_hint="--t")
+    q = read_rotations([start, end], settings, reporter)
     if not long_path and ambiguous(q[0], q[1]):
         reporter.warn("the two rotations are 180° apart: no unique shortest path, took the one their signs give")
     out = slerp_core(q[0], q[1], t, shortest=not long_path)

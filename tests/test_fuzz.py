@@ -1,0 +1,166 @@
+"""Hostile input never crashes and never loses a row.
+
+Generated command lines and stdin bytes go through every command. For each:
+no exception escapes (a traceback), the exit status is 0, 1 or 2, a failure
+says so in quatcli's words (or click's, for usage), and on a stream every
+data row is either written or reported.
+
+The normal run tries a few hundred inputs; QUATCLI_FUZZ_EXAMPLES=N raises
+the count per test (a full run: QUATCLI_FUZZ_EXAMPLES=2500, over 10,000 inputs).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+
+from click.testing import CliRunner
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from quatcli.cli import cli
+
+EXAMPLES = int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "60"))
+FUZZ = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=list(HealthCheck))
+
+KINDS = ["q", "quat", "m", "matrix", "aa", "axis-angle", "rv", "rotvec", "e", "euler", "identity", "bogus", ""]
+SEQS = ["ZYX", "xyz", "ZXZ", "zyz", "ZZX", "abc", ""]
+NUMBERS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -0.0, 1.0, -1.0, 1e308, -1e308, 5e-324, 1e-310, 90.0, 180.0, 1e-9, 2.0]),
+    st.integers(-1000, 1000).map(float),
+)
+
+
+def number_text(x: float) -> str:
+    return repr(x)
+
+
+@st.composite
+def rotation_literal(draw) -> str:
+    kind = draw(st.sampled_from(KINDS))
+    count = draw(st.integers(0, 17))
+    nums = [number_text(draw(NUMBERS)) for _ in range(count)]
+    sep = draw(st.sampled_from([",", " ", ", ", ",,", "\t"]))
+    body = sep.join(nums)
+    if draw(st.booleans()):
+        body = "[" + body + "]"
+    if kind == "e" and draw(st.booleans()):
+        body = draw(st.sampled_from(SEQS)) + ":" + body
+    if kind == "identity":
+        return "identity"
+    return f"{kind}:{body}" if kind and draw(st.integers(0, 4)) else body
+
+
+OPTIONS = [
+    [], ["--to", "all"], ["--to", "euler,rotvec"], ["--to", "nonsense"], ["--scalar-last"], ["--radians"],
+    ["--no-canonical"], ["--format", "json"], ["--format", "jsonl"], ["--format", "plain"], ["--format", "tsv"],
+    ["--format", "yaml"], ["--precision", "exact"], ["--precision", "3"], ["--precision", "-1"], ["--strict"],
+    ["--quiet"], ["--seq", "zxz"], ["--seq", "QQQ"], ["--from", "euler"], ["--from", "rotvec"], ["--from", "nope"],
+    ["--orthonormalize"], ["--header"], ["--bogus-option"],
+]
+
+
+def check(result) -> None:
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"crashed: {result.exception!r}") from result.exception
+    assert result.exit_code in (0, 1, 2), result.exit_code
+    assert "Traceback" not in result.output
+    if result.exit_code == 1:
+        assert "quatcli: error:" in result.stderr, result.stderr
+    if result.exit_code == 2:
+        assert "Error:" in result.stderr, result.stderr
+
+
+@FUZZ
+@given(st.sampled_from(["convert", "compose", "euler"]), st.lists(rotation_literal(), min_size=1, max_size=3),
+       st.sampled_from(OPTIONS))
+def test_rotation_arguments(command, literals, options):
+    check(CliRunner().invoke(cli, [command, *literals, *options]))
+
+
+@FUZZ
+@given(rotation_literal(), rotation_literal(), st.sampled_from([["--t", "0.5"], ["--steps", "3"], ["--t", "nan"],
+                                                                 ["--steps", "0"], [], ["--long", "--t", "2"]]),
+       st.sampled_from(OPTIONS))
+def test_slerp_arguments(a, b, how, options):
+    check(CliRunner().invoke(cli, ["slerp", a, b, *how, *options]))
+
+
+@FUZZ
+@given(rotation_literal(), st.lists(st.lists(NUMBERS.map(number_text), min_size=0, max_size=4).map(",".join),
+                                    min_size=1, max_size=3),
+       st.sampled_from([[], ["--inverse"], ["--about", "1,2,3"], ["--about", "x"], ["--about", "1,2"]]))
+def test_rotate_arguments(rotation, points, options):
+    check(CliRunner().invoke(cli, ["rotate", rotation, *points, *options]))
+
+
+HEADERS = ["", "qw,qx,qy,qz\n", "w,x,y,z\n", "x,y,z,w\n", "time,qw,qx,qy,qz\n", "t,qw,qx,qy,qz\n",
+           "Z1,Y2,X3\n", "yaw,pitch,roll\n", "rx,ry,rz\n", "a,b,c,d\n", "r11,r12,r13,r21,r22,r23,r31,r32,r33\n",
+           "x,y,z\n", "# comment\n", "\ufeffqw,qx,qy,qz\r\n"]
+
+
+@st.composite
+def stream_text(draw) -> tuple[bytes, int]:
+    """(stdin bytes, number of data rows it holds)."""
+    header = draw(st.sampled_from(HEADERS))
+    width = draw(st.integers(1, 10))
+    rows = []
+    for _ in range(draw(st.integers(0, 8))):
+        kind = draw(st.integers(0, 9))
+        if kind == 0:
+            rows.append(draw(st.text(max_size=30)).replace("\n", " ").replace("\r", " "))
+        else:
+            n = width if kind > 2 else draw(st.integers(0, 12))
+            sep = draw(st.sampled_from([",", ",", "\t", " ", "  "]))
+            rows.append(sep.join(number_text(draw(NUMBERS)) for _ in range(n)))
+    extra = draw(st.sampled_from(["", "\n", "\n# trailing comment\n", "\n\n"]))
+    text = header + "\n".join(rows) + extra
+    data = text.encode("utf-8", errors="surrogatepass")
+    if draw(st.booleans()):
+        data += draw(st.binary(max_size=20))  # bytes that need not be UTF-8
+    # Lines end at "\n" only (str.splitlines would also break at \x0b, \x1c, …).
+    data_rows = sum(1 for r in _lines(data) if r.strip() and not r.lstrip().startswith("#"))
+    return data, data_rows
+
+
+COMMANDS = [["convert"], ["convert", "--to", "euler"], ["compose", "--before", "aa:0,0,1,90"], ["euler"],
+            ["euler", "--unwrap"], ["convert", "--continuous"], ["rotate", "aa:0,0,1,90"],
+            ["slerp", "--fps", "2"], ["slerp", "--at", "0.5"], ["convert", "--from", "euler"],
+            ["convert", "--columns", "2,3,4,5"], ["convert", "--format", "json"]]
+
+
+@FUZZ
+@given(st.sampled_from(COMMANDS), stream_text(), st.sampled_from(["fail", "skip"]))
+def test_streams(command, stream, on_error):
+    data, rows = stream
+    result = CliRunner().invoke(cli, [*command, "--on-error", on_error], input=data)
+    check(result)
+    # Every data row is written or reported (a header line is not a data row).
+    if on_error == "skip" and result.exit_code == 0 and command[0] != "slerp":
+        out = [line for line in result.stdout.splitlines() if line]
+        reported = len(re.findall(r"\(row skipped\)", result.stderr))
+        had_header = _first_is_header(data)
+        written = len(out) - (1 if had_header and out else 0)
+        if "--format" not in command:
+            assert written + reported == rows - (1 if had_header else 0), (data, result.stdout, result.stderr)
+
+
+def _lines(data: bytes) -> list[str]:
+    text = data.decode("utf-8", errors="replace")
+    return [line.rstrip("\r") for line in text.removeprefix("\ufeff").split("\n")]
+
+
+def _first_is_header(data: bytes) -> bool:
+    from quatcli.stream import detect_delimiter, is_header, split
+
+    for line in _lines(data):
+        if line.strip() and not line.lstrip().startswith("#"):
+            return is_header(split(line, detect_delimiter(line)))
+    return False
+
+
+@FUZZ
+@given(st.binary(max_size=200), st.sampled_from(COMMANDS))
+def test_random_bytes_on_stdin(data, command):
+    check(CliRunner().invoke(cli, command, input=data))
