@@ -97,12 +97,13 @@ def check_times(times: ArrayLike) -> FloatArray:
 
 
 def resample(
-    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error"
+    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error", shortest: bool = True
 ) -> FloatArray:
     """Piecewise slerp through keyframes: ``keys`` (K, 4) at strictly
-    increasing ``times`` (K,), sampled at ``query`` (M,), shortest path on
-    each segment. Outside [times[0], times[-1]] ``extrapolate="error"``
-    raises ValueError and ``"hold"`` holds the first or last key.
+    increasing ``times`` (K,), sampled at ``query`` (M,), on each segment the
+    shortest path (or, ``shortest=False``, the one the keys' signs give).
+    Outside [times[0], times[-1]] ``extrapolate="error"`` raises ValueError
+    and ``"hold"`` holds the first or last key.
 
     >>> import numpy as np
     >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]]
@@ -127,7 +128,7 @@ def resample(
         return np.repeat(k, len(s), axis=0)
     segment = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2)
     local = (s - t[segment]) / (t[segment + 1] - t[segment])
-    return slerp(k[segment], k[segment + 1], local)
+    return slerp(k[segment], k[segment + 1], local, shortest=shortest)
 
 
 def grid(start: float, stop: float, step: float) -> FloatArray:

@@ -347,3 +347,14 @@ def test_many_chunks_errors_and_skips_like_one_process(workers):
     assert [w.split(":")[2].strip() for w in warnings[:-1]] == [f"line {i + 2}" for i in range(700, 5000, 700)]
     assert warnings[-1] == "quatcli: warning: skipped 7 bad rows of 5000"
     assert len(skip.stdout.splitlines()) == 1 + 5000 - 7
+
+
+def test_slerp_keyframes_long_path_and_hold():
+    keys = "t,qw,qx,qy,qz\n0,1,0,0,0\n1,-0.7071067811865476,0,0,0.7071067811865476\n"  # 270° about z
+    short = ok("slerp", "--at", "0.5", "--to", "rotvec", input=keys).stdout
+    np.testing.assert_allclose(numbers(short.split("\n", 1)[1]), [[0.5, 0, 0, -45]], atol=1e-9)
+    long = ok("slerp", "--at", "0.5,2", "--long", "--extrapolate", "hold", "--to", "rotvec", input=keys).stdout
+    np.testing.assert_allclose(numbers(long.split("\n", 1)[1]), [[0.5, 0, 0, 135], [2, 0, 0, -90]], atol=1e-9)
+    grid = ok("slerp", "--step", "0.5", "--long", "--to", "rotvec", input=keys).stdout
+    np.testing.assert_allclose(numbers(grid.split("\n", 1)[1]), [[0, 0, 0, 0], [0.5, 0, 0, 135], [1, 0, 0, -90]],
+                               atol=1e-9)

@@ -1,7 +1,7 @@
 import click
 import numpy as np
 
-from ..interpolate import ambiguous, check_times, grid, resample, slerp as slerp_core
+from ..interpolate import ambiguous, grid, resample, slerp as slerp_core
 from ..literal import LiteralError, parse_numbers
 from ..quaternion import InvalidRotationError
 from ..table import Block
@@ -69,8 +69,8 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
     """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
     with --step/--fps; --at keeps the keyframes, which it may need all of)."""
-    from .streaming import RowAccounting, Writer, open_stream, output_names, quats_of, write_header_only
     from ..stream import parse
+    from .streaming import RowAccounting, Writer, evaluate_chunk, open_stream, output_names, write_header_only
 
     conv = settings.conv
     own = ["time", *representation_names(targets, conv)]
@@ -88,6 +88,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
             at = np.array(parse_numbers(at_text), dtype=np.float64)
         except LiteralError as exc:
             raise click.UsageError(f"--at: {exc}") from None
+    keys = KeyframeSteps(conv)
     kept_t, kept_q = [], []
     last = None  # (time, quat, line) of the newest good keyframe
     next_sample = 0  # index of the next grid sample, from the first key time
@@ -101,102 +102,72 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         for raw in reader.chunks():
             chunk = parse(raw, layout)
             accounting.seen += len(chunk.lines)
-            times, keys, key_lines, failures = _good_keys(chunk, layout, conv, accounting, reporter, settings, last)
-            if not len(times):
-                _report(accounting, failures)
-                continue
-            if first_time is None:
-                first_time = times[0]
-            seg_t = times if last is None else np.concatenate(([last[0]], times))
-            seg_q = keys if last is None else np.concatenate((last[1][None], keys))
-            seg_lines = key_lines if last is None else [last[2], *key_lines]
-            if not long_path:
-                for i in np.flatnonzero(ambiguous(seg_q[:-1], seg_q[1:])):
-                    reporter.warn(f"lines {seg_lines[i]}–{seg_lines[i + 1]}: keyframes 180° apart: no unique "
-                                  "shortest path, took the one their signs give")
-            if at is not None:
-                kept_t.append(times)
-                kept_q.append(keys)
-            else:
-                samples = grid(first_time, seg_t[-1], step)[next_sample:]
-                # Only the last keyframe of the stream may take a sample that
-                # rounds past it; inside the stream, the next chunk will.
-                if not (failures and accounting.on_error == "fail"):
-                    samples = samples[samples < seg_t[-1]]
-                next_sample += len(samples)
-                emit(samples, _interpolate(seg_t, seg_q, samples, long_path))
-            last = (times[-1], keys[-1], key_lines[-1])
-            _report(accounting, failures)  # after the good samples before them are out
+            result = evaluate_chunk(chunk, layout, keys, strict=settings.strict, on_error=accounting.on_error)
+            for line, message in result.warnings:
+                reporter.warn(f"line {line}: {message}")
+            if result.rows:
+                times, q = result.blocks[0].values[:, 0], result.blocks[1].values
+                if first_time is None:
+                    first_time = times[0]
+                seg_t = times if last is None else np.concatenate(([last[0]], times))
+                seg_q = q if last is None else np.concatenate((last[1][None], q))
+                seg_lines = result.lines if last is None else np.concatenate(([last[2]], result.lines))
+                if not long_path:
+                    for i in np.flatnonzero(ambiguous(seg_q[:-1], seg_q[1:])):
+                        reporter.warn(f"lines {seg_lines[i]}–{seg_lines[i + 1]}: keyframes 180° apart: no unique "
+                                      "shortest path, took the one their signs give")
+                if at is not None:
+                    kept_t.append(times)
+                    kept_q.append(q)
+                elif len(seg_t) > 1:
+                    samples = grid(first_time, seg_t[-1], step)[next_sample:]
+                    # Only the last good keyframe may take a sample that rounds
+                    # past it; inside the stream, the next chunk will.
+                    if not (result.bad and accounting.on_error == "fail"):
+                        samples = samples[samples < seg_t[-1]]
+                    next_sample += len(samples)
+                    emit(samples, resample(seg_t, seg_q, samples, shortest=not long_path))
+                last = (times[-1], q[-1], int(result.lines[-1]))
+                keys.last_time = last[0]
+            for line, message in result.bad:  # after the good samples before them are out
+                accounting.bad(line, message)
         if last is None:
             return
         if at is not None:
-            all_t, all_q = np.concatenate(kept_t), np.concatenate(kept_q)
             try:
-                q = resample(all_t, all_q, at, extrapolate=extrapolate) if not long_path else \
-                    _interpolate(all_t, all_q, np.clip(at, all_t[0], all_t[-1]), long_path, check=at)
+                q = resample(np.concatenate(kept_t), np.concatenate(kept_q), at, extrapolate=extrapolate,
+                             shortest=not long_path)
             except ValueError as exc:
                 raise DataError(f"--at: {exc}") from None
             emit(at, q)
         else:
             tail = grid(first_time, last[0], step)[next_sample:]
-            emit(tail, _interpolate(np.array([last[0]]), last[1][None], tail, long_path))
+            emit(tail, np.repeat(last[1][None], len(tail), axis=0))
     finally:
         writer.close()
     accounting.finish()
 
 
-def _interpolate(times, keys, query, long_path, check=None):
-    if check is not None and ((check < times[0]) | (check > times[-1])).any():
-        raise ValueError(f"query time outside the keyframes' [{times[0]:g}, {times[-1]:g}]")
-    if not long_path or len(times) == 1:
-        return resample(times, keys, query) if len(query) else np.zeros((0, 4))
-    seg = np.clip(np.searchsorted(times, query, side="right") - 1, 0, len(times) - 2)
-    local = (query - times[seg]) / (times[seg + 1] - times[seg])
-    return slerp_core(keys[seg], keys[seg + 1], local, shortest=False)
+class KeyframeSteps:
+    """The row step for keyframes: unit quaternions, and times that must be
+    finite and increase strictly, across chunks (``last_time``)."""
 
+    def __init__(self, conv):
+        self.conv = conv
+        self.last_time = -np.inf
 
-def _good_keys(chunk, layout, conv, accounting, reporter, settings, last):
-    """The chunk's good keyframes (times, unit quaternions, line numbers);
-    bad rows, and times that do not increase, go to the row accounting."""
-    from .streaming import quats_of
+    def __call__(self, layout, values):
+        from .streaming import quats_of
 
-    bad = dict(chunk.errors)
-    rows = [i for i in range(len(chunk.lines)) if i not in bad]
-    while True:
-        good = np.array([i for i in rows if i not in bad], dtype=np.intp)
-        try:
-            q, warnings = quats_of(layout, chunk.values[good], conv) if len(good) else (np.zeros((0, 4)), [])
-            break
-        except InvalidRotationError as exc:
-            for row, reason in zip(exc.rows, exc.reasons):
-                bad[int(good[row])] = reason
-    for row, message in warnings:
-        if settings.strict:
-            bad[int(good[row])] = message + " (--strict makes warnings errors)"
-        else:
-            reporter.warn(f"line {chunk.lines[good[row]]}: {message}")
-    times = chunk.values[good, 0]
-    previous = last[0] if last is not None else -np.inf
-    keep = np.ones(len(good), dtype=bool)
-    for j, i in enumerate(good):
-        if i in bad:
-            keep[j] = False
-            continue
-        if not np.isfinite(times[j]):
-            bad[int(i)] = f"a keyframe time must be finite, found {times[j]}"
-        elif times[j] <= previous:
-            bad[int(i)] = (f"keyframe times must increase strictly, found {times[j]:g} after {previous:g}")
-        else:
-            previous = times[j]
-            continue
-        keep[j] = False
-    first_bad = min(bad) if bad else None
-    if accounting.on_error == "fail" and first_bad is not None:
-        keep &= good < first_bad
-    failures = [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)]
-    return times[keep], q[keep], [int(chunk.lines[i]) for i in good[keep]], failures
+        times = values[:, 0]
+        before = np.maximum.accumulate(np.concatenate(([self.last_time], times)))[:-1]
+        bad = ~np.isfinite(times) | (times <= before)
+        if bad.any():
+            def describe(i):
+                if not np.isfinite(times[i]):
+                    return f"a keyframe time must be finite, found {times[i]}"
+                return f"keyframe times must increase strictly, found {times[i]:g} after {before[i]:g}"
 
-
-def _report(accounting, failures):
-    for line, message in failures:
-        accounting.bad(line, message)  # raises at the first in --on-error fail
+            raise InvalidRotationError.where(bad, describe)
+        q, warnings = quats_of(layout, values, self.conv)
+        return [Block("time", ["time"], times[:, None]), Block("quat", [], q)], warnings

@@ -264,6 +264,7 @@ class ChunkResult:
     rows: int
     warnings: list[tuple[int, str]]
     bad: list[tuple[int, str]]
+    lines: np.ndarray  # of the rows in ``blocks``
 
 
 def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error: str) -> ChunkResult:
@@ -301,7 +302,8 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
         blocks = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
                         [v for v, k in zip(b.values, keep) if k], b.seq) for b in blocks]
     out = text_blocks(layout, chunk.text, good[keep], blocks) if keep.any() else []
-    return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)])
+    return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)],
+                       chunk.lines[good[keep]])
 
 
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
