@@ -260,6 +260,7 @@ class RawRows:
     blob: bytes | None = None
     rows: list[str] | None = None
     lines: np.ndarray | None = None
+    count: int = 0  # lines in the blob
 
     def split(self) -> RawRows:
         """Decode and split the blob, dropping comments and blank lines."""
@@ -276,7 +277,7 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
     """Parse a block of rows: at C speed when every line is a row of numbers
     in place, row by row (skipping comments, naming each bad row) otherwise."""
     if raw.rows is None and _fast_layout(layout):
-        n = raw.blob.count(b"\n")
+        n = raw.count
         values = _parse_blob(raw.blob, layout, n)
         if values is not None:
             return Chunk(np.arange(raw.start, raw.start + n), values, {}, None)
@@ -388,10 +389,11 @@ class RowReader:
 
     def _raw(self, block: bytes) -> RawRows:
         start = self._next_line
-        self._next_line += block.count(b"\n")
+        count = block.count(b"\n")
+        self._next_line += count
         if start == 1 and block.startswith(b"\xef\xbb\xbf"):
             block = block[3:]
-        return RawRows(start, blob=block)
+        return RawRows(start, blob=block, count=count)
 
     def start(self) -> list[str] | None:
         """Read up to the first data row and return its fields (None if
@@ -423,7 +425,7 @@ class RowReader:
             yield from self._limit(self._raw(block))
 
     def _limit(self, raw: RawRows) -> Iterator[RawRows]:
-        if raw.rows is None and raw.blob.count(b"\n") <= self.chunk_rows:
+        if raw.rows is None and raw.count <= self.chunk_rows:
             yield raw
             return
         raw.split()

@@ -46,9 +46,10 @@ _PAIRS = np.array([[48 + i // 10, 48 + i % 10] for i in range(100)], dtype=np.ui
 _ZERO_DIGIT = np.uint8(ord("0"))
 
 
-def number_bytes(values: FloatArray, precision: int) -> NDArray[np.uint8] | None:
-    """Numbers (m,) as fixed-width ASCII slots, vectorised: an (m, W) uint8
-    array whose non-zero bytes, in order, spell each number. ``None`` when
+def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArray[np.uint8] | None:
+    """Numbers (m,) as fixed-width ASCII slots, vectorised: an (m, W + spare)
+    uint8 array whose non-zero bytes, in order, spell each number (the
+    ``spare`` columns at the end are left 0 for the caller). ``None`` when
     some value is too large for the integer path (|x|·10^precision ≥ 2^53)
     or not finite; callers then format the values one by one.
 
@@ -81,7 +82,7 @@ def number_bytes(values: FloatArray, precision: int) -> NDArray[np.uint8] | None
         spelled[:, k] = np.take(_PAIRS, pair)
     digits = spelled.view(np.uint8)[:, 2 * pairs - total:]
 
-    out = np.zeros((len(v), total + 2), dtype=np.uint8)
+    out = np.zeros((len(v), total + 2 + spare), dtype=np.uint8)
     out[:, 0] = (scaled < 0) * np.uint8(ord("-"))  # rounding first: −4e-10 gives 0, not −0
     # The whole part from its first significant digit (a lone 0 stays).
     for j in range(width):
@@ -132,15 +133,14 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str) -> b
     n, k = values.shape
     if n == 0:
         return b""
-    slots = number_bytes(values, precision) if precision is not None else None
+    slots = number_bytes(values, precision, spare=1) if precision is not None else None
     if slots is None:
         lines = [delimiter.join(row) for row in format_numbers(values, precision)]
         return ("\n".join(lines) + "\n").encode() if lines else b""
-    with_sep = np.zeros((n, k, slots.shape[-1] + 1), dtype=np.uint8)
-    with_sep[..., :-1] = slots.reshape(n, k, -1)
-    with_sep[:, :-1, -1] = ord(delimiter)
-    with_sep[:, -1, -1] = ord("\n")
-    flat = with_sep.reshape(-1)
+    cells = slots.reshape(n, k, -1)
+    cells[:, :-1, -1] = ord(delimiter)
+    cells[:, -1, -1] = ord("\n")
+    flat = slots.reshape(-1)
     return flat[flat != _ZERO].tobytes()
 
 
