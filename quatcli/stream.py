@@ -399,7 +399,26 @@ class RowReader:
         """Read up to the first data row and return its fields (None if
         there is none); a header before it is kept in ``header``."""
         for block in self._blocks:
-            raw = self._raw(block).split()
+            raw = self._raw(block)
+            first = raw.blob[: raw.blob.find(b"\n")].decode("utf-8", errors="replace").rstrip("\r")
+            if first.strip() and not first.lstrip().startswith("#"):
+                # The usual start, a header or a row on line 1: the rest of the
+                # block stays bytes, for the fast path.
+                rest = raw
+                if self.header is None:
+                    self.delimiter = detect_delimiter(first)
+                    fields = split(first, self.delimiter)
+                    if is_header(fields):
+                        self.header = fields
+                        cut = raw.blob.find(b"\n") + 1
+                        rest = RawRows(raw.start + 1, blob=raw.blob[cut:], count=raw.count - 1)
+                if rest.count:
+                    self._carry = [rest]
+                    self.first_line = rest.start
+                    return split(rest.blob[: rest.blob.find(b"\n")].decode("utf-8", errors="replace")
+                                 .rstrip("\r"), self.delimiter)
+                continue
+            raw.split()
             if not raw.rows:
                 continue
             skip = 0

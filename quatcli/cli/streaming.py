@@ -5,6 +5,7 @@ or warnings (``skip``), always with their line numbers."""
 
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 from collections import deque
@@ -197,20 +198,23 @@ def run_rows(
                     flush_each=options.line_buffered)
     accounting = RowAccounting(reporter, options.on_error)
     chunks = reader.chunks()
-    parallel = stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS
     try:
+        if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
+            # A second block means a long stream: from the first, it goes to workers.
+            from .parallel import workers_wanted
+
+            first, second = next(chunks, None), next(chunks, None)
+            ahead = [c for c in (first, second) if c is not None]
+            workers = workers_wanted()
+            if second is not None and workers > 1:
+                _run_parallel(itertools.chain(ahead, chunks), workers, layout, step, settings, writer, accounting)
+                chunks = iter(())
+            else:
+                chunks = itertools.chain(ahead, chunks)
         for raw in chunks:
             chunk = parse(raw, layout)
             accounting.seen += len(chunk.lines)
             _process_chunk(chunk, layout, step, settings, writer, accounting)
-            if parallel:
-                # After the first chunk, a long stream goes to the workers.
-                parallel = False
-                from .parallel import workers_wanted
-
-                workers = workers_wanted()
-                if workers > 1:
-                    _run_parallel(chunks, workers, layout, step, settings, writer, accounting)
     finally:
         writer.close()
     accounting.finish()
