@@ -44,11 +44,9 @@ def m_mul(p, q):
 
 
 def m_dist(p, q):
-    d = abs(sum(a * b for a, b in zip(p, q)))
     minus = mp.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
     plus = mp.sqrt(sum((a + b) ** 2 for a, b in zip(p, q)))
-    del d
-    return 4 * mp.atan2(min(minus, plus), max(minus, plus))
+    return 4 * mp.atan2(min(minus, plus), max(minus, plus))  # as quaternion.distance, exactly
 
 
 def m_matrix(q):

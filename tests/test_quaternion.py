@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 
 import quatcli as qc
 from tests.rotations import adversarial_quats, assert_same_rotation, random_quats, unit_quats
