@@ -89,10 +89,10 @@ def shared_options(func):
 
     @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False),
                   help="Kind of bare numbers (default: 4 are a quat, 9 or 16 a matrix).")
-    @click.option("--seq", default="ZYX", show_default=True, type=SEQ_CHOICE,
-                  help="Euler sequence of output, and of input that names none. "
+    @click.option("--seq", default="ZYX", show_default=True, type=SEQ_CHOICE, metavar="SEQ",
+                  help="Euler sequence of output, and of input that names none: XYZ … ZYZ (12), "
                        "UPPER = intrinsic (rotating axes), lower = extrinsic (fixed axes).")
-    @click.option("--in-seq", type=SEQ_CHOICE, help="Euler sequence of the input only.")
+    @click.option("--in-seq", type=SEQ_CHOICE, metavar="SEQ", help="Euler sequence of the input only.")
     @click.option("--scalar-last", is_flag=True, help="Quaternions are x,y,z,w (ROS, scipy, Unity, Eigen), in and out.")
     @click.option("--radians", is_flag=True, help="Angles in radians instead of degrees, in and out.")
     @click.option("--no-canonical", is_flag=True, help="Keep each quaternion's sign (default: w ≥ 0).")
