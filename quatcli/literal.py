@@ -42,6 +42,19 @@ def kind_name(name: str) -> str:
     return lowered
 
 
+def to_number(text: str) -> float:
+    """One number, in the grammar numpy's fast stream parser reads: Python's
+    float() less its digit separators ("1_000"), so that a value means the
+    same in an argument, on the row-by-row path and on the fast path.
+
+    >>> to_number(" -1.5e3 ")
+    -1500.0
+    """
+    if "_" in text:
+        raise ValueError(f"could not convert string to float: {text!r}")
+    return float(text)
+
+
 def parse_numbers(text: str) -> tuple[float, ...]:
     """Numbers separated by commas and/or spaces, brackets ignored.
 
@@ -54,7 +67,7 @@ def parse_numbers(text: str) -> tuple[float, ...]:
     out = []
     for field in _SEPARATORS.split(cleaned):
         try:
-            out.append(float(field))
+            out.append(to_number(field))
         except ValueError:
             raise LiteralError(f"expected a number, found {field!r} in {text.strip()!r}") from None
     return tuple(out)

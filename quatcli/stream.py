@@ -17,6 +17,7 @@ import numpy as np
 
 from .euler import SEQUENCES
 from .kinds import Conventions, count
+from .literal import to_number
 from .quaternion import FloatArray
 
 #: Rows parsed and converted together: big enough that numpy's per-call cost
@@ -82,7 +83,7 @@ def split(line: str, delimiter: str | None) -> list[str]:
 
 def _is_number(text: str) -> bool:
     try:
-        float(text)
+        to_number(text)
     except ValueError:
         return False
     return True
@@ -328,7 +329,7 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
                 text.append([""] * len(layout.passthrough))
             continue
         try:
-            values[r] = [float(fields[c]) for c in layout.value_columns]
+            values[r] = [to_number(fields[c]) for c in layout.value_columns]
         except ValueError:
             bad = next(fields[c] for c in layout.value_columns if not _is_number(fields[c]))
             errors[r] = f"expected a number, found {_excerpt(bad)!r} ({_excerpt(row)!r})"

@@ -358,3 +358,9 @@ def test_slerp_keyframes_long_path_and_hold():
     grid = ok("slerp", "--step", "0.5", "--long", "--to", "rotvec", input=keys).stdout
     np.testing.assert_allclose(numbers(grid.split("\n", 1)[1]), [[0, 0, 0, 0], [0.5, 0, 0, 135], [1, 0, 0, -90]],
                                atol=1e-9)
+
+
+def test_digit_separators_are_not_numbers_on_any_path():
+    assert run("convert", "q:1_0,0,0,0").exit_code == 1
+    result = run("convert", "--on-error", "skip", input="1,0,0,0\n1_0,0,0,0\n")
+    assert result.stdout == "1,0,0,0\n" and "line 2: expected a number, found '1_0'" in result.stderr
