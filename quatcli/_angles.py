@@ -31,10 +31,6 @@ def sin_cos(angle: FloatArray, *, degrees: bool) -> tuple[FloatArray, FloatArray
     return (np.where(odd, c, s) * _SIN_SIGN[k], np.where(odd, s, c) * _COS_SIGN[k])
 
 
-def to_radians(angle: FloatArray, *, degrees: bool) -> FloatArray:
-    return np.deg2rad(angle) if degrees else np.asarray(angle, dtype=np.float64)
-
-
 def from_radians(angle: FloatArray, *, degrees: bool) -> FloatArray:
     return np.rad2deg(angle) if degrees else angle
 

@@ -9,7 +9,7 @@ number of rows.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,7 +17,6 @@ from numpy.typing import NDArray
 from .quaternion import FloatArray
 
 FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
-DEFAULT_DECIMALS = 9
 
 
 @dataclass
@@ -31,7 +30,6 @@ class Block:
     names: list[str]
     values: FloatArray | list[list[str]]
     seq: str | None = None
-    json_names: list[str] = field(default_factory=list)
 
     def __len__(self) -> int:
         return len(self.values)

@@ -37,7 +37,7 @@ def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[
     except StreamError as exc:
         if exc.usage:
             raise click.UsageError(str(exc)) from None
-        raise DataError(f"line {reader_first_line(reader)}: {exc}") from None
+        raise DataError(f"line {reader.first_line}: {exc}") from None
     return reader, layout
 
 
@@ -51,10 +51,6 @@ def write_header_only(reader: RowReader, settings: Settings, options: StreamOpti
     except StreamError:
         names = reader.header
     Writer(settings, names, with_header=True, flush_each=False).close()
-
-
-def reader_first_line(reader: RowReader) -> int:
-    return reader.first_line
 
 
 #: Formats whose rows render without knowing the rows around them, so that
@@ -86,7 +82,6 @@ class Writer:
         self.out = sys.stdout.buffer
         self.flush_each = flush_each
         self.first_json = True
-        self.rows_written = 0
         delimiter = _DELIMITERS.get(self.fmt)
         self.names = names
         self.table_header = True
@@ -105,7 +100,7 @@ class Writer:
         if n == 0:
             return
         if self.fmt in STATELESS_FORMATS:
-            self.write_rendered(render_rows(blocks, self.fmt, self.precision), n)
+            self.write_rendered(render_rows(blocks, self.fmt, self.precision))
             return
         if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
@@ -118,13 +113,11 @@ class Writer:
             print_table(blocks, self.precision, no_color="NO_COLOR" in os.environ,
                         show_header=self.table_header)
             self.table_header = False
-        self.rows_written += n
         self._flush()
 
-    def write_rendered(self, data: bytes, rows: int) -> None:
+    def write_rendered(self, data: bytes) -> None:
         """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""
         self.out.write(data)
-        self.rows_written += rows
         self._flush()
 
     def close(self) -> None:
@@ -316,7 +309,7 @@ def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting,
     for line, message in result.warnings:
         accounting.reporter.warn(f"line {line}: {message}")
     if rendered is not None:
-        writer.write_rendered(rendered, result.rows)
+        writer.write_rendered(rendered)
     elif result.rows:
         writer.write(result.blocks)
     for line, message in result.bad:
@@ -332,9 +325,5 @@ def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, write
 def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, list[tuple[int, str]]]:
     """The rotation columns of good rows as unit quaternions, through the
     same conversion the argument path uses."""
-    kind = layout.kind
-    n = values.shape[1] - (1 if layout.has_time else 0)
     rotation = values[:, 1:] if layout.has_time else values
-    if kind == "matrix" and n not in (9, 16):
-        raise ValueError(f"matrix needs 9 or 16 numbers, found {n}")
-    return kinds.to_quat(kind, rotation, conv, seq=layout.seq)
+    return kinds.to_quat(layout.kind, rotation, conv, seq=layout.seq)
