@@ -8,6 +8,7 @@ number of rows.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -199,11 +200,30 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
     if block.kind == "points":
         return [f'"point": {numbers}']
     if block.kind == "text":
-        return [f"{json.dumps(name)}: {json.dumps(value)}" for name, value in zip(block.names, row)]
+        return [f"{json.dumps(name)}: {_json_time(value) if name in ('t', 'time') else json.dumps(value)}"
+                for name, value in zip(block.names, row)]
     if block.kind == "seq":
         return [f'"seq": {json.dumps(row[0])}']
     # time, t and any other plain numeric columns: one number under each name
     return [f"{json.dumps(name)}: {value}" for name, value in zip(block.names, row)]
+
+
+_JSON_NUMBER = re.compile(r"-?(0|[1-9]\d*)(\.\d+)?([eE][-+]?\d+)?")
+
+
+def _json_time(text: str) -> str:
+    """A passed-through time as a JSON number (SPEC §5), as written when it
+    is one already ("0.5"), else through float ("+.5" → 0.5); a string if it
+    is no finite number."""
+    import json
+
+    if _JSON_NUMBER.fullmatch(text):
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        return json.dumps(text)
+    return repr(value) if np.isfinite(value) else json.dumps(text)
 
 
 def write(out, blocks: Sequence[Block], fmt: str, precision: int | None, *, with_header: bool) -> None:

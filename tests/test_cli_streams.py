@@ -364,3 +364,15 @@ def test_digit_separators_are_not_numbers_on_any_path():
     assert run("convert", "q:1_0,0,0,0").exit_code == 1
     result = run("convert", "--on-error", "skip", input="1,0,0,0\n1_0,0,0,0\n")
     assert result.stdout == "1,0,0,0\n" and "line 2: expected a number, found '1_0'" in result.stderr
+
+
+def test_json_streams_are_valid_with_times_as_numbers():
+    import json
+
+    data = "time,qw,qx,qy,qz,name\n0,1,0,0,0,a\n+.5,0,0,0,1,007\n"
+    rows = json.loads(ok("convert", "--format", "json", "--to", "euler", input=data).stdout)
+    assert rows == [{"time": 0, "euler": {"seq": "ZYX", "angles": [0, 0, 0]}, "name": "a"},
+                    {"time": 0.5, "euler": {"seq": "ZYX", "angles": [180, 0, 0]}, "name": "007"}]
+    lines = ok("slerp", "--at", "0.25", "--format", "jsonl", input=KEYS).stdout.splitlines()
+    assert json.loads(lines[0])["time"] == 0.25
+    assert ok("convert", "--format", "json", input="qw,qx,qy,qz\n").stdout == "[]\n"
