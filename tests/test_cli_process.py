@@ -4,6 +4,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -131,3 +132,32 @@ def test_terminal_gets_a_table_and_panels():
 def test_no_color_means_no_escapes_on_a_terminal():
     assert b"\x1b[" in run_on_terminal("convert", "aa:0,0,1,90")
     assert b"\x1b[" not in run_on_terminal("convert", "aa:0,0,1,90", "--to", "all", env_extra={"NO_COLOR": "1"})
+
+
+def test_interrupt_during_a_long_stream_with_workers():
+    # Enough rows that workers start, then a pipe that stays open: quatcli
+    # waits on stdin, with its workers alive, when SIGINT arrives.
+    import threading
+
+    rows = ("qw,qx,qy,qz\n" + "0.5,0.5,0.5,0.5\n" * 400_000).encode()
+    env = {**os.environ, "QUATCLI_WORKERS": "2"}
+    p = subprocess.Popen([sys.executable, "-m", "quatcli", "convert"], stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    out = []
+    drain = threading.Thread(target=lambda: out.append(p.stdout.read()))
+    drain.start()
+    p.stdin.write(rows)  # not closed: quatcli goes on waiting for more
+    p.stdin.flush()
+    time.sleep(1.0)
+    children = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+    assert children, "the workers should be running"
+    p.send_signal(signal.SIGINT)
+    p.wait(timeout=30)
+    drain.join(timeout=30)
+    err = p.stderr.read()
+    p.stdin.close()
+    assert p.returncode == 130
+    assert b"Traceback" not in err
+    assert out[0].startswith(b"qw,qx,qy,qz\n0.5,0.5,0.5,0.5\n")
+    for pid in children:  # no worker outlives it
+        assert subprocess.run(["kill", "-0", pid], capture_output=True).returncode != 0
