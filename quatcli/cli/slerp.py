@@ -153,12 +153,13 @@ class KeyframeSteps:
     finite and increase strictly, across chunks (``last_time``)."""
 
     def __init__(self, conv):
+        from .streaming import quats_of
+
         self.conv = conv
+        self.quats_of = quats_of
         self.last_time = -np.inf
 
     def __call__(self, layout, values):
-        from .streaming import quats_of
-
         times = values[:, 0]
         before = np.maximum.accumulate(np.concatenate(([self.last_time], times)))[:-1]
         bad = ~np.isfinite(times) | (times <= before)
@@ -169,5 +170,5 @@ class KeyframeSteps:
                 return f"keyframe times must increase strictly, found {times[i]:g} after {before[i]:g}"
 
             raise InvalidRotationError.where(bad, describe)
-        q, warnings = quats_of(layout, values, self.conv)
+        q, warnings = self.quats_of(layout, values, self.conv)
         return [Block("time", ["time"], times[:, None]), Block("quat", [], q)], warnings

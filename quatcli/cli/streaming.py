@@ -18,7 +18,7 @@ import numpy as np
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
-from ..table import Block, format_lines, json_objects
+from ..table import Block, cells, format_lines, json_objects
 from .runtime import DataError, Reporter, Settings, StreamOptions
 
 #: What a row-wise step returns for the n good rows it was given: the output
@@ -68,8 +68,6 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None) -> bytes:
     delimiter = _DELIMITERS[fmt]
     if all(b.kind != "text" for b in blocks):
         return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter)
-    from ..table import cells
-
     return ("\n".join(delimiter.join(r) for r in cells(blocks, precision)) + "\n").encode()
 
 
