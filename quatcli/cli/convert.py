@@ -1,15 +1,7 @@
 import click
 
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import (
-    Hemisphere,
-    Reporter,
-    emit_rotations,
-    read_rotations,
-    representation_blocks,
-    representation_names,
-    wants_stream,
-)
+from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -37,15 +29,9 @@ def convert(rotations, targets, continuous, stream, settings):
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     if wants_stream(rotations):
-        from .streaming import quats_of, run_rows  # only streams pay for the reader
+        from .streaming import run_rotation_rows  # only streams pay for the reader
 
-        def step(layout, values):
-            q, warnings = quats_of(layout, values, settings.conv)
-            return representation_blocks(q, targets, settings.conv, hemisphere), warnings
-
-        run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(targets, settings.conv), step=step,
-                 stateless=hemisphere is None)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")

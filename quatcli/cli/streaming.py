@@ -19,7 +19,7 @@ from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
 from ..table import Block, cells, format_lines, json_objects
-from .runtime import DataError, Reporter, Settings, StreamOptions
+from .runtime import DataError, Reporter, Settings, StreamOptions, representation_blocks, representation_names
 
 #: What a row-wise step returns for the n good rows it was given: the output
 #: blocks, and warnings as (row index, message).
@@ -209,6 +209,22 @@ def run_rows(
     finally:
         writer.close()
     accounting.finish()
+
+
+def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
+                      transform: Callable[[FloatArray], FloatArray] | None = None) -> None:
+    """Rows of rotations in, each ``transform``-ed (or as it is), out in the
+    asked representations: the stream form of convert and compose."""
+
+    def step(layout, values):
+        q, warnings = quats_of(layout, values, settings.conv)
+        if transform is not None:
+            q = transform(q)
+        return representation_blocks(q, targets, settings.conv, hemisphere), warnings
+
+    run_rows(settings, reporter, options, role="rotation",
+             names_for=lambda layout: representation_names(targets, settings.conv), step=step,
+             stateless=hemisphere is None)
 
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
