@@ -376,3 +376,8 @@ def test_json_streams_are_valid_with_times_as_numbers():
     lines = ok("slerp", "--at", "0.25", "--format", "jsonl", input=KEYS).stdout.splitlines()
     assert json.loads(lines[0])["time"] == 0.25
     assert ok("convert", "--format", "json", input="qw,qx,qy,qz\n").stdout == "[]\n"
+
+
+def test_keyframe_header_alone_gives_the_output_header():
+    assert ok("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n").stdout == "time,qw,qx,qy,qz\n"
+    assert ok("slerp", "--fps", "2", "--to", "euler", input="t,qw,qx,qy,qz\n").stdout == "time,Z1,Y2,X3\n"

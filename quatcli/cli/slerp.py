@@ -70,18 +70,14 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
     with --step/--fps; --at keeps the keyframes, which it may need all of)."""
     from ..stream import parse
-    from .streaming import RowAccounting, Writer, evaluate_chunk, open_stream, output_names, write_header_only
+    from .streaming import begin_stream, evaluate_chunk
 
     conv = settings.conv
     own = ["time", *representation_names(targets, conv)]
-    reader, layout = open_stream(settings, stream, "keyframes")
-    if layout is None:
-        if reader.header is not None:
-            write_header_only(reader, settings, stream, "keyframes", lambda _: own[1:])
+    started = begin_stream(settings, reporter, stream, "keyframes", lambda _: own)
+    if started is None:
         return
-    writer = Writer(settings, output_names(layout, own), with_header=settings.header or layout.header is not None,
-                    flush_each=stream.line_buffered)
-    accounting = RowAccounting(reporter, stream.on_error)
+    reader, layout, writer, accounting = started
     at = None
     if at_text is not None:
         try:

@@ -165,6 +165,21 @@ class RowAccounting:
                                f"of {self.seen}", strict_applies=False, always=True)
 
 
+def begin_stream(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
+                 names_for: Callable[[Layout], list[str]]) -> tuple[RowReader, Layout, Writer, RowAccounting] | None:
+    """Open stdin, decide the layout, and start the output with its header.
+    None when there are no data rows (empty input, or a header alone, which
+    has been answered with the output's header)."""
+    reader, layout = open_stream(settings, options, role)
+    if layout is None:
+        if reader.header is not None:
+            write_header_only(reader, settings, options, role, names_for)
+        return None
+    writer = Writer(settings, output_names(layout, names_for(layout)),
+                    with_header=settings.header or layout.header is not None, flush_each=options.line_buffered)
+    return reader, layout, writer, RowAccounting(reporter, options.on_error)
+
+
 def run_rows(
     settings: Settings,
     reporter: Reporter,
@@ -179,15 +194,10 @@ def run_rows(
     rows; write what it returns; account for every row. A ``stateless`` step
     (each row's output depends on that row alone) may run in worker
     processes when the stream is long."""
-    reader, layout = open_stream(settings, options, role)
-    if layout is None:  # empty input, or a header and no rows
-        if reader.header is not None:
-            write_header_only(reader, settings, options, role, names_for)
+    started = begin_stream(settings, reporter, options, role, names_for)
+    if started is None:
         return
-    names = output_names(layout, names_for(layout))
-    writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
-                    flush_each=options.line_buffered)
-    accounting = RowAccounting(reporter, options.on_error)
+    reader, layout, writer, accounting = started
     chunks = reader.chunks()
     try:
         if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
