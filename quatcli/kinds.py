@@ -51,6 +51,16 @@ def count(kind: str) -> tuple[int, ...]:
     return {"quat": (4,), "matrix": (9, 16), "axis-angle": (4,), "rotvec": (3,), "euler": (3,), "identity": (0,)}[kind]
 
 
+def kind_for_count(n: int) -> str | None:
+    """The kind bare numbers are without --from: 4 a quaternion, 9 or 16 a
+    matrix; None otherwise (3 could be Euler angles or a rotation vector).
+
+    >>> kind_for_count(4), kind_for_count(16), kind_for_count(3)
+    ('quat', 'matrix', None)
+    """
+    return {4: "quat", 9: "matrix", 16: "matrix"}.get(n)
+
+
 def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     """Column names of a representation, as written in headers and read back.
 

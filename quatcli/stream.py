@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .euler import SEQUENCES
-from .kinds import Conventions, count
+from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
 from .quaternion import FloatArray
 
@@ -152,12 +152,9 @@ def _all_rotation_columns(names: list[str], conv: Conventions) -> list[int]:
 
 
 def _kind_by_count(n: int, source_kind: str | None) -> str:
-    if source_kind:
-        return source_kind
-    if n == 4:
-        return "quat"
-    if n in (9, 16):
-        return "matrix"
+    kind = source_kind or kind_for_count(n)
+    if kind:
+        return kind
     if n == 3:
         raise StreamError("rows of 3 numbers could be Euler angles or rotation vectors: "
                           "say which with --from euler or --from rotvec", usage=True)

@@ -13,7 +13,7 @@ import click
 import numpy as np
 
 from .. import kinds
-from ..literal import LiteralError, parse_numbers, parse_rotation
+from ..literal import KINDS, LiteralError, parse_numbers, parse_rotation
 from ..euler import SEQUENCES
 from ..quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
 from ..table import Block, write
@@ -69,19 +69,17 @@ def wants_stream(args: Sequence[str]) -> bool:
 
 
 class Reporter:
-    """The one way to warn: ``quatcli: warning: …`` on stderr, counted,
+    """The one way to warn: ``quatcli: warning: …`` on stderr,
     silenced by --quiet, turned into an error (exit 1) by --strict."""
 
     def __init__(self, settings: Settings):
         self.quiet = settings.quiet
         self.strict = settings.strict
-        self.count = 0
 
     def warn(self, message: str, *, strict_applies: bool = True, always: bool = False) -> None:
         """``strict_applies=False`` for the reports of --on-error skip, which
         are the asked-for handling, not a doubt; ``always`` for the count of
         skipped rows, which --quiet must not hide."""
-        self.count += 1
         if self.strict and strict_applies:
             raise DataError(f"{message} (--strict makes warnings errors)")
         if always or not self.quiet:
@@ -94,12 +92,8 @@ def argument_label(i: int) -> str:
 
 def resolve_kind(numbers: Sequence[float], given: str | None, source_kind: str | None, label: str, text: str) -> str:
     """The kind of a literal: its own prefix, else --from, else by count."""
-    kind = given or source_kind
+    kind = given or source_kind or kinds.kind_for_count(len(numbers))
     if kind is None:
-        if len(numbers) == 4:
-            return "quat"
-        if len(numbers) in (9, 16):
-            return "matrix"
         if len(numbers) == 3:
             raise click.UsageError(
                 f"{label}: 3 bare numbers ({text.strip()!r}) could be Euler angles or a rotation vector: "
@@ -166,9 +160,6 @@ def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
     return np.array(points, dtype=np.float64).reshape(-1, 3)
 
 
-ALL = ("quat", "matrix", "axis-angle", "rotvec", "euler")
-
-
 class Hemisphere:
     """--continuous: each output quaternion in the hemisphere of the one
     before it, across arguments and across the chunks of a stream."""
@@ -214,7 +205,7 @@ def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, le
                    hemisphere: Hemisphere | None = None) -> None:
     """Write rotations in the asked representations; ``--to all`` on a
     terminal shows one panel per rotation instead."""
-    if tuple(targets) == ALL and settings.fmt in (None, "table") and sys.stdout.isatty():
+    if tuple(targets) == KINDS and settings.fmt in (None, "table") and sys.stdout.isatty():
         panels(q, settings)
         return
     emit([*leading, *representation_blocks(q, targets, settings.conv, hemisphere)], settings)
@@ -227,7 +218,7 @@ def panels(q: FloatArray, settings: Settings) -> None:
     conv = settings.conv
     unit = "°" if conv.degrees else " rad"
     sections = []
-    for kind in ALL:
+    for kind in KINDS:
         values = format_numbers(kinds.from_quat(kind, q, conv), settings.precision)
         sections.append((kind, kinds.columns(kind, conv), values))
     turn = angle(q)
