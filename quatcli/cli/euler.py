@@ -82,7 +82,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
         angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
         results[seq] = angles
         for i, message in gimbal_notes(angles, seq, tol, degenerate, conv.degrees):
-            reporter.warn(f"{argument_label(i)}: {message}" + (f" (in {seq})" if all_seqs else ""))
+            reporter.warn(f"{argument_label(i)}: {message}")
     if all_seqs:
         rows = [[seq] for _ in range(len(q)) for seq in seqs]
         stacked = np.array([results[seq][i] for i in range(len(q)) for seq in seqs])
