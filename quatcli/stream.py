@@ -20,8 +20,8 @@ from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
 from .quaternion import FloatArray
 
-#: Rows parsed and converted together: big enough that numpy's per-call cost
-#: vanishes, small enough that memory stays flat (a few MB).
+#: The most rows of a block handed on at once (blocks are about 1 MB, so
+#: only very short lines reach it): memory stays flat whatever the input.
 CHUNK_ROWS = 65536
 
 _QUAT_NAMES = (("qw", "qx", "qy", "qz"), ("w", "x", "y", "z"), ("q_w", "q_x", "q_y", "q_z"))
