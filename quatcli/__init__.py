@@ -14,8 +14,17 @@ __version__ = "0.1.0"
 
 from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
 from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
-from .interpolate import ambiguous, resample, slerp
-from .matrix import check_matrix, matrix_defects, matrix_from_quat, nearest_rotation, quat_from_matrix
+from .interpolate import ambiguous, opposite, resample, slerp
+from .matrix import (
+    check_matrix,
+    euler_from_matrix,
+    matrix_defects,
+    matrix_from_euler,
+    matrix_from_quat,
+    nearest_rotation,
+    quat_from_matrix,
+    rotate_points,
+)
 from .quaternion import (
     InvalidRotationError,
     angle,
@@ -29,7 +38,6 @@ from .quaternion import (
     inverse,
     multiply,
     normalize,
-    rotate_points,
     to_scalar_last,
 )
 
@@ -45,16 +53,19 @@ __all__ = [
     "conjugate",
     "continuous",
     "distance",
+    "euler_from_matrix",
     "euler_from_quat",
     "from_scalar_last",
     "gimbal_margin",
     "identity",
     "inverse",
     "matrix_defects",
+    "matrix_from_euler",
     "matrix_from_quat",
     "multiply",
     "nearest_rotation",
     "normalize",
+    "opposite",
     "quat_from_axis_angle",
     "quat_from_euler",
     "quat_from_matrix",

@@ -17,14 +17,22 @@ def sin_cos(angle: FloatArray, *, degrees: bool) -> tuple[FloatArray, FloatArray
 
     Degrees are reduced to [−45°, 45°] *before* converting to radians: the
     reduction is exact in degrees (fmod, and a difference of nearby numbers),
-    so cos 90° is 0 rather than 6.1e-17 and a 180° turn has w = 0 exactly.
+    so cos 90° is 0 rather than 6.1e-17 and a 180° turn has w = 0 exactly;
+    at 45° (half a quarter turn) sin and cos are the same float.
     """
     if not degrees:
         return np.sin(angle), np.cos(angle)
     reduced = np.fmod(angle, 360.0)
     quadrant = np.rint(reduced / 90.0)
-    rad = np.deg2rad(reduced - 90.0 * quadrant)
+    residual = reduced - 90.0 * quadrant
+    rad = np.deg2rad(residual)
     s, c = np.sin(rad), np.cos(rad)
+    # sin 45° and cos 45° round to different floats; equal halves make a
+    # quarter turn's matrix exactly 0 and ±1, so it moves 6378137 exactly.
+    eighth = np.abs(residual) == 45.0
+    if np.any(eighth):
+        s = np.where(eighth, np.copysign(np.sqrt(0.5), residual), s)
+        c = np.where(eighth, np.sqrt(0.5), c)
     # Two's complement makes & 3 the mathematical modulo, for negative quadrants too.
     k = quadrant.astype(np.int64) & 3
     odd = (k & 1).astype(bool)

@@ -5,8 +5,11 @@
 * Rotation vector: θ·â (..., 3), its length the angle.
 
 Angles are in degrees unless ``degrees=False``. Conversions to a
-representation return θ in [0°, 180°] (the rotation's own angle, from the
-canonical w ≥ 0 sign); the identity has axis (1, 0, 0) and angle 0.
+representation return θ in [0°, 180°] (the rotation's own angle) with the
+axis of the canonical quaternion (w ≥ 0; at exactly 180° the first non-zero
+of x, y, z positive), so a row's quaternion, axis-angle and rotation vector
+always agree; the identity has axis (1, 0, 0) and angle 0. Quaternions in
+and out follow the rule of :mod:`quatcli.quaternion`.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._angles import from_radians, sin_cos
-from .quaternion import FloatArray, InvalidRotationError, unit_and_norm
+from .quaternion import FloatArray, InvalidRotationError, canonical_sign, as_quat, finish, unit_and_norm
 
 
 def _vectors(v: ArrayLike, name: str) -> FloatArray:
@@ -25,7 +28,8 @@ def _vectors(v: ArrayLike, name: str) -> FloatArray:
     return arr
 
 
-def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = True) -> FloatArray:
+def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = True, canonical: bool = True,
+                         scalar_last: bool = False) -> FloatArray:
     """Unit quaternions (cos θ/2, sin θ/2 · â) for axes (..., 3) and angles (...).
 
     A zero axis is the identity when its angle is 0 and an error otherwise,
@@ -51,29 +55,31 @@ def quat_from_axis_angle(axis: ArrayLike, angle: ArrayLike, *, degrees: bool = T
             else f"a rotation axis must be non-zero, found (0, 0, 0) with angle {theta.reshape(-1)[i]:g}",
         )
     s, c = sin_cos(theta / 2.0, degrees=degrees)
-    return np.concatenate((c[..., None], s[..., None] * unit), axis=-1)
+    q = np.concatenate((c[..., None], s[..., None] * unit), axis=-1)
+    return finish(q, canonical=canonical, scalar_last=scalar_last)
 
 
-def axis_angle_from_quat(q: ArrayLike, *, degrees: bool = True) -> tuple[FloatArray, FloatArray]:
-    """Unit axes (..., 3) and angles (...) in [0, 180°] of unit quaternions.
+def axis_angle_from_quat(q: ArrayLike, *, degrees: bool = True,
+                         scalar_last: bool = False) -> tuple[FloatArray, FloatArray]:
+    """Unit axes (..., 3) and angles (...) in [0, 180°] of quaternions.
 
     >>> import numpy as np
-    >>> axis, angle = axis_angle_from_quat([0.0, 0.0, 0.0, -1.0])   # 180° about −z
+    >>> axis, angle = axis_angle_from_quat([0.0, 0.0, 0.0, -1.0])   # 180° about −z is 180° about +z
     >>> axis.tolist(), float(angle)
-    ([0.0, 0.0, -1.0], 180.0)
+    ([0.0, 0.0, 1.0], 180.0)
     """
-    q = np.asarray(q, dtype=np.float64)
-    # The sign with w ≥ 0 gives the angle in [0, π]; the axis follows the sign.
-    q = np.where(q[..., :1] < 0, -q, q)
+    # The canonical sign gives the angle in [0, π]; the axis follows it.
+    q = canonical_sign(as_quat(q, scalar_last=scalar_last))
     v = q[..., 1:]
     unit, vnorm = unit_and_norm(v)
     theta = 2.0 * np.arctan2(vnorm, q[..., 0])
     identity_axis = np.broadcast_to(np.array([1.0, 0.0, 0.0]), v.shape)
     axis = np.where((vnorm > 0)[..., None], unit, identity_axis)
-    return axis, from_radians(theta, degrees=degrees)
+    return axis + 0.0, from_radians(theta, degrees=degrees)
 
 
-def quat_from_rotvec(rotvec: ArrayLike, *, degrees: bool = True) -> FloatArray:
+def quat_from_rotvec(rotvec: ArrayLike, *, degrees: bool = True, canonical: bool = True,
+                     scalar_last: bool = False) -> FloatArray:
     """Unit quaternions of rotation vectors (..., 3) (direction the axis,
     length the angle).
 
@@ -89,16 +95,23 @@ def quat_from_rotvec(rotvec: ArrayLike, *, degrees: bool = True) -> FloatArray:
     bad = ~np.isfinite(flat).all(axis=-1)
     if bad.any():
         raise InvalidRotationError.where(bad, lambda i: "a rotation vector must be finite, found NaN or infinity")
-    theta = np.sqrt(np.sum(r * r, axis=-1))
+    with np.errstate(over="ignore"):
+        theta = np.sqrt(np.sum(r * r, axis=-1))
+    huge = ~np.isfinite(theta.reshape(-1))
+    if huge.any():
+        raise InvalidRotationError.where(
+            huge, lambda i: f"a rotation vector's length overflows float64, found "
+                            f"({', '.join(f'{v:g}' for v in flat[i])})")
     s, c = sin_cos(theta / 2.0, degrees=degrees)
     # sin(θ/2)/θ tends to ½ (in radians) at the identity, where 0/0 would be NaN.
     limit = 0.5 * (np.pi / 180.0 if degrees else 1.0)
     positive = theta > 0
     scale = np.where(positive, s / np.where(positive, theta, 1.0), limit)
-    return np.concatenate((c[..., None], scale[..., None] * r), axis=-1)
+    q = np.concatenate((c[..., None], scale[..., None] * r), axis=-1)
+    return finish(q, canonical=canonical, scalar_last=scalar_last)
 
 
-def rotvec_from_quat(q: ArrayLike, *, degrees: bool = True) -> FloatArray:
+def rotvec_from_quat(q: ArrayLike, *, degrees: bool = True, scalar_last: bool = False) -> FloatArray:
     """Rotation vectors (..., 3), length in [0, 180°], of unit quaternions.
 
     θ/sin(θ/2) is computed as 2·atan2(|v|, w)/|v|, exact for tiny |v| (atan2
@@ -108,10 +121,9 @@ def rotvec_from_quat(q: ArrayLike, *, degrees: bool = True) -> FloatArray:
     >>> np.allclose(rotvec_from_quat([np.sqrt(0.5), 0, 0, np.sqrt(0.5)]), [0, 0, 90])
     True
     """
-    q = np.asarray(q, dtype=np.float64)
-    q = np.where(q[..., :1] < 0, -q, q)
+    q = canonical_sign(as_quat(q, scalar_last=scalar_last))
     v = q[..., 1:]
     vnorm = np.sqrt(np.sum(v * v, axis=-1))
     nonzero = vnorm > 0
     scale = np.where(nonzero, 2.0 * np.arctan2(vnorm, q[..., 0]) / np.where(nonzero, vnorm, 1.0), 2.0)
-    return from_radians(scale[..., None] * v, degrees=degrees)
+    return from_radians(scale[..., None] * v, degrees=degrees) + 0.0

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._blocks import blockwise
 from ._angles import sin_cos, wrap_pi
-from .quaternion import FloatArray, InvalidRotationError, multiply
+from .quaternion import FloatArray, InvalidRotationError, as_quat, finish, hamilton
 
 TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 PROPER = ("XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
@@ -71,13 +71,15 @@ def _from_euler_kernel(angles: FloatArray, out: FloatArray, *, seq: str, degrees
     first, second, third = (_elementary(_AXIS[letter], s[:, n], c[:, n]) for n, letter in enumerate(seq.upper()))
     if seq.isupper():
         # Intrinsic: each turn is about the already rotated axes, so it acts first.
-        out[:] = multiply(multiply(first, second), third)
+        out[:] = hamilton(hamilton(first, second), third)
     else:
-        out[:] = multiply(third, multiply(second, first))
+        out[:] = hamilton(third, hamilton(second, first))
 
 
-def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:
-    """Unit quaternions of Euler angles (..., 3), listed in the order of ``seq``.
+def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True, canonical: bool = True,
+                    scalar_last: bool = False) -> FloatArray:
+    """Unit quaternions (canonical unless ``canonical=False``) of Euler
+    angles (..., 3), listed in the order of ``seq``.
 
     >>> import numpy as np
     >>> np.allclose(quat_from_euler([90, 0, 0]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])  # yaw 90°
@@ -95,7 +97,7 @@ def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True
     if bad.any():
         raise InvalidRotationError.where(bad, lambda i: "Euler angles must be finite, found NaN or infinity")
     out = blockwise(partial(_from_euler_kernel, seq=seq, degrees=degrees), (flat,), 4)
-    return out.reshape(a.shape[:-1] + (4,))
+    return finish(out.reshape(a.shape[:-1] + (4,)), canonical=canonical, scalar_last=scalar_last)
 
 
 def _to_euler_kernel(q: FloatArray, out: FloatArray, *, seq: str, degrees: bool) -> None:
@@ -115,7 +117,8 @@ def _to_euler_kernel(q: FloatArray, out: FloatArray, *, seq: str, degrees: bool)
         a, b, c, d = w - qj, qi + qk, qj + w, qk - qi
     half_sum = np.arctan2(b, a)
     half_diff = np.arctan2(d, c)
-    middle = 2.0 * np.arctan2(np.sqrt(c * c + d * d), np.sqrt(a * a + b * b))
+    norm_cd, norm_ab = np.sqrt(c * c + d * d), np.sqrt(a * a + b * b)
+    middle = 2.0 * np.arctan2(norm_cd, norm_ab)
     at_zero = middle <= DEGENERATE_RADIANS
     at_pi = np.abs(middle - np.pi) <= DEGENERATE_RADIANS
     degenerate = at_zero | at_pi
@@ -133,14 +136,17 @@ def _to_euler_kernel(q: FloatArray, out: FloatArray, *, seq: str, degrees: bool)
         out[:, 2] = np.where(degenerate, 0.0, out[:, 2])
     out[:, 0] = wrap_pi(out[:, 0])
     out[:, 2] = wrap_pi(out[:, 2])
-    out[:, 1] = middle if symmetric else middle - np.pi / 2.0
+    # 2·atan2(n_cd − n_ab, n_cd + n_ab) is middle − π/2 without the
+    # subtraction, whose rounding gave −89.99999999999999 at exact lock.
+    out[:, 1] = middle if symmetric else 2.0 * np.arctan2(norm_cd - norm_ab, norm_cd + norm_ab)
     if degrees:
         out[:, :3] = np.rad2deg(out[:, :3])
     out[:, 3] = degenerate
 
 
 def euler_from_quat(
-    q: ArrayLike, *, seq: str = "ZYX", degrees: bool = True, return_degenerate: bool = False
+    q: ArrayLike, *, seq: str = "ZYX", degrees: bool = True, return_degenerate: bool = False,
+    scalar_last: bool = False,
 ) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
     """Euler angles (..., 3) in the order of ``seq`` of unit quaternions (..., 4).
 
@@ -157,12 +163,10 @@ def euler_from_quat(
     array(True)
     """
     check_seq(seq)
-    q = np.asarray(q, dtype=np.float64)
-    if q.ndim == 0 or q.shape[-1] != 4:
-        raise ValueError(f"Expected quaternion with shape (..., 4), got {q.shape}")
+    q = as_quat(q, scalar_last=scalar_last)
     # Column 3 carries the degenerate flag out of the kernel.
     out = blockwise(partial(_to_euler_kernel, seq=seq, degrees=degrees), (q.reshape(-1, 4),), 4)
-    angles = out[:, :3].reshape(q.shape[:-1] + (3,))
+    angles = out[:, :3].reshape(q.shape[:-1] + (3,)) + 0.0
     if return_degenerate:
         return angles, out[:, 3].astype(bool).reshape(q.shape[:-1])
     return angles

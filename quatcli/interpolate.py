@@ -12,28 +12,26 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .quaternion import FloatArray
-
-#: Below this ψ (radians, half the relative rotation angle), sin(tψ)/sin ψ
-#: equals t to float64 precision, so the linear blend is used instead.
-LINEAR_BELOW = 1e-8
+from .quaternion import FloatArray, as_quat, broadcast_shape, finish, hamilton, unit_and_norm
 
 #: Relative rotations within about this many radians of 180° are ambiguous
 #: for the shortest path (|q1·q2| below half of it).
 AMBIGUOUS_RADIANS = 1e-9
 
 
-def _quats(q: ArrayLike) -> FloatArray:
-    arr = np.asarray(q, dtype=np.float64)
-    if arr.ndim == 0 or arr.shape[-1] != 4:
-        raise ValueError(f"Expected quaternion with shape (..., 4), got {arr.shape}")
-    return arr
+def _times(t: ArrayLike, name: str = "t") -> FloatArray:
+    t = np.asarray(t, dtype=np.float64)
+    if not np.isfinite(t).all():
+        raise ValueError(f"Expected finite {name}, got NaN or infinity")
+    return t
 
 
-def slerp(q1: ArrayLike, q2: ArrayLike, t: ArrayLike, *, shortest: bool = True) -> FloatArray:
-    """Interpolate from unit q1 (t = 0) to unit q2 (t = 1); q1, q2 (..., 4)
-    and t (...) broadcast together. t outside [0, 1] extrapolates along the
-    same great circle.
+def slerp(q1: ArrayLike, q2: ArrayLike, t: ArrayLike, *, shortest: bool = True, canonical: bool = True,
+          scalar_last: bool = False) -> FloatArray:
+    """Interpolate from q1 (t = 0) to q2 (t = 1); q1, q2 (..., 4) and t (...)
+    broadcast together. t outside [0, 1] extrapolates along the same great
+    circle. Output canonical unless ``canonical=False`` (which keeps the
+    path's own signs, continuous in t).
 
     >>> import numpy as np
     >>> z90 = [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
@@ -41,32 +39,39 @@ def slerp(q1: ArrayLike, q2: ArrayLike, t: ArrayLike, *, shortest: bool = True) 
     >>> np.allclose(slerp([1.0, 0, 0, 0], z90, 0.5), z45)
     True
     """
-    q1 = _quats(q1)
-    q2 = _quats(q2)
+    q1 = as_quat(q1, scalar_last=scalar_last, name="q1")
+    q2 = as_quat(q2, scalar_last=scalar_last, name="q2")
+    t = _times(t)
+    broadcast_shape(q1=(q1.shape, 1), q2=(q2.shape, 1), t=(t.shape, 0))
+    return finish(unit_slerp(q1, q2, t, shortest=shortest), canonical=canonical, scalar_last=scalar_last)
+
+
+def unit_slerp(q1: FloatArray, q2: FloatArray, t: FloatArray, *, shortest: bool = True) -> FloatArray:
+    """:func:`slerp` of unit quaternions and finite t, unchecked, signs kept.
+
+    Computed as q1·r^t with r = q1⁻¹·q2 the relative rotation: r's own axis
+    and half-angle atan2(|v|, w) stay accurate at 0 and however close r is to
+    a full turn (``shortest=False``), where sin((1−t)ψ)/sin ψ divides by
+    nearly 0. Only r = −1 exactly (q2 = −q1) has no axis: the path then
+    turns about q1's own x axis (see :func:`opposite`).
+    """
     t = np.asarray(t, dtype=np.float64)[..., None]
-    dot = np.sum(q1 * q2, axis=-1, keepdims=True)
+    conj1 = q1 * np.array([1.0, -1.0, -1.0, -1.0])
+    r = hamilton(conj1, q2)
     if shortest:
-        q2 = np.where(dot < 0, -q2, q2)
-    # ψ from the chord lengths is accurate near 0 and near π, unlike acos(dot).
-    chord_minus = np.sqrt(np.sum((q1 - q2) ** 2, axis=-1, keepdims=True))
-    chord_plus = np.sqrt(np.sum((q1 + q2) ** 2, axis=-1, keepdims=True))
-    psi = 2.0 * np.arctan2(chord_minus, chord_plus)
-    sin_psi = np.sin(psi)
-    linear = psi < LINEAR_BELOW
-    # q2 = −q1 with shortest=False: every great circle is a 360° path; take
-    # the one through q1·i, a unit quaternion perpendicular to q1.
-    opposite = (np.pi - psi) < LINEAR_BELOW
-    safe = np.where(linear | opposite, 1.0, sin_psi)
-    c1 = np.where(linear, 1.0 - t, np.sin((1.0 - t) * psi) / safe)
-    c2 = np.where(linear, t, np.sin(t * psi) / safe)
-    out = c1 * q1 + c2 * q2
-    if opposite.any():
-        perpendicular = np.stack((-q1[..., 1], q1[..., 0], -q1[..., 3], q1[..., 2]), axis=-1)
-        around = np.cos(np.pi * t) * q1 + np.sin(np.pi * t) * perpendicular
-        out = np.where(opposite, around, out)
-    if linear.any():
-        out = out / np.sqrt(np.sum(out * out, axis=-1, keepdims=True))
-    return out
+        flip = r[..., :1] < 0
+        r = np.where(flip, -r, r)
+        q2 = np.where(flip, -q2, q2)
+    v = r[..., 1:]
+    unit, vnorm = unit_and_norm(v)
+    vnorm = vnorm[..., None]
+    half = np.arctan2(vnorm, r[..., :1])
+    no_axis = vnorm == 0
+    axis = np.where(no_axis & (r[..., :1] < 0), np.array([1.0, 0.0, 0.0]), unit)
+    # r^t = (cos tψ, sin tψ · â): at ψ = 0 (no axis) that is the identity.
+    power = np.concatenate((np.cos(t * half), np.sin(t * half) * axis), axis=-1)
+    # At t = 1 the key itself, not q1·r to within an ulp (t = 0 is exact already).
+    return np.where(t == 1.0, q2, hamilton(q1, power))
 
 
 def ambiguous(q1: ArrayLike, q2: ArrayLike) -> NDArray[np.bool_]:
@@ -76,8 +81,19 @@ def ambiguous(q1: ArrayLike, q2: ArrayLike) -> NDArray[np.bool_]:
     >>> bool(ambiguous([1.0, 0, 0, 0], [0.0, 0, 0, 1]))   # 180° about z
     True
     """
-    dot = np.sum(_quats(q1) * _quats(q2), axis=-1)
+    dot = np.sum(as_quat(q1, name="q1") * as_quat(q2, name="q2"), axis=-1)
     return np.abs(dot) <= AMBIGUOUS_RADIANS / 2.0
+
+
+def opposite(q1: ArrayLike, q2: ArrayLike) -> NDArray[np.bool_]:
+    """Where q2 = −q1 exactly: the same rotation, whose long path (a full
+    turn, ``shortest=False``) has no axis to follow.
+
+    >>> bool(opposite([1.0, 0, 0, 0], [-1.0, 0, 0, 0])), bool(opposite([1.0, 0, 0, 0], [-1.0, 0, 0, 1e-8]))
+    (True, False)
+    """
+    q1, q2 = as_quat(q1, name="q1"), as_quat(q2, name="q2")
+    return np.all(q1 == -q2, axis=-1)
 
 
 def check_times(times: ArrayLike) -> FloatArray:
@@ -97,7 +113,8 @@ def check_times(times: ArrayLike) -> FloatArray:
 
 
 def resample(
-    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error", shortest: bool = True
+    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error", shortest: bool = True,
+    canonical: bool = True,
 ) -> FloatArray:
     """Piecewise slerp through keyframes: ``keys`` (K, 4) at strictly
     increasing ``times`` (K,), sampled at ``query`` (M,), on each segment the
@@ -111,24 +128,24 @@ def resample(
     True
     """
     t = check_times(times)
-    k = _quats(keys)
+    k = as_quat(keys, name="keys")
     if k.shape != (len(t), 4):
         raise ValueError(f"Expected keys with shape ({len(t)}, 4), got {k.shape}")
     if len(t) == 0:
         raise ValueError("Expected at least one keyframe, got none")
-    s = np.asarray(query, dtype=np.float64).reshape(-1)
+    s = _times(query, "query times").reshape(-1)
     if extrapolate not in ("error", "hold"):
         raise ValueError(f"Expected extrapolate 'error' or 'hold', got {extrapolate!r}")
-    outside = (s < t[0]) | (s > t[-1]) | ~np.isfinite(s)
+    outside = (s < t[0]) | (s > t[-1])
     if extrapolate == "error" and outside.any():
         first = s[np.flatnonzero(outside)[0]]
         raise ValueError(f"query time {first:g} is outside the keyframes' [{t[0]:g}, {t[-1]:g}]")
     s = np.clip(s, t[0], t[-1])
     if len(t) == 1:
-        return np.repeat(k, len(s), axis=0)
+        return finish(np.repeat(k, len(s), axis=0), canonical=canonical)
     segment = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2)
     local = (s - t[segment]) / (t[segment + 1] - t[segment])
-    return slerp(k[segment], k[segment + 1], local, shortest=shortest)
+    return finish(unit_slerp(k[segment], k[segment + 1], local, shortest=shortest), canonical=canonical)
 
 
 def grid(start: float, stop: float, step: float) -> FloatArray:

@@ -3,36 +3,59 @@ columns are called, and how to go to and from the quaternion hub.
 
 Values are 2-D float arrays, one rotation a row, in the column order of
 :func:`columns`; errors are :class:`~quatcli.quaternion.InvalidRotationError`
-naming the rows, warnings are returned as ``(row, message)`` pairs for the
-caller to report.
+naming the rows, warnings are returned as :class:`Note` s for the caller to
+report.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from .euler import check_seq, euler_from_quat, quat_from_euler
-from .matrix import check_matrix, matrix_from_quat, nearest_rotation, quat_from_matrix, split_homogeneous
+from .euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
+from .matrix import (
+    REPAIR_WARNING,
+    check_matrix,
+    nearest_rotation,
+    quat_from_matrix,
+    split_homogeneous,
+    unit_matrix,
+)
 from .quaternion import (
-    UNIT_TOLERANCE,
     FloatArray,
     InvalidRotationError,
-    canonical,
+    canonical_sign,
     check_quat,
     from_scalar_last,
     identity,
     to_scalar_last,
 )
 
-Warnings = list[tuple[int, str]]
+
+class Note(NamedTuple):
+    """A warning about one row. ``topic`` names warnings that repeat row
+    after row (``"rows had a non-unit norm"``), so that after a few of them
+    one summary says how many more there were and the worst: the row with
+    the largest ``figure``, described by ``shown``."""
+
+    row: int
+    message: str
+    topic: str | None = None
+    figure: float = 0.0
+    shown: str = ""
+
+
+Warnings = list[Note]
 
 
 @dataclass(frozen=True)
 class Conventions:
-    """The switches of SPEC §1 that decide how numbers are read and written."""
+    """The switches of SPEC §1 that decide how numbers are read and written,
+    and the tolerances of the warnings about them (``gimbal_tol`` in
+    degrees, whatever the unit of the angles)."""
 
     seq: str = "ZYX"
     in_seq: str | None = None
@@ -40,6 +63,8 @@ class Conventions:
     scalar_last: bool = False
     canonical: bool = True
     orthonormalize: bool = False
+    norm_tol: float = 1e-6
+    gimbal_tol: float = 1.0
 
     @property
     def input_seq(self) -> str:
@@ -84,7 +109,9 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
 
 
 def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
-    """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers."""
+    """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers,
+    with the signs the numbers give (``--long`` slerps by them); output
+    decides canonical signs."""
     values = np.asarray(values, dtype=np.float64)
     warnings: Warnings = []
     if kind == "identity":
@@ -92,8 +119,10 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
-        off = np.flatnonzero(np.abs(norms - 1.0) > UNIT_TOLERANCE)
-        warnings += [(int(i), f"quaternion norm is {norms[i]:.9g}, not 1: normalised") for i in off]
+        off = np.abs(norms - 1.0)
+        warnings += [Note(int(i), f"quaternion norm is {norms[i]:.9g}, not 1: normalised", "rows had a non-unit norm",
+                          float(off[i]), f"{norms[i]:.9g}")
+                     for i in np.flatnonzero(off > conv.norm_tol)]
         return q / norms[:, None], warnings
     if kind == "matrix":
         if values.shape[1] == 16:
@@ -103,32 +132,44 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
                     ~ok, lambda i: f"a 4×4 matrix needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
                 )
             moved = np.flatnonzero(np.any(translation != 0, axis=-1))
-            warnings += [(int(i), f"4×4 matrix: translation {_numbers(translation[i])} ignored") for i in moved]
+            warnings += [Note(int(i), f"4×4 matrix: translation {_numbers(translation[i])} ignored",
+                              "4×4 rows had their translation ignored") for i in moved]
         else:
             R = values.reshape(-1, 3, 3)
         if conv.orthonormalize:
-            finite = np.isfinite(R).all(axis=(-2, -1))
-            if not finite.all():
-                raise InvalidRotationError.where(~finite, lambda i: "a matrix must be finite, found NaN or infinity")
-            R = nearest_rotation(R)
-        check_matrix(R)
-        return quat_from_matrix(R, check=False), warnings
+            repaired = nearest_rotation(R)
+            moved_by = np.sqrt(np.sum((repaired - R) ** 2, axis=(-2, -1)))
+            warnings += [Note(int(i), f"--orthonormalize moved the matrix by {moved_by[i]:.3g} (Frobenius norm), "
+                                      f"more than {REPAIR_WARNING:g}: more than rounding drift",
+                              "matrices moved by more than 1e-3 in the repair", float(moved_by[i]),
+                              f"{moved_by[i]:.3g}")
+                         for i in np.flatnonzero(moved_by > REPAIR_WARNING)]
+            R = repaired
+        try:
+            check_matrix(R)
+        except InvalidRotationError as exc:
+            exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
+                           for r in exc.reasons]
+            raise
+        return quat_from_matrix(R, check=False, canonical=False), warnings
     if kind == "axis-angle":
-        return quat_from_axis_angle(values[:, :3], values[:, 3], degrees=conv.degrees), warnings
+        return quat_from_axis_angle(values[:, :3], values[:, 3], degrees=conv.degrees, canonical=False), warnings
     if kind == "rotvec":
-        return quat_from_rotvec(values, degrees=conv.degrees), warnings
+        return quat_from_rotvec(values, degrees=conv.degrees, canonical=False), warnings
     if kind == "euler":
-        return quat_from_euler(values, seq=check_seq(seq or conv.input_seq), degrees=conv.degrees), warnings
+        return quat_from_euler(values, seq=check_seq(seq or conv.input_seq), degrees=conv.degrees,
+                               canonical=False), warnings
     raise ValueError(f"unknown kind {kind!r}")
 
 
 def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = None) -> FloatArray:
     """N rows of ``kind`` numbers, in :func:`columns` order, of unit quaternions (N, 4)."""
     if kind == "quat":
-        out = canonical(q) if conv.canonical else q
+        out = canonical_sign(q) if conv.canonical else q
+        out = out + 0.0
         return to_scalar_last(out) if conv.scalar_last else out
     if kind == "matrix":
-        return matrix_from_quat(q).reshape(-1, 9)
+        return unit_matrix(q).reshape(-1, 9) + 0.0
     if kind == "axis-angle":
         axis, angle = axis_angle_from_quat(q, degrees=conv.degrees)
         return np.concatenate((axis, angle[:, None]), axis=1)
@@ -137,6 +178,37 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
     if kind == "euler":
         return euler_from_quat(q, seq=seq or conv.seq, degrees=conv.degrees)
     raise ValueError(f"unknown kind {kind!r}")
+
+
+def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -> tuple[FloatArray, Warnings]:
+    """Euler angles of unit quaternions in ``seq`` (default the output's),
+    and the gimbal-lock warnings that writing them deserves."""
+    seq = seq or conv.seq
+    angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
+    return angles, gimbal_notes(angles, seq, conv, degenerate)
+
+
+def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=None, what: str = "") -> Warnings:
+    """A warning for each row of Euler angles (N, 3) within ``conv.gimbal_tol``
+    degrees of gimbal lock, or where the decomposition was degenerate, in
+    the angles' own unit."""
+    tol = conv.gimbal_tol if conv.degrees else np.radians(conv.gimbal_tol)
+    margin = gimbal_margin(angles, seq=seq, degrees=conv.degrees)
+    near = margin <= tol
+    if degenerate is not None:
+        near |= degenerate
+    unit = "°" if conv.degrees else " rad"
+    lock = ("0° or 180°" if is_proper(seq) else "±90°") if conv.degrees else ("0 or π" if is_proper(seq) else "±π/2")
+    notes = []
+    for i in np.flatnonzero(near):
+        middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
+        message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
+                   f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
+        if degenerate is not None and degenerate[i]:
+            message += "; at lock only their sum is defined, so the third angle is set to 0"
+        notes.append(Note(int(i), message, f"rows were {what}near gimbal lock ({seq})", -float(margin[i]),
+                          f"middle angle {middle}"))
+    return notes
 
 
 def _numbers(values: FloatArray) -> str:

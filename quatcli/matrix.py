@@ -1,8 +1,10 @@
-"""Rotation matrices (..., 3, 3) ⇄ unit quaternions (..., 4), scalar first.
+"""Rotation matrices (..., 3, 3) ⇄ unit quaternions (..., 4), scalar first,
+and rotating points.
 
 A matrix R is the active rotation p ↦ R·p (column vectors, right-handed), so
 ``matrix_from_quat(q) @ p == rotate_points(q, p)``. On the command line and in
 CSV a matrix is 9 numbers in row-major order r11, r12, r13, r21, …, r33.
+Quaternions in and out follow the rule of :mod:`quatcli.quaternion`.
 """
 
 from __future__ import annotations
@@ -11,7 +13,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._blocks import blockwise
-from .quaternion import FloatArray, InvalidRotationError
+from .euler import euler_from_quat, quat_from_euler
+from .quaternion import FloatArray, InvalidRotationError, as_array, as_quat, broadcast_shape, finish
+
+#: A repair (nearest_rotation) that moves a matrix by more than this
+#: (Frobenius norm) changed the data, not just its rounding: callers warn.
+REPAIR_WARNING = 1e-3
 
 #: A matrix is a rotation when ‖RᵀR − I‖_F and |det R − 1| are within this.
 ORTHONORMAL_TOLERANCE = 1e-6
@@ -44,7 +51,7 @@ def _matrix_kernel(q: FloatArray, out: FloatArray) -> None:
     out[:, 8] = 1.0 - s * (xx + yy)
 
 
-def matrix_from_quat(q: ArrayLike) -> FloatArray:
+def matrix_from_quat(q: ArrayLike, *, scalar_last: bool = False) -> FloatArray:
     """Rotation matrices (..., 3, 3) of quaternions (..., 4), read as q/|q|.
 
     >>> import numpy as np
@@ -52,9 +59,12 @@ def matrix_from_quat(q: ArrayLike) -> FloatArray:
     >>> np.allclose(matrix_from_quat(z90), [[0, -1, 0], [1, 0, 0], [0, 0, 1]])
     True
     """
-    q = np.asarray(q, dtype=np.float64)
-    if q.ndim == 0 or q.shape[-1] != 4:
-        raise ValueError(f"Expected quaternion with shape (..., 4), got {q.shape}")
+    q = as_quat(q, scalar_last=scalar_last)
+    return unit_matrix(q)
+
+
+def unit_matrix(q: FloatArray) -> FloatArray:
+    """:func:`matrix_from_quat` of quaternions already checked, unchecked."""
     out = blockwise(_matrix_kernel, (q.reshape(-1, 4),), 9)
     return out.reshape(q.shape[:-1] + (3, 3))
 
@@ -107,10 +117,7 @@ def check_matrix(R: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE) -> None:
                 return "a matrix must be finite, found NaN or infinity"
             if det[i] < 0:
                 return f"a rotation matrix needs det = +1, found det = {det[i]:.6g} (a reflection)"
-            return (
-                f"a rotation matrix needs ‖RᵀR − I‖ ≤ {tol:g}, found {err[i]:.3g}"
-                " (--orthonormalize projects it to the nearest rotation)"
-            )
+            return f"a rotation matrix needs ‖RᵀR − I‖ ≤ {tol:g}, found {err[i]:.3g}"
 
         raise InvalidRotationError.where(bad, describe)
 
@@ -135,8 +142,9 @@ def _shepperd_kernel(r: FloatArray, out: FloatArray) -> None:
     out /= np.sqrt(np.sum(out * out, axis=-1, keepdims=True))
 
 
-def quat_from_matrix(R: ArrayLike, *, check: bool = True) -> FloatArray:
-    """Unit quaternions (..., 4), w ≥ 0 not guaranteed, of rotation matrices (..., 3, 3).
+def quat_from_matrix(R: ArrayLike, *, check: bool = True, canonical: bool = True,
+                     scalar_last: bool = False) -> FloatArray:
+    """Unit quaternions (..., 4), canonical (w ≥ 0), of rotation matrices (..., 3, 3).
 
     Shepperd's method: each matrix is read through the largest of w², x², y²,
     z² (taken from the trace and the diagonal), so no division by a small
@@ -151,12 +159,22 @@ def quat_from_matrix(R: ArrayLike, *, check: bool = True) -> FloatArray:
     if check:
         check_matrix(R)
     out = blockwise(_shepperd_kernel, (R.reshape(-1, 9),), 4)
-    return out.reshape(R.shape[:-2] + (4,))
+    return finish(out.reshape(R.shape[:-2] + (4,)), canonical=canonical, scalar_last=scalar_last)
+
+
+#: A matrix whose smallest singular value is below this fraction of its
+#: largest has lost a dimension: no rotation is near it in any useful sense.
+SINGULAR_RATIO = 1e-6
 
 
 def nearest_rotation(R: ArrayLike) -> FloatArray:
     """The rotation matrix closest to each R in the Frobenius norm (via SVD:
-    U·diag(1, 1, det UVᵀ)·Vᵀ), for repairing matrices that drifted.
+    U·Vᵀ), for repairing matrices that drifted from orthonormality.
+
+    A repair, not a conversion: :class:`InvalidRotationError` names every
+    matrix that is not finite, is singular (smallest singular value below
+    :data:`SINGULAR_RATIO` of the largest) or is a reflection (det < 0),
+    since the nearest rotation to those says nothing about the data.
 
     >>> import numpy as np
     >>> fixed = nearest_rotation([[1.0, 0.01, 0], [0, 1, 0], [0, 0, 1]])
@@ -164,12 +182,80 @@ def nearest_rotation(R: ArrayLike) -> FloatArray:
     True
     """
     R = _as_matrix(R)
-    u, _, vt = np.linalg.svd(R)
-    d = np.sign(np.linalg.det(u @ vt))
-    d = np.where(d == 0, 1.0, d)
-    u = u.copy()
-    u[..., :, 2] *= d[..., None]
-    return u @ vt
+    flat = R.reshape(-1, 3, 3)
+    finite = np.isfinite(flat).all(axis=(-2, -1))
+    u, sv, vt = np.linalg.svd(np.where(finite[:, None, None], flat, np.eye(3)))
+    singular = sv[:, 2] <= SINGULAR_RATIO * sv[:, 0]
+    det = np.linalg.det(flat * finite[:, None, None])
+    bad = ~finite | singular | (det < 0)
+    if bad.any():
+        def describe(i: int) -> str:
+            if not finite[i]:
+                return "a matrix must be finite, found NaN or infinity"
+            if singular[i]:
+                return (f"a singular matrix has no nearest rotation: singular values "
+                        f"{sv[i, 0]:.3g}, {sv[i, 1]:.3g}, {sv[i, 2]:.3g}")
+            return f"a reflection (det = {det[i]:.6g}) has no nearest rotation: it is not a rotation at all"
+
+        raise InvalidRotationError.where(bad, describe)
+    return (u @ vt).reshape(R.shape)
+
+
+def _apply_kernel(q: FloatArray, p: FloatArray, out: FloatArray) -> None:
+    m = np.empty((len(q), 9))
+    _matrix_kernel(q, m)
+    x, y, z = p.T
+    out[:, 0] = m[:, 0] * x + m[:, 1] * y + m[:, 2] * z
+    out[:, 1] = m[:, 3] * x + m[:, 4] * y + m[:, 5] * z
+    out[:, 2] = m[:, 6] * x + m[:, 7] * y + m[:, 8] * z
+
+
+def rotate_points(q: ArrayLike, points: ArrayLike, *, scalar_last: bool = False) -> FloatArray:
+    """Apply the active rotation q to points: p ↦ q p q⁻¹ = R·p.
+
+    ``q`` (..., 4) and ``points`` (..., 3) broadcast. Points are turned
+    through the matrix, so an exact turn is exact at any magnitude (a 90°
+    turn maps (6378137, 0, 0) to exactly (0, 6378137, 0)) and each result is
+    within a few ulp of |p|; one rotation applied to many points is one
+    matrix product, never a matrix per point.
+
+    >>> import numpy as np
+    >>> z90 = np.array([np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    >>> rotate_points(z90, [[1.0, 0, 0], [6378137.0, 0, 0]]).tolist()   # x ↦ y
+    [[0.0, 1.0, 0.0], [0.0, 6378137.0, 0.0]]
+    """
+    q = as_quat(q, scalar_last=scalar_last)
+    p = as_array(points, 3, "points")
+    if q.ndim == 1:
+        return p @ unit_matrix(q).T + 0.0
+    shape = broadcast_shape(q=(q.shape, 1), points=(p.shape, 1))
+    qb = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
+    pb = np.broadcast_to(p, shape + (3,)).reshape(-1, 3)
+    return blockwise(_apply_kernel, (qb, pb), 3).reshape(shape + (3,)) + 0.0
+
+
+def matrix_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:
+    """Rotation matrices (..., 3, 3) of Euler angles (..., 3) in the order of
+    ``seq`` (UPPER intrinsic, lower extrinsic; see :mod:`quatcli.euler`).
+    Intrinsic ``ZYX`` is MATLAB's ``eul2rotm`` default: Rz(yaw)·Ry(pitch)·Rx(roll).
+
+    >>> import numpy as np
+    >>> np.allclose(matrix_from_euler([90, 0, 0]), [[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    True
+    """
+    return unit_matrix(quat_from_euler(angles, seq=seq, degrees=degrees))
+
+
+def euler_from_matrix(R: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:
+    """Euler angles (..., 3) in the order of ``seq`` of rotation matrices
+    (..., 3, 3), validated as :func:`check_matrix` does; ranges and gimbal
+    lock as :func:`quatcli.euler.euler_from_quat`.
+
+    >>> import numpy as np
+    >>> np.allclose(euler_from_matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), [90, 0, 0])
+    True
+    """
+    return euler_from_quat(quat_from_matrix(R), seq=seq, degrees=degrees)
 
 
 def split_homogeneous(M: ArrayLike) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:

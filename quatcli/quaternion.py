@@ -3,12 +3,20 @@
 Conventions, shared by every function in quatcli:
 
 * Hamilton algebra, i² = j² = k² = ijk = −1.
-* Scalar first, ``(w, x, y, z)``; :func:`to_scalar_last` and
-  :func:`from_scalar_last` reorder for ROS, scipy, Unity and Eigen's coeffs.
+* Scalar first, ``(w, x, y, z)``; ``scalar_last=True`` reads and writes
+  ``(x, y, z, w)`` (ROS, scipy, Unity, Eigen's coeffs), and
+  :func:`to_scalar_last` and :func:`from_scalar_last` reorder.
 * A unit quaternion q = (cos θ/2, sin θ/2 · â) is the *active* rotation by θ
   about â (right-handed): it maps a point p to q p q⁻¹.
 * ``multiply(q2, q1)`` is "first q1, then q2", matching matrices: R2 @ R1.
 * q and −q are the same rotation; :func:`canonical` picks w ≥ 0.
+
+One rule for every function that takes quaternions: zero, NaN or infinity
+raises :class:`InvalidRotationError`; any other norm is normalised (q/|q|);
+quaternions that come out are canonical (w ≥ 0) unless ``canonical=False``,
+and never hold ``-0.0``. Angles are in degrees unless ``degrees=False``. An
+object with named columns (a pandas DataFrame) is read by its names (``w x
+y z``, ``qw…``, ``x y z w``), never by position.
 
 Every function is vectorised over the leading axes and broadcasts like numpy.
 """
@@ -20,18 +28,24 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import names as _names
+
 FloatArray = NDArray[np.float64]
 
 #: How far a quaternion's norm may be from 1 before normalising it deserves a warning.
 UNIT_TOLERANCE = 1e-6
 
+#: Norms this close to 1 are unit to float64 precision (4 ulp of 1).
+UNIT_ULPS = 4 * 2.0**-52
+
 
 class InvalidRotationError(ValueError):
     """Some rows of an input are not rotations.
 
-    ``rows`` holds the indices (along the leading axis) of every bad row and
-    ``reasons`` one message per bad row, saying what was expected and what was
-    found, so that a caller can keep the good rows and report the bad ones.
+    ``rows`` holds the indices (along the flattened leading axes) of every
+    bad row and ``reasons`` one message per bad row, saying what was
+    expected and what was found, so that a caller can keep the good rows and
+    report the bad ones.
     """
 
     def __init__(self, rows: Sequence[int] | NDArray[np.intp], reasons: Sequence[str]):
@@ -49,11 +63,71 @@ class InvalidRotationError(ValueError):
         return cls(rows, [describe(int(i)) for i in rows])
 
 
-def _as_float(q: ArrayLike, width: int, name: str) -> FloatArray:
-    arr = np.asarray(q, dtype=np.float64)
+def _named_columns(obj, width: int) -> list[int] | None:
+    columns = [str(c) for c in obj.columns]
+    if width == 4:
+        return _names.quat_columns(columns)
+    if width == 3:
+        return _names.find(columns, _names.POINT_NAMES)
+    return None
+
+
+def as_array(values: ArrayLike, width: int, name: str) -> FloatArray:
+    """``values`` as a float array (..., width), or ValueError naming
+    ``name`` and the shape found. A table with named columns is read by its
+    names (see the module's notes); scalar-first order for quaternions."""
+    if hasattr(values, "columns") and hasattr(values, "to_numpy"):
+        picked = _named_columns(values, width)
+        if picked is None:
+            raise ValueError(f"Expected {name} as columns named "
+                             f"{'w, x, y, z (or qw…, or x, y, z, w)' if width == 4 else 'x, y, z'}, "
+                             f"got columns {', '.join(map(str, values.columns))}")
+        return np.asarray(values.to_numpy(dtype=np.float64)[:, picked], dtype=np.float64)
+    arr = np.asarray(values, dtype=np.float64)
     if arr.ndim == 0 or arr.shape[-1] != width:
         raise ValueError(f"Expected {name} with shape (..., {width}), got {arr.shape}")
     return arr
+
+
+def broadcast_shape(**arrays: tuple[tuple[int, ...], int]) -> tuple[int, ...]:
+    """The common leading shape of named arrays, each given as (shape, number
+    of trailing axes that are not broadcast), or ValueError naming them."""
+    leading = {name: shape[:len(shape) - tail] for name, (shape, tail) in arrays.items()}
+    try:
+        return np.broadcast_shapes(*leading.values())
+    except ValueError:
+        listed = " and ".join(f"{name} {shape}" for name, (shape, _) in arrays.items())
+        raise ValueError(f"Expected shapes that broadcast, got {listed}") from None
+
+
+def as_quat(q: ArrayLike, *, scalar_last: bool = False, name: str = "quaternion") -> FloatArray:
+    """Validated unit quaternions (..., 4), scalar first: the input rule of
+    every function here (see the module's notes).
+
+    >>> as_quat([0.0, 0.0, 0.0, 2.0]).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    >>> as_quat([0.0, 0.0, 2.0, 0.0], scalar_last=True).tolist()
+    [0.0, 0.0, 0.0, 1.0]
+    """
+    named = hasattr(q, "columns") and hasattr(q, "to_numpy")
+    arr = as_array(q, 4, name)
+    if scalar_last and not named:  # names say the order themselves
+        arr = np.roll(arr, 1, axis=-1)
+    norms = check_quat(arr)
+    # Rows unit to the last few ulp are left as they are: dividing would
+    # only move their last bits, and a held keyframe should come out as it went in.
+    off = np.abs(norms - 1.0) > UNIT_ULPS
+    if not off.any():
+        return arr
+    return np.where(off[..., None], unit_and_norm(arr)[0], arr)
+
+
+def finish(q: FloatArray, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
+    """The output rule: canonical sign unless ``canonical=False``, no
+    ``-0.0``, and scalar last when asked."""
+    out = canonical_sign(q) if canonical else q
+    out = out + 0.0
+    return np.roll(out, -1, axis=-1) if scalar_last else out
 
 
 def unit_and_norm(a: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -81,16 +155,9 @@ def identity(n: int | None = None) -> FloatArray:
     return out
 
 
-def multiply(p: ArrayLike, q: ArrayLike) -> FloatArray:
-    """Hamilton product p·q: the rotation "first q, then p".
-
-    >>> import numpy as np
-    >>> z90 = np.array([np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
-    >>> np.allclose(multiply(z90, z90), [0, 0, 0, 1])   # 90° + 90° about z = 180°
-    True
-    """
-    p = _as_float(p, 4, "quaternion")
-    q = _as_float(q, 4, "quaternion")
+def hamilton(p: FloatArray, q: FloatArray) -> FloatArray:
+    """The raw Hamilton product p·q of float arrays (..., 4), unchecked: the
+    kernel behind :func:`multiply`, for callers whose inputs are already unit."""
     pw, px, py, pz = np.moveaxis(p, -1, 0)
     qw, qx, qy, qz = np.moveaxis(q, -1, 0)
     return np.stack(
@@ -104,33 +171,41 @@ def multiply(p: ArrayLike, q: ArrayLike) -> FloatArray:
     )
 
 
-def conjugate(q: ArrayLike) -> FloatArray:
-    """(w, −x, −y, −z): the inverse of a *unit* quaternion.
+def multiply(p: ArrayLike, q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
+    """The rotation "first q, then p": the Hamilton product p·q of unit
+    quaternions, renormalised.
 
-    >>> conjugate([1.0, 2.0, 3.0, 4.0]).tolist()
-    [1.0, -2.0, -3.0, -4.0]
+    >>> import numpy as np
+    >>> z90 = np.array([np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    >>> np.allclose(multiply(z90, z90), [0, 0, 0, 1])   # 90° + 90° about z = 180°
+    True
     """
-    out = np.array(_as_float(q, 4, "quaternion"), copy=True)
+    p = as_quat(p, scalar_last=scalar_last, name="p")
+    q = as_quat(q, scalar_last=scalar_last, name="q")
+    broadcast_shape(p=(p.shape, 1), q=(q.shape, 1))
+    return finish(unit_and_norm(hamilton(p, q))[0], canonical=canonical, scalar_last=scalar_last)
+
+
+def conjugate(q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
+    """(w, −x, −y, −z) of unit quaternions: the inverse rotation.
+
+    >>> conjugate([1.0, 1.0, 0.0, 0.0]).round(6).tolist()
+    [0.707107, -0.707107, 0.0, 0.0]
+    """
+    out = np.array(as_quat(q, scalar_last=scalar_last), copy=True)
     out[..., 1:] *= -1.0
-    return out
+    return finish(out, canonical=canonical, scalar_last=scalar_last)
 
 
-def inverse(q: ArrayLike) -> FloatArray:
-    """q⁻¹ = q* / |q|², for quaternions of any non-zero norm.
+def inverse(q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
+    """The inverse rotation q⁻¹ (for unit q, the conjugate).
 
     >>> import numpy as np
     >>> q = np.array([1.0, 2.0, 3.0, 4.0])
     >>> np.allclose(multiply(q, inverse(q)), [1, 0, 0, 0])
     True
     """
-    q = _as_float(q, 4, "quaternion")
-    return conjugate(q) / np.sum(q * q, axis=-1, keepdims=True)
-
-
-def norm(q: ArrayLike) -> FloatArray:
-    """Euclidean norm over the last axis, shape (...)."""
-    q = _as_float(q, 4, "quaternion")
-    return np.sqrt(np.sum(q * q, axis=-1))
+    return conjugate(q, canonical=canonical, scalar_last=scalar_last)
 
 
 def check_quat(q: ArrayLike) -> FloatArray:
@@ -148,7 +223,7 @@ def check_quat(q: ArrayLike) -> FloatArray:
     ...
     quatcli.quaternion.InvalidRotationError: row 0: a quaternion must be non-zero, found norm 0
     """
-    q = _as_float(q, 4, "quaternion")
+    q = as_array(q, 4, "quaternion")
     flat = q.reshape(-1, 4)
     with np.errstate(over="ignore", invalid="ignore"):
         squares = np.sum(flat * flat, axis=-1)
@@ -173,29 +248,17 @@ def check_quat(q: ArrayLike) -> FloatArray:
     return norms.reshape(q.shape[:-1])
 
 
-def normalize(q: ArrayLike) -> FloatArray:
-    """Scale quaternions to unit norm, after :func:`check_quat`.
+def normalize(q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
+    """Unit quaternions q/|q| (after the checks of :func:`check_quat`).
 
-    >>> normalize([0.0, 0.0, 0.0, 2.0]).tolist()
+    >>> normalize([0.0, 0.0, 0.0, -2.0]).tolist()
     [0.0, 0.0, 0.0, 1.0]
     """
-    q = _as_float(q, 4, "quaternion")
-    check_quat(q)
-    return unit_and_norm(q)[0]
+    return finish(as_quat(q, scalar_last=scalar_last), canonical=canonical, scalar_last=scalar_last)
 
 
-def canonical(q: ArrayLike) -> FloatArray:
-    """The sign of each quaternion that makes w ≥ 0.
-
-    When w is exactly 0 (a 180° turn) the first non-zero of x, y, z is made
-    positive, as scipy does, so every rotation has exactly one canonical form.
-
-    >>> canonical([-0.5, 0.5, -0.5, 0.5]).tolist()
-    [0.5, -0.5, 0.5, -0.5]
-    >>> canonical([0.0, 0.0, -1.0, 0.0]).tolist()[2]
-    1.0
-    """
-    q = _as_float(q, 4, "quaternion")
+def canonical_sign(q: FloatArray) -> FloatArray:
+    """:func:`canonical` of arrays already unit, unchecked (may hold -0.0)."""
     w, x, y, z = np.moveaxis(q, -1, 0)
     flip = (w < 0) | (
         (w == 0) & ((x < 0) | ((x == 0) & ((y < 0) | ((y == 0) & (z < 0)))))
@@ -203,7 +266,21 @@ def canonical(q: ArrayLike) -> FloatArray:
     return np.where(flip[..., None], -q, q)
 
 
-def continuous(q: ArrayLike, previous: ArrayLike | None = None) -> FloatArray:
+def canonical(q: ArrayLike, *, scalar_last: bool = False) -> FloatArray:
+    """The sign of each unit quaternion that makes w ≥ 0.
+
+    When w is exactly 0 (a 180° turn) the first non-zero of x, y, z is made
+    positive, as scipy does, so every rotation has exactly one canonical form.
+
+    >>> canonical([-0.5, 0.5, -0.5, 0.5]).tolist()
+    [0.5, -0.5, 0.5, -0.5]
+    >>> canonical([0.0, 0.0, -1.0, 0.0]).tolist()
+    [0.0, 0.0, 1.0, 0.0]
+    """
+    return finish(as_quat(q, scalar_last=scalar_last), scalar_last=scalar_last)
+
+
+def continuous(q: ArrayLike, previous: ArrayLike | None = None, *, scalar_last: bool = False) -> FloatArray:
     """Flip signs along a series (N, 4) so each row is in the hemisphere of the
     one before it (q_i · q_{i−1} ≥ 0): no jumps when plotting components.
 
@@ -213,63 +290,54 @@ def continuous(q: ArrayLike, previous: ArrayLike | None = None) -> FloatArray:
     >>> continuous([[1.0, 0, 0, 0], [-1.0, 0, 0, 0], [1.0, 0, 0, 0]])[:, 0].tolist()
     [1.0, 1.0, 1.0]
     """
-    q = _as_float(q, 4, "quaternion")
+    q = as_quat(q, scalar_last=scalar_last)
     if q.ndim != 2:
         raise ValueError(f"Expected a series of quaternions with shape (N, 4), got {q.shape}")
     if len(q) == 0:
-        return q.copy()
-    before = q[:1] if previous is None else _as_float(previous, 4, "quaternion").reshape(1, 4)
+        return finish(q, canonical=False, scalar_last=scalar_last)
+    before = q[:1] if previous is None else as_quat(previous, scalar_last=scalar_last, name="previous").reshape(1, 4)
     prev_rows = np.concatenate((before, q[:-1]))
     # The flip of row i is the product of the raw sign changes up to i, since
     # (c_i q_i)·(c_{i−1} q_{i−1}) = c_i c_{i−1} (q_i·q_{i−1}).
     steps = np.where(np.sum(q * prev_rows, axis=-1) < 0, -1.0, 1.0)
-    return q * np.cumprod(steps)[:, None]
+    return finish(q * np.cumprod(steps)[:, None], canonical=False, scalar_last=scalar_last)
 
 
-def rotate_points(q: ArrayLike, points: ArrayLike) -> FloatArray:
-    """Apply the active rotation q to points: p ↦ q p q⁻¹ = R·p.
-
-    ``q`` (..., 4) must be unit; ``points`` (..., 3); the two broadcast.
-
-    >>> import numpy as np
-    >>> z90 = np.array([np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
-    >>> np.allclose(rotate_points(z90, [1.0, 0, 0]), [0, 1, 0])   # x ↦ y
-    True
-    """
-    q = _as_float(q, 4, "quaternion")
-    p = _as_float(points, 3, "points")
-    w = q[..., :1]
-    v = q[..., 1:]
-    # Rodrigues in quaternion form: 15 multiplies instead of two full products.
-    t = 2.0 * np.cross(v, p)
-    return p + w * t + np.cross(v, t)
+def _to_unit(radians: FloatArray, degrees: bool) -> FloatArray:
+    return np.rad2deg(radians) if degrees else radians
 
 
-def angle(q: ArrayLike) -> FloatArray:
-    """Rotation angle in radians, in [0, π], of unit quaternions.
+def angle(q: ArrayLike, *, degrees: bool = True, scalar_last: bool = False) -> FloatArray:
+    """Rotation angle in [0°, 180°] (radians with ``degrees=False``).
 
     Uses atan2 rather than acos(w), which loses half the digits near 0.
 
     >>> import numpy as np
-    >>> float(np.degrees(angle([np.sqrt(0.5), 0, 0, np.sqrt(0.5)])))
+    >>> float(angle([np.sqrt(0.5), 0, 0, np.sqrt(0.5)]))
     90.0
     """
-    q = _as_float(q, 4, "quaternion")
+    q = as_quat(q, scalar_last=scalar_last)
     vnorm = np.sqrt(np.sum(q[..., 1:] ** 2, axis=-1))
-    return 2.0 * np.arctan2(vnorm, np.abs(q[..., 0]))
+    return _to_unit(2.0 * np.arctan2(vnorm, np.abs(q[..., 0])), degrees)
 
 
-def distance(p: ArrayLike, q: ArrayLike) -> FloatArray:
-    """The angle in radians, in [0, π], of the rotation taking p to q, for unit
-    quaternions, whatever their signs.
+def distance(p: ArrayLike, q: ArrayLike, *, degrees: bool = True, scalar_last: bool = False) -> FloatArray:
+    """The angle in [0°, 180°] (radians with ``degrees=False``) of the
+    rotation taking p to q, whatever their signs.
 
     >>> import numpy as np
     >>> q = np.array([0.5, 0.5, 0.5, 0.5])
-    >>> float(distance(q, -q))
-    0.0
+    >>> float(distance(q, -q)), float(distance([1.0, 0, 0, 0], [0.0, 0, 0, 1]))
+    (0.0, 180.0)
     """
-    p = _as_float(p, 4, "quaternion")
-    q = _as_float(q, 4, "quaternion")
+    p = as_quat(p, scalar_last=scalar_last, name="p")
+    q = as_quat(q, scalar_last=scalar_last, name="q")
+    broadcast_shape(p=(p.shape, 1), q=(q.shape, 1))
+    return _to_unit(unit_distance(p, q), degrees)
+
+
+def unit_distance(p: FloatArray, q: FloatArray) -> FloatArray:
+    """:func:`distance` in radians of arrays already unit, unchecked."""
     minus = np.sqrt(np.sum((p - q) ** 2, axis=-1))
     plus = np.sqrt(np.sum((p + q) ** 2, axis=-1))
     # |p ∓ q| = 2 sin(φ/4), 2 cos(φ/4) for the relative angle φ: well
@@ -278,18 +346,19 @@ def distance(p: ArrayLike, q: ArrayLike) -> FloatArray:
 
 
 def to_scalar_last(q: ArrayLike) -> FloatArray:
-    """(w, x, y, z) → (x, y, z, w), the order of ROS, scipy, Unity and Eigen's coeffs.
+    """(w, x, y, z) → (x, y, z, w), the order of ROS, scipy, Unity and
+    Eigen's coeffs: a reordering only, with no checks.
 
     >>> to_scalar_last([1.0, 2.0, 3.0, 4.0]).tolist()
     [2.0, 3.0, 4.0, 1.0]
     """
-    return np.roll(_as_float(q, 4, "quaternion"), -1, axis=-1)
+    return np.roll(as_array(q, 4, "quaternion"), -1, axis=-1)
 
 
 def from_scalar_last(q: ArrayLike) -> FloatArray:
-    """(x, y, z, w) → (w, x, y, z).
+    """(x, y, z, w) → (w, x, y, z): a reordering only, with no checks.
 
     >>> from_scalar_last([2.0, 3.0, 4.0, 1.0]).tolist()
     [1.0, 2.0, 3.0, 4.0]
     """
-    return np.roll(_as_float(q, 4, "quaternion"), 1, axis=-1)
+    return np.roll(as_array(q, 4, "quaternion"), 1, axis=-1)

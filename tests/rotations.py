@@ -37,7 +37,7 @@ def adversarial_quats() -> np.ndarray:
 
 def assert_same_rotation(p, q, atol: float = 1e-12) -> None:
     """p and q are the same rotations (q or −q) to within ``atol`` radians."""
-    d = np.atleast_1d(distance(np.asarray(p, float), np.asarray(q, float)))
+    d = np.atleast_1d(distance(np.asarray(p, float), np.asarray(q, float), degrees=False))
     worst = int(np.argmax(d))
     assert d[worst] <= atol, f"rotations differ by {d[worst]:.3g} rad at row {worst}: {p!r} vs {q!r}"
 

@@ -17,8 +17,10 @@ def test_degrees_are_exact_at_right_angles():
     # cos 90° is 0 exactly, so a half turn has w = 0 and a unique canonical sign.
     q = qc.quat_from_axis_angle(AXES[:3], [180.0, 180.0, 180.0])
     np.testing.assert_array_equal(q[:, 0], 0.0)
-    np.testing.assert_array_equal(qc.quat_from_axis_angle([0, 0, 1], -180), [0, 0, 0, -1])
-    np.testing.assert_array_equal(qc.quat_from_axis_angle([1, 0, 0], 540), [0, -1, 0, 0])
+    np.testing.assert_array_equal(qc.quat_from_axis_angle([0, 0, 1], -180, canonical=False), [0, 0, 0, -1])
+    np.testing.assert_array_equal(qc.quat_from_axis_angle([0, 0, 1], -180), [0, 0, 0, 1])
+    np.testing.assert_array_equal(qc.quat_from_axis_angle([1, 0, 0], 540, canonical=False), [0, -1, 0, 0])
+    np.testing.assert_array_equal(qc.quat_from_axis_angle([1, 0, 0], 540), [0, 1, 0, 0])
 
 
 def test_axis_need_not_be_unit():

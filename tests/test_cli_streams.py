@@ -345,7 +345,7 @@ def test_many_chunks_errors_and_skips_like_one_process(workers):
     assert skip.returncode == 0
     warnings = skip.stderr.decode().splitlines()
     assert [w.split(":")[2].strip() for w in warnings[:-1]] == [f"line {i + 2}" for i in range(700, 5000, 700)]
-    assert warnings[-1] == "quatcli: warning: skipped 7 bad rows of 5000"
+    assert warnings[-1] == "quatcli: warning: skipped 7 bad rows of 5,000"
     assert len(skip.stdout.splitlines()) == 1 + 5000 - 7
 
 

@@ -22,15 +22,15 @@ def test_endpoints():
 
 @given(unit_quats(), unit_quats(), st.floats(0, 1))
 def test_constant_speed_along_the_geodesic(p, q, t):
-    total = qc.distance(p, q)
+    total = qc.distance(p, q, degrees=False)
     mid = qc.slerp(p, q, t)
     np.testing.assert_allclose(np.linalg.norm(mid), 1.0, rtol=1e-14)
-    np.testing.assert_allclose(qc.distance(p, mid), t * total, atol=1e-12)
-    np.testing.assert_allclose(qc.distance(mid, q), (1 - t) * total, atol=1e-12)
+    np.testing.assert_allclose(qc.distance(p, mid, degrees=False), t * total, atol=1e-12)
+    np.testing.assert_allclose(qc.distance(mid, q, degrees=False), (1 - t) * total, atol=1e-12)
 
 
 def test_shortest_path_flips_sign():
-    far = qc.quat_from_axis_angle([0, 0, 1], 270)  # same as −90°: shortest goes the other way
+    far = qc.quat_from_axis_angle([0, 0, 1], 270, canonical=False)  # same as −90°: shortest goes the other way
     assert_same_rotation(qc.slerp([1.0, 0, 0, 0], far, 0.5), qc.quat_from_axis_angle([0, 0, 1], -45), atol=1e-15)
     # --long keeps the given signs: halfway along 270° is 135°.
     assert_same_rotation(qc.slerp([1.0, 0, 0, 0], far, 0.5, shortest=False),
@@ -43,7 +43,7 @@ def test_nearly_equal_inputs_do_not_divide_by_zero():
         q = qc.quat_from_axis_angle([0, 0, 1], eps, degrees=False)
         out = qc.slerp(p, q, np.linspace(0, 1, 5))
         assert np.isfinite(out).all()
-        np.testing.assert_allclose(qc.angle(out), eps * np.linspace(0, 1, 5) if eps > 1e-200 else 0, atol=1e-17)
+        np.testing.assert_allclose(qc.angle(out, degrees=False), eps * np.linspace(0, 1, 5) if eps > 1e-200 else 0, atol=1e-17)
 
 
 def test_opposite_signs_with_long_path_is_finite():

@@ -91,8 +91,20 @@ def test_nearest_rotation_repairs_drift():
     fixed = qc.nearest_rotation(R)
     qc.check_matrix(fixed, tol=1e-13)
     assert_same_rotation(qc.quat_from_matrix(fixed), q, atol=1e-3)
-    # A reflection's nearest rotation has det +1.
-    assert np.linalg.det(qc.nearest_rotation(np.diag([1.0, 1.0, -1.0]))) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("matrix, reason", [
+    (np.diag([1.0, 1.0, -1.0]), "reflection"),
+    (np.zeros((3, 3)), "singular"),
+    (np.arange(1.0, 10.0).reshape(3, 3), "singular"),       # rank 2
+    (np.outer([1.0, 2, 3], [1.0, 0, 1]), "singular"),      # rank 1
+    (np.array([[1.0, 2, 3], [4, 5, 6], [7, 8, 10]]), "reflection"),  # det = -3
+    (np.full((3, 3), np.nan), "finite"),
+])
+def test_nearest_rotation_refuses_what_is_no_rotation(matrix, reason):
+    # A repair of drift, not a way to turn anything into a rotation (SPEC §6).
+    with pytest.raises(qc.InvalidRotationError, match=reason):
+        qc.nearest_rotation(np.stack([qc.matrix_from_quat([1.0, 0, 0, 0]), matrix]))
 
 
 def test_split_homogeneous():

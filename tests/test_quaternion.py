@@ -3,6 +3,7 @@ import pytest
 from hypothesis import given
 
 import quatcli as qc
+from quatcli.quaternion import hamilton
 from tests.rotations import adversarial_quats, assert_same_rotation, random_quats, unit_quats
 
 S = np.sqrt(0.5)
@@ -39,8 +40,9 @@ def test_hamilton_units():
     i, j, k = np.eye(4)[1], np.eye(4)[2], np.eye(4)[3]
     minus_one = [-1.0, 0, 0, 0]
     for unit in (i, j, k):
-        np.testing.assert_array_equal(qc.multiply(unit, unit), minus_one)
-    np.testing.assert_array_equal(qc.multiply(qc.multiply(i, j), k), minus_one)
+        np.testing.assert_array_equal(qc.multiply(unit, unit, canonical=False), minus_one)
+        np.testing.assert_array_equal(qc.multiply(unit, unit), [1.0, 0, 0, 0])  # −1 and 1: one rotation
+    np.testing.assert_array_equal(qc.multiply(qc.multiply(i, j), k, canonical=False), minus_one)
     np.testing.assert_array_equal(qc.multiply(i, j), k)
 
 
@@ -73,7 +75,8 @@ def test_rotation_preserves_length_and_matches_matrix(q):
 def test_rotation_matches_sandwich_product():
     q, p = random_quats(100, seed=3), np.random.default_rng(4).normal(size=(100, 3))
     pure = np.concatenate((np.zeros((100, 1)), p), axis=1)
-    sandwich = qc.multiply(qc.multiply(q, pure), qc.conjugate(q))
+    # The algebra itself, unnormalised: a point is no rotation.
+    sandwich = hamilton(hamilton(q, pure), q * [1, -1, -1, -1])
     np.testing.assert_allclose(qc.rotate_points(q, p), sandwich[:, 1:], atol=1e-14)
 
 
@@ -115,10 +118,13 @@ def test_continuous_keeps_hemisphere_and_rotation():
 
 def test_distance_and_angle():
     z90 = QUARTER_TURNS[2][0]
-    assert qc.distance([1, 0, 0, 0], z90) == pytest.approx(np.pi / 2, rel=1e-15)
-    assert qc.angle(z90) == pytest.approx(np.pi / 2, rel=1e-15)
+    assert qc.distance([1, 0, 0, 0], z90, degrees=False) == pytest.approx(np.pi / 2, rel=1e-15)
+    assert qc.angle(z90, degrees=False) == pytest.approx(np.pi / 2, rel=1e-15)
     assert qc.distance(z90, -np.array(z90)) == 0.0
-    assert qc.angle([0, 0, 0, 1.0]) == pytest.approx(np.pi)
+    assert qc.angle([0, 0, 0, 1.0], degrees=False) == pytest.approx(np.pi)
+    # Degrees by default, as every angle in the API (SPEC §7).
+    assert qc.distance([1, 0, 0, 0], z90) == pytest.approx(90.0, rel=1e-15)
+    assert qc.angle([0, 0, 0, 1.0]) == pytest.approx(180.0)
 
 
 def test_scalar_order_round_trip():
@@ -128,5 +134,5 @@ def test_scalar_order_round_trip():
 
 
 def test_shape_errors_say_what_was_expected():
-    with pytest.raises(ValueError, match=r"Expected quaternion with shape \(\.\.\., 4\), got \(3,\)"):
+    with pytest.raises(ValueError, match=r"Expected p with shape \(\.\.\., 4\), got \(3,\)"):
         qc.multiply([1, 0, 0], [1, 0, 0, 0])

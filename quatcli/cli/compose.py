@@ -1,6 +1,6 @@
 import click
 
-from ..quaternion import multiply, normalize
+from ..quaternion import multiply
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
@@ -38,21 +38,27 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
 
     def wrap(q):
         if before is not None:
-            q = multiply(q, before)
+            q = multiply(q, before, canonical=False)
         if after is not None:
-            q = multiply(after, q)
-        return normalize(q)
+            q = multiply(after, q, canonical=False)
+        return q
 
     if wants_stream(rotations):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
+        if not wrappers:
+            raise click.UsageError("compose on stdin rows needs --before ROT and/or --after ROT, which each row "
+                                   "is composed with; to compose rotations, give them as arguments: compose A B C")
         run_rotation_rows(settings, reporter, stream, targets, hemisphere, wrap)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin with --before/--after")
+    if wrappers:
+        raise click.UsageError("--before and --after compose each row of a stream on stdin; with ROTATIONS as "
+                               "arguments, list them in order instead: compose B A")
     q = read_rotations(rotations, settings, reporter)
     result = q[:1]
     for nxt in q[1:]:
-        result = multiply(result, nxt) if body else multiply(nxt, result)
-    # Renormalising keeps a long chain from drifting off unit length.
-    emit_rotations(wrap(result), targets, settings, hemisphere=hemisphere)
+        # multiply renormalises: a long chain does not drift off unit length.
+        result = multiply(result, nxt, canonical=False) if body else multiply(nxt, result, canonical=False)
+    emit_rotations(result, targets, settings, reporter, hemisphere=hemisphere)

@@ -35,4 +35,4 @@ def convert(rotations, targets, continuous, stream, settings):
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-    emit_rotations(read_rotations(rotations, settings, reporter), targets, settings, hemisphere=hemisphere)
+    emit_rotations(read_rotations(rotations, settings, reporter), targets, settings, reporter, hemisphere=hemisphere)

@@ -1,7 +1,10 @@
+from dataclasses import replace
+
 import click
 import numpy as np
 
-from ..euler import SEQUENCES, euler_from_quat, gimbal_margin, is_proper
+from ..euler import SEQUENCES
+from ..kinds import euler_with_notes, gimbal_notes
 from ..literal import parse_rotation
 from ..table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
@@ -11,6 +14,7 @@ from .runtime import (
     emit,
     emit_rotations,
     read_rotations,
+    representation_blocks,
     representation_names,
     wants_stream,
 )
@@ -42,8 +46,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     are read from stdin and warnings name their lines.
     """
     reporter = Reporter(settings)
-    conv = settings.conv
-    tol = gimbal_tol if conv.degrees else np.radians(gimbal_tol)
+    conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
+    writes_euler = "euler" in targets
     if wants_stream(rotations):
         from .streaming import quats_of, run_rows  # only streams pay for the reader
 
@@ -53,61 +57,46 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
 
         def step(layout, values):
             q, warnings = quats_of(layout, values, conv)
-            if layout.kind == "euler" and layout.seq != conv.seq:
+            if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
                 rotation = values[:, 1:] if layout.has_time else values
-                warnings += [(i, m) for i, m in gimbal_notes(rotation, layout.seq, tol, None, conv.degrees, "input ")]
-            angles, degenerate = euler_from_quat(q, seq=conv.seq, degrees=conv.degrees, return_degenerate=True)
-            warnings += gimbal_notes(angles, conv.seq, tol, degenerate, conv.degrees)
+                warnings += gimbal_notes(rotation, layout.seq, conv, what="input ")
+            blocks, notes = representation_blocks(q, targets, conv)
             if unwrapper is not None:
-                angles = unwrapper(angles)
-            return [Block("euler", representation_names(["euler"], conv), angles, seq=conv.seq)], warnings
+                for block in blocks:
+                    if block.kind == "euler":
+                        block.values = unwrapper(block.values)
+            return blocks, warnings + notes
 
         run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(["euler"], conv), step=step,
+                 names_for=lambda layout: representation_names(targets, conv), step=step,
                  stateless=unwrapper is None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
     q = read_rotations(rotations, settings, reporter)
-    for i, text in enumerate(rotations):
-        lit = parse_rotation(text)
-        seq = lit.seq or conv.input_seq
-        # In the output's own sequence the result's warning says the same.
-        if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
-            for _, message in gimbal_notes(np.array([lit.numbers]), seq, tol, None, conv.degrees, "input "):
-                reporter.warn(f"{argument_label(i)}: {message}")
-    seqs = SEQUENCES if all_seqs else (conv.seq,)
+    if writes_euler or all_seqs:
+        for i, text in enumerate(rotations):
+            lit = parse_rotation(text)
+            seq = lit.seq or conv.input_seq
+            # In the output's own sequence the result's warning says the same.
+            if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
+                for note in gimbal_notes(np.array([lit.numbers]), seq, conv, what="input "):
+                    reporter.note(argument_label(i), note)
+    if not all_seqs:
+        emit_rotations(q, targets, settings, reporter)
+        return
     results = {}
-    for seq in seqs:
-        angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
-        results[seq] = angles
-        for i, message in gimbal_notes(angles, seq, tol, degenerate, conv.degrees):
-            reporter.warn(f"{argument_label(i)}: {message}")
-    if all_seqs:
-        rows = [[seq] for _ in range(len(q)) for seq in seqs]
-        stacked = np.array([results[seq][i] for i in range(len(q)) for seq in seqs])
-        emit([Block("text", ["seq"], rows), Block("angles", ["angle1", "angle2", "angle3"], stacked)], settings)
-    else:
-        emit_rotations(q, targets, settings)
-
-
-def gimbal_notes(angles, seq: str, tol: float, degenerate, degrees: bool, what: str = "") -> list[tuple[int, str]]:
-    """(row, message) for each row of Euler angles (N, 3) within ``tol`` of
-    gimbal lock, or where the decomposition was degenerate."""
-    margin = gimbal_margin(angles, seq=seq, degrees=degrees)
-    near = margin <= tol
-    if degenerate is not None:
-        near |= degenerate
-    unit = "°" if degrees else " rad"
-    lock = "0° or 180°" if is_proper(seq) else "±90°"
-    notes = []
-    for i in np.flatnonzero(near):
-        message = (f"{what}near gimbal lock ({seq}): middle angle {seq[1]}2 = {float(angles[i, 1]):.6g}{unit}, "
-                   f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
-        if degenerate is not None and degenerate[i]:
-            message += "; at lock only their sum is defined, so the third angle is set to 0"
-        notes.append((int(i), message))
-    return notes
+    for seq in SEQUENCES:
+        results[seq], notes = euler_with_notes(q, conv, seq)
+        for note in notes:
+            reporter.note(argument_label(note.row), note)
+    rows = [[seq] for _ in range(len(q)) for seq in SEQUENCES]
+    stacked = np.array([results[seq][i] for i in range(len(q)) for seq in SEQUENCES])
+    blocks = [Block("text", ["seq"], rows), Block("angles", ["angle1", "angle2", "angle3"], stacked)]
+    if len(q) > 1:  # which input each row belongs to
+        numbers = np.repeat(np.arange(1.0, len(q) + 1), len(SEQUENCES))[:, None]
+        blocks.insert(0, Block("input", ["input"], numbers))
+    emit(blocks, settings, label=lambda row: argument_label(row // len(SEQUENCES)))
 
 
 class Unwrapper:

@@ -2,7 +2,8 @@ import click
 import numpy as np
 
 from ..literal import LiteralError, parse_numbers
-from ..quaternion import InvalidRotationError, conjugate, rotate_points
+from ..matrix import rotate_points
+from ..quaternion import InvalidRotationError, conjugate
 from ..table import Block
 from .options import QuatcliCommand, shared_options, stream_options
 from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream

@@ -70,11 +70,22 @@ def wants_stream(args: Sequence[str]) -> bool:
 
 class Reporter:
     """The one way to warn: ``quatcli: warning: …`` on stderr,
-    silenced by --quiet, turned into an error (exit 1) by --strict."""
+    silenced by --quiet, turned into an error (exit 1) by --strict.
+
+    A warning that repeats row after row (a :class:`~quatcli.kinds.Note`
+    with a topic) is written for its first :attr:`SHOWN` rows; the rest are
+    counted, and one line at the end says how many more there were and the
+    worst of them (SPEC §6)."""
+
+    SHOWN = 5
 
     def __init__(self, settings: Settings):
         self.quiet = settings.quiet
         self.strict = settings.strict
+        self._topics: dict[str, list] = {}  # topic: [count, worst figure, shown, where]
+        ctx = click.get_current_context(silent=True)
+        if ctx is not None:
+            ctx.call_on_close(self.summarise)
 
     def warn(self, message: str, *, strict_applies: bool = True, always: bool = False) -> None:
         """``strict_applies=False`` for the reports of --on-error skip, which
@@ -84,6 +95,26 @@ class Reporter:
             raise DataError(f"{message} (--strict makes warnings errors)")
         if always or not self.quiet:
             click.echo(f"quatcli: warning: {message}", err=True)
+
+    def note(self, where: str, note: kinds.Note) -> None:
+        """A row's warning, ``where`` naming the row (``line 12``)."""
+        if note.topic is None:
+            self.warn(f"{where}: {note.message}")
+            return
+        seen = self._topics.setdefault(note.topic, [0, -np.inf, "", ""])
+        seen[0] += 1
+        if seen[0] <= self.SHOWN:
+            self.warn(f"{where}: {note.message}")
+        elif note.figure > seen[1]:
+            seen[1:] = [note.figure, note.shown, where]
+
+    def summarise(self) -> None:
+        for topic, (n, _, shown, where) in self._topics.items():
+            more = n - self.SHOWN
+            if more > 0 and not self.quiet:
+                worst = f", worst {shown} at {where}" if shown else f", the worst at {where}" if where else ""
+                click.echo(f"quatcli: warning: {more:,} more {topic}{worst}", err=True)
+        self._topics.clear()
 
 
 def argument_label(i: int) -> str:
@@ -132,15 +163,17 @@ def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter)
         groups.setdefault((kind, seq, len(lit.numbers)), []).append(i)
         rows.append(lit.numbers)
     out = np.empty((len(texts), 4))
+    notes: list[tuple[int, kinds.Note]] = []
     for (kind, seq, _), members in groups.items():
         values = np.array([rows[i] for i in members], dtype=np.float64).reshape(len(members), -1)
         try:
             q, warnings = kinds.to_quat(kind, values, settings.conv, seq=seq)
         except InvalidRotationError as exc:
             raise DataError(f"{argument_label(members[exc.rows[0]])}: {exc.reasons[0]}") from None
-        for row, message in warnings:
-            reporter.warn(f"{argument_label(members[row])}: {message}")
+        notes += [(members[n.row], n) for n in warnings]
         out[members] = q
+    for i, note in sorted(notes, key=lambda pair: pair[0]):
+        reporter.note(argument_label(i), note)
     return out
 
 
@@ -179,19 +212,41 @@ def representation_names(targets: Sequence[str], conv: kinds.Conventions) -> lis
 
 
 def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
-                          hemisphere: Hemisphere | None = None) -> list[Block]:
-    blocks = []
+                          hemisphere: Hemisphere | None = None) -> tuple[list[Block], kinds.Warnings]:
+    """The output blocks of unit quaternions in the asked representations,
+    and the warnings writing them deserves (Euler angles near gimbal lock)."""
+    blocks, notes = [], []
     for kind in targets:
         if kind == "quat" and hemisphere is not None:
             values = hemisphere(q)
             values = to_scalar_last(values) if conv.scalar_last else values
+        elif kind == "euler":
+            values, notes = kinds.euler_with_notes(q, conv)
         else:
             values = kinds.from_quat(kind, q, conv)
         blocks.append(Block(kind, kinds.columns(kind, conv), values, seq=conv.seq))
-    return blocks
+    return blocks, notes
 
 
-def emit(blocks: Sequence[Block], settings: Settings) -> None:
+def check_finite(blocks: Sequence[Block]) -> None:
+    """No NaN or inf is ever written (SPEC §6): InvalidRotationError names
+    the rows whose results overflowed."""
+    numeric = [b.values for b in blocks if b.kind != "text" and len(b)]
+    if not numeric:
+        return
+    bad = ~np.isfinite(np.hstack(numeric)).all(axis=1)
+    if bad.any():
+        raise InvalidRotationError.where(bad, lambda i: "the result overflows float64 (it would be written as inf "
+                                                         "or NaN): the input's magnitude is too large")
+
+
+def emit(blocks: Sequence[Block], settings: Settings, label=argument_label) -> None:
+    """Write a result of arguments; a row whose result overflowed is an
+    error naming it, ``label(row)``."""
+    try:
+        check_finite(blocks)
+    except InvalidRotationError as exc:
+        raise DataError(f"{label(int(exc.rows[0]))}: {exc.reasons[0]}") from None
     fmt = settings.output_format
     if fmt == "table":
         from ..render import print_table
@@ -201,14 +256,21 @@ def emit(blocks: Sequence[Block], settings: Settings) -> None:
         write(sys.stdout, blocks, fmt, settings.precision, with_header=settings.header)
 
 
-def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, leading: Sequence[Block] = (),
-                   hemisphere: Hemisphere | None = None) -> None:
-    """Write rotations in the asked representations; ``--to all`` on a
-    terminal shows one panel per rotation instead."""
+def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, reporter: Reporter,
+                   leading: Sequence[Block] = (), hemisphere: Hemisphere | None = None, label=argument_label) -> None:
+    """Write rotations in the asked representations, warning as writing them
+    deserves (``label(row)`` names a row); ``--to all`` on a terminal shows
+    one panel per rotation instead."""
     if tuple(targets) == KINDS and settings.fmt in (None, "table") and sys.stdout.isatty():
+        _, notes = kinds.euler_with_notes(q, settings.conv)
+        for note in notes:
+            reporter.note(label(note.row), note)
         panels(q, settings)
         return
-    emit([*leading, *representation_blocks(q, targets, settings.conv, hemisphere)], settings)
+    blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere)
+    for note in notes:
+        reporter.note(label(note.row), note)
+    emit([*leading, *blocks], settings, label)
 
 
 def panels(q: FloatArray, settings: Settings) -> None:
@@ -221,8 +283,7 @@ def panels(q: FloatArray, settings: Settings) -> None:
     for kind in KINDS:
         values = format_numbers(kinds.from_quat(kind, q, conv), settings.precision)
         sections.append((kind, kinds.columns(kind, conv), values))
-    turn = angle(q)
-    angles = format_numbers((np.degrees(turn) if conv.degrees else turn)[:, None], settings.precision)
+    angles = format_numbers(angle(q, degrees=conv.degrees)[:, None], settings.precision)
     titles, bodies = [], []
     for i in range(len(q)):
         lines = [("angle", angles[i][0] + unit)]

@@ -62,8 +62,9 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
     q = read_rotations([start, end], settings, reporter)
     if not long_path and ambiguous(q[0], q[1]):
         reporter.warn("the two rotations are 180° apart: no unique shortest path, took the one their signs give")
-    out = slerp_core(q[0], q[1], t, shortest=not long_path)
-    emit_rotations(out, targets, settings, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere)
+    out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
+    emit_rotations(out, targets, settings, reporter, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere,
+                   label=lambda row: f"t = {t[row]:g}")
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
@@ -92,15 +93,18 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
 
     def emit(times, q):
         if len(times):
-            writer.write([Block("time", ["time"], times[:, None]), *representation_blocks(q, targets, conv, hemisphere)])
+            blocks, notes = representation_blocks(q, targets, conv, hemisphere)
+            for note in notes:
+                reporter.note(f"time {times[note.row]!r}", note)
+            writer.write([Block("time", ["time"], times[:, None]), *blocks])
 
     try:
         for raw in reader.chunks():
             chunk = parse(raw, layout)
             accounting.seen += len(chunk.lines)
             result = evaluate_chunk(chunk, layout, keys, strict=settings.strict, on_error=accounting.on_error)
-            for line, message in result.warnings:
-                reporter.warn(f"line {line}: {message}")
+            for line, note in result.warnings:
+                reporter.note(f"line {line}", note)
             if result.rows:
                 times, q = result.blocks[0].values[:, 0], result.blocks[1].values
                 if first_time is None:
@@ -122,7 +126,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
                     if not (result.bad and accounting.on_error == "fail"):
                         samples = samples[samples < seg_t[-1]]
                     next_sample += len(samples)
-                    emit(samples, resample(seg_t, seg_q, samples, shortest=not long_path))
+                    emit(samples, resample(seg_t, seg_q, samples, shortest=not long_path, canonical=False))
                 last = (times[-1], q[-1], int(result.lines[-1]))
                 keys.last_time = last[0]
             for line, message in result.bad:  # after the good samples before them are out
@@ -132,7 +136,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         if at is not None:
             try:
                 q = resample(np.concatenate(kept_t), np.concatenate(kept_q), at, extrapolate=extrapolate,
-                             shortest=not long_path)
+                             shortest=not long_path, canonical=False)
             except ValueError as exc:
                 raise DataError(f"--at: {exc}") from None
             emit(at, q)

@@ -19,11 +19,12 @@ from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
 from ..table import Block, cells, format_lines, json_objects
-from .runtime import DataError, Reporter, Settings, StreamOptions, representation_blocks, representation_names
+from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
+                      representation_names)
 
 #: What a row-wise step returns for the n good rows it was given: the output
-#: blocks, and warnings as (row index, message).
-Processed = tuple[list[Block], list[tuple[int, str]]]
+#: blocks, and warnings (:class:`~quatcli.kinds.Note`, by row index).
+Processed = tuple[list[Block], kinds.Warnings]
 
 
 def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[RowReader, Layout] | tuple[RowReader, None]:
@@ -161,8 +162,11 @@ class RowAccounting:
 
     def finish(self) -> None:
         if self.skipped:
-            self.reporter.warn(f"skipped {self.skipped} bad row{'s' if self.skipped != 1 else ''} "
-                               f"of {self.seen}", strict_applies=False, always=True)
+            self.reporter.warn(f"skipped {self.skipped:,} bad row{'s' if self.skipped != 1 else ''} "
+                               f"of {self.seen:,}", strict_applies=False, always=True)
+            if self.reporter.strict:
+                raise DataError(f"{self.skipped:,} row{'s were' if self.skipped != 1 else ' was'} skipped "
+                                "(--strict makes that a failure)")
 
 
 def begin_stream(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
@@ -230,7 +234,8 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
         q, warnings = quats_of(layout, values, settings.conv)
         if transform is not None:
             q = transform(q)
-        return representation_blocks(q, targets, settings.conv, hemisphere), warnings
+        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere)
+        return blocks, warnings + notes
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: representation_names(targets, settings.conv), step=step,
@@ -279,11 +284,11 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
 @dataclass
 class ChunkResult:
     """What became of a chunk's rows: the blocks to write (in row order),
-    warnings and bad rows as (line, message), in line order."""
+    warnings as (line, note) and bad rows as (line, message), in line order."""
 
     blocks: list[Block]
     rows: int
-    warnings: list[tuple[int, str]]
+    warnings: list[tuple[int, kinds.Note]]
     bad: list[tuple[int, str]]
     lines: np.ndarray  # of the rows in ``blocks``
 
@@ -299,19 +304,20 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
         good = np.flatnonzero(ok)
         try:
             blocks, warnings = step(layout, chunk.values[good]) if len(good) else ([], [])
+            check_finite(blocks)
             break
         except InvalidRotationError as exc:  # names every bad row: retry without them
             for row, reason in zip(exc.rows, exc.reasons):
                 bad[int(good[row])] = reason
             ok[good[exc.rows]] = False
-    warned: dict[int, list[str]] = {}
+    warned: dict[int, list[kinds.Note]] = {}
     keep = np.ones(len(good), dtype=bool)
-    for row, message in warnings:
+    for note in sorted(warnings, key=lambda n: n.row):
         if strict:
-            bad[int(good[row])] = message + " (--strict makes warnings errors)"
-            keep[row] = False
+            bad.setdefault(int(good[note.row]), note.message + " (--strict makes warnings errors)")
+            keep[note.row] = False
         else:
-            warned.setdefault(int(good[row]), []).append(message)
+            warned.setdefault(int(good[note.row]), []).append(note)
     # Everything up to the first bad row is written before that row is
     # reported, so a failure loses nothing good.
     first_bad = min(bad) if bad else None
@@ -330,8 +336,8 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
     """Report a chunk's warnings, write its rows, then account for its bad rows
     (which stops the stream under --on-error fail)."""
-    for line, message in result.warnings:
-        accounting.reporter.warn(f"line {line}: {message}")
+    for line, note in result.warnings:
+        accounting.reporter.note(f"line {line}", note)
     if rendered is not None:
         writer.write_rendered(rendered)
     elif result.rows:
