@@ -148,15 +148,74 @@ def resample(
     return finish(unit_slerp(k[segment], k[segment + 1], local, shortest=shortest), canonical=canonical)
 
 
+def _decimals(x: float) -> int | None:
+    """Decimals of x as written in its shortest form ("0.01" → 2), or None
+    when that form has an exponent or more digits than float64 holds."""
+    text = repr(float(x))
+    if "e" in text or "n" in text:
+        return None
+    whole, _, fraction = text.partition(".")
+    fraction = fraction.rstrip("0")
+    return len(fraction) if len(whole.lstrip("-0")) + len(fraction) <= 15 else None
+
+
+class Grid:
+    """Sample times start + k·step (or start + k/fps), k = 0, 1, …, each
+    computed from k, never accumulated, so the millionth sample is as exact
+    as the first. When start and step are short decimals (0.01, epoch
+    seconds with milliseconds) the times are rounded to their decimals:
+    ``1700000000 + 5·0.01`` is ``1700000000.05``, the float the user means.
+
+    A time within a few ulp of an end counts as on it, so keys at epoch
+    seconds or nanosecond stamps never lose their last sample to rounding
+    (issue 14: ``(end − start)·fps`` = 4.99999523 had dropped the last frame).
+
+    >>> g = Grid(1700000000.0, step=0.01)
+    >>> g.count_until(1700000000.05), g.times(4, 6).tolist()
+    (6, [1700000000.04, 1700000000.05])
+    """
+
+    def __init__(self, start: float, *, step: float | None = None, fps: float | None = None):
+        if (step is None) == (fps is None) or not (step or fps) > 0:
+            raise ValueError(f"Expected one positive step or fps, got step={step}, fps={fps}")
+        self.start = float(start)
+        self.step, self.fps = step, fps
+        self.spacing = step if step is not None else 1.0 / fps
+        decimals = [_decimals(self.start), _decimals(step) if step is not None else _decimals(1.0 / fps)]
+        self.decimals = None if None in decimals else max(decimals)
+
+    def times(self, first: int, stop: int) -> FloatArray:
+        """The times of samples first, …, stop − 1."""
+        k = np.arange(first, stop, dtype=np.float64)
+        t = self.start + (k * self.step if self.step is not None else k / self.fps)
+        if self.decimals is not None and self.decimals:
+            t = np.round(t, self.decimals)
+        return t
+
+    def _slack(self, end: float) -> float:
+        return 8 * float(np.spacing(max(abs(self.start), abs(end), 1.0)))
+
+    def count_until(self, end: float, *, inclusive: bool = True) -> int:
+        """How many samples fall at or before ``end`` (within rounding), or
+        strictly before it (less than the rounding) with ``inclusive=False``."""
+        if not np.isfinite(end) or end < self.start - self._slack(end):
+            return 0
+        slack = self._slack(end) * (1 if inclusive else -1)
+        k = int(np.floor((end - self.start) / self.spacing))
+        while self.times(k + 1, k + 2)[0] <= end + slack:
+            k += 1
+        while k >= 0 and self.times(k, k + 1)[0] > end + slack:
+            k -= 1
+        return k + 1
+
+
 def grid(start: float, stop: float, step: float) -> FloatArray:
     """start, start + step, … up to and including ``stop`` where it falls on
-    the grid (within a millionth of a step, so 0.1-second steps reach 1.0).
+    the grid (within rounding, see :class:`Grid`); the last sample is
+    ``stop`` itself when it stands for it.
 
-    >>> grid(0.0, 1.0, 0.25).tolist()
-    [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> grid(0.0, 1.0, 0.25).tolist(), grid(0.0, 0.3, 0.1).tolist()
+    ([0.0, 0.25, 0.5, 0.75, 1.0], [0.0, 0.1, 0.2, 0.3])
     """
-    if not step > 0:
-        raise ValueError(f"Expected a positive step, got {step}")
-    count = int(np.floor((stop - start) / step + 1e-6)) + 1
-    # The last sample may round past stop; it stands for stop itself.
-    return np.minimum(start + step * np.arange(max(count, 0)), stop)
+    g = Grid(start, step=step)
+    return np.minimum(g.times(0, g.count_until(stop)), stop)

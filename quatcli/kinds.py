@@ -25,6 +25,7 @@ from .matrix import (
     unit_matrix,
 )
 from .quaternion import (
+    UNIT_ULPS,
     FloatArray,
     InvalidRotationError,
     canonical_sign,
@@ -88,23 +89,28 @@ def kind_for_count(n: int) -> str | None:
 
 def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     """Column names of a representation, as written in headers and read back.
+    With radians, angle columns carry their unit (SPEC §5), so that the
+    next quatcli in a pipe reads them as radians.
 
     >>> columns("euler", Conventions(seq="ZYX"))
     ['Z1', 'Y2', 'X3']
     >>> columns("quat", Conventions(scalar_last=True))
     ['qx', 'qy', 'qz', 'qw']
+    >>> columns("axis-angle", Conventions(degrees=False))
+    ['ax', 'ay', 'az', 'angle[rad]']
     """
+    unit = "" if conv.degrees else "[rad]"
     if kind == "quat":
         return ["qx", "qy", "qz", "qw"] if conv.scalar_last else ["qw", "qx", "qy", "qz"]
     if kind == "matrix":
         return [f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
     if kind == "axis-angle":
-        return ["ax", "ay", "az", "angle"]
+        return ["ax", "ay", "az", f"angle{unit}"]
     if kind == "rotvec":
-        return ["rx", "ry", "rz"]
+        return [f"rx{unit}", f"ry{unit}", f"rz{unit}"]
     if kind == "euler":
         s = seq or conv.seq
-        return [f"{letter}{n}" for n, letter in enumerate(s, start=1)]
+        return [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
     raise ValueError(f"unknown kind {kind!r}")
 
 
@@ -123,7 +129,8 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
         warnings += [Note(int(i), f"quaternion norm is {norms[i]:.9g}, not 1: normalised", "rows had a non-unit norm",
                           float(off[i]), f"{norms[i]:.9g}")
                      for i in np.flatnonzero(off > conv.norm_tol)]
-        return q / norms[:, None], warnings
+        # Unit to the last ulps: kept as written, so exact output reads back identical.
+        return np.where((off > UNIT_ULPS)[:, None], q / norms[:, None], q), warnings
     if kind == "matrix":
         if values.shape[1] == 16:
             R, translation, ok = split_homogeneous(values.reshape(-1, 4, 4))

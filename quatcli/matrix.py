@@ -186,7 +186,7 @@ def nearest_rotation(R: ArrayLike) -> FloatArray:
     finite = np.isfinite(flat).all(axis=(-2, -1))
     u, sv, vt = np.linalg.svd(np.where(finite[:, None, None], flat, np.eye(3)))
     singular = sv[:, 2] <= SINGULAR_RATIO * sv[:, 0]
-    det = np.linalg.det(flat * finite[:, None, None])
+    det = np.linalg.det(np.where(finite[:, None, None], flat, np.eye(3)))
     bad = ~finite | singular | (det < 0)
     if bad.any():
         def describe(i: int) -> str:

@@ -17,22 +17,45 @@ POINT_NAMES = ("x", "y", "z")
 _UNIT = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
 
 
+MATRIX_NAMES = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+AXIS_ANGLE_NAMES = ("ax", "ay", "az", "angle")
+ROTVEC_NAMES = ("rx", "ry", "rz")
+#: Names of a keyframe's time, in the order they are looked for.
+TIME_NAMES = ("time", "t", "timestamp", "stamp", "%time")
+_EULER_NAME = re.compile(r"^[XYZxyz][123]$")
+#: Names quatcli writes or knows beside the rotations: a line holding one is a header.
+OTHER_NAMES = frozenset(("yaw", "pitch", "roll", "input", "seq", "angle1", "angle2", "angle3", "tx", "ty", "tz"))
+
+
 def split_unit(name: str) -> tuple[str, str | None]:
-    """A column name without its unit suffix, lower case, and the unit.
+    """A column name without its unit suffix (case kept), and the unit in
+    lower case.
 
     >>> split_unit("Z1[rad]"), split_unit(" angle (deg) "), split_unit("qw")
-    (('z1', 'rad'), ('angle', 'deg'), ('qw', None))
+    (('Z1', 'rad'), ('angle', 'deg'), ('qw', None))
     """
     text = name.strip().strip('"').strip()
     m = _UNIT.match(text)
     if m and m.group(1):
-        return m.group(1).lower(), m.group(2).lower() or None
-    return text.lower(), None
+        return m.group(1), m.group(2).lower() or None
+    return text, None
 
 
 def key(name: str) -> str:
     """The name as matching sees it: lower case, unit dropped."""
-    return split_unit(name)[0]
+    return split_unit(name)[0].lower()
+
+
+def is_known(name: str) -> bool:
+    """A name quatcli writes or maps without flags (SPEC §4, §5).
+
+    >>> is_known("QW"), is_known("Z1[rad]"), is_known("timestamp"), is_known("a1")
+    (True, True, True, False)
+    """
+    k = key(name)
+    return (any(k in group for group in QUAT_NAMES) or k in MATRIX_NAMES or k in AXIS_ANGLE_NAMES
+            or k in ROTVEC_NAMES or k in TIME_NAMES or k in OTHER_NAMES
+            or bool(_EULER_NAME.match(split_unit(name)[0])))
 
 
 def find(names: list[str], wanted: tuple[str, ...]) -> list[int] | None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import names as _names
 from .euler import SEQUENCES
 from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
@@ -24,14 +25,14 @@ from .quaternion import FloatArray
 #: only very short lines reach it): memory stays flat whatever the input.
 CHUNK_ROWS = 65536
 
-_QUAT_NAMES = (("qw", "qx", "qy", "qz"), ("w", "x", "y", "z"), ("q_w", "q_x", "q_y", "q_z"))
 _NAMES = {
-    "matrix": tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)),
-    "axis-angle": ("ax", "ay", "az", "angle"),
-    "rotvec": ("rx", "ry", "rz"),
+    "matrix": _names.MATRIX_NAMES,
+    "axis-angle": _names.AXIS_ANGLE_NAMES,
+    "rotvec": _names.ROTVEC_NAMES,
 }
 _EULER_NAME = re.compile(r"^([XYZxyz])([123])$")
-_TIME_NAMES = ("time", "t")
+#: Which columns of each kind hold angles, whose unit a header may name.
+_ANGLE_COLUMNS = {"euler": (0, 1, 2), "axis-angle": (3,), "rotvec": (0, 1, 2)}
 
 
 class StreamError(ValueError):
@@ -49,7 +50,9 @@ class Layout:
     """Where things are in each row. ``value_columns`` are the numeric
     columns the command reads, in the order it wants them (time first for
     keyframes, then the rotation's components, or the point's x, y, z);
-    ``passthrough`` the others, written back unchanged in their places."""
+    ``passthrough`` the others, written back unchanged in their places.
+    ``degrees`` is the unit the header names for the angle columns (None:
+    the command line's)."""
 
     delimiter: str | None  # None: runs of whitespace
     n_fields: int
@@ -59,12 +62,21 @@ class Layout:
     value_columns: list[int]
     has_time: bool = False
     passthrough: list[int] = field(default_factory=list)
+    degrees: bool | None = None
 
     @property
     def insert_at(self) -> int:
         """Where the output's own columns go among the passthrough ones."""
         first = min(self.value_columns[1:] if self.has_time else self.value_columns, default=0)
         return sum(1 for c in self.passthrough if c < first)
+
+    def column_name(self, index: int) -> str:
+        """How a message names a column: its header name, or its position."""
+        return f"column {self.header[index]!r}" if self.header else f"column {index + 1}"
+
+    @property
+    def time_name(self) -> str:
+        return self.column_name(self.value_columns[0]) if self.has_time else ""
 
 
 def detect_delimiter(line: str) -> str | None:
@@ -89,22 +101,38 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def is_header(fields: list[str]) -> bool:
-    """A first line with any non-numeric field is a header."""
-    return any(not _is_number(f) for f in fields)
+def is_header(fields: list[str], following: list[str] | None) -> bool:
+    """SPEC §4: the first line is a header when it holds a known column
+    name, or when a field that is a number in the next data line is not a
+    number in it; so a data row is never taken for a header. A line with
+    numbers in it is data even when a label in it is a known name (a row
+    labelled ``t``); a first line with nothing after it is a header only if
+    it holds no number at all."""
+    has_number = any(_is_number(f) for f in fields)
+    if not has_number and any(_names.is_known(f) for f in fields):
+        return True
+    if following is None:
+        return not has_number
+    return len(following) == len(fields) and any(
+        _is_number(b) and not _is_number(a) for a, b in zip(fields, following))
 
 
-def _find(names: list[str], wanted: tuple[str, ...], *, case: bool = False) -> list[int] | None:
-    index = {(n if case else n.lower()): i for i, n in enumerate(names)}
-    if all(w in index for w in wanted):
-        return [index[w] for w in wanted]
+def comment_header(comment: str | None, delimiter: str | None, n_fields: int) -> list[str] | None:
+    """The names in the last comment line before the data (TUM's ``#
+    timestamp tx ty tz qx qy qz qw``, EuRoC's ``#timestamp, p_RS_R_x [m],
+    …``), when it names as many columns as the rows have and one is known."""
+    if comment is None:
+        return None
+    names = split(comment.lstrip()[1:], delimiter)
+    if len(names) == n_fields and any(_names.is_known(n) for n in names):
+        return names
     return None
 
 
 def _find_euler(names: list[str]) -> tuple[list[int], str] | None:
     by_position: dict[int, tuple[int, str]] = {}
     for i, name in enumerate(names):
-        m = _EULER_NAME.match(name)
+        m = _EULER_NAME.match(_names.split_unit(name)[0])
         if m:
             by_position.setdefault(int(m.group(2)), (i, m.group(1)))
     if len(by_position) == 3:
@@ -112,9 +140,9 @@ def _find_euler(names: list[str]) -> tuple[list[int], str] | None:
         seq = "".join(letters)
         if seq in SEQUENCES:
             return list(cols), seq
-    lower = [n.lower() for n in names]
-    if all(n in lower for n in ("yaw", "pitch", "roll")):
-        return [lower.index("yaw"), lower.index("pitch"), lower.index("roll")], "ZYX"
+    found = _names.find(names, ("yaw", "pitch", "roll"))
+    if found:
+        return found, "ZYX"
     return None
 
 
@@ -125,18 +153,17 @@ def _rotation_from_header(names: list[str], kind: str | None, conv: Conventions)
         if kind not in (None, candidate):
             continue
         if candidate == "quat":
-            for names4 in _QUAT_NAMES:
-                cols = _find(names, names4)
-                if cols:
-                    # Reading follows the output's order switch, so hand the
-                    # columns over in the order --scalar-last expects.
-                    return "quat", cols[1:] + cols[:1] if conv.scalar_last else cols, None
+            cols = _names.quat_columns(names)
+            if cols:
+                # Reading follows the output's order switch, so hand the
+                # columns over in the order --scalar-last expects.
+                return "quat", cols[1:] + cols[:1] if conv.scalar_last else cols, None
         elif candidate == "euler":
             found = _find_euler(names)
             if found:
                 return "euler", found[0], found[1]
         else:
-            cols = _find(names, _NAMES[candidate])
+            cols = _names.find(names, _NAMES[candidate])
             if cols:
                 return candidate, cols, None
     return None
@@ -162,21 +189,80 @@ def _kind_by_count(n: int, source_kind: str | None) -> str:
                       "or name its columns with --columns and its kind with --from")
 
 
-def _resolve_columns(spec: str, header: list[str] | None, n_fields: int) -> list[int]:
+def _resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: str = "--columns") -> list[int]:
     cols = []
+    keys = [_names.key(h) for h in header] if header else []
     for item in (s.strip() for s in spec.split(",") if s.strip()):
         if item.isdigit():
             i = int(item) - 1
             if not 0 <= i < n_fields:
-                raise StreamError(f"--columns: column {item} does not exist, the rows have {n_fields}", usage=True)
+                raise StreamError(f"{option}: column {item} does not exist, the rows have {n_fields}", usage=True)
         elif header and item in header:
             i = header.index(item)
+        elif header and _names.key(item) in keys:
+            i = keys.index(_names.key(item))
         else:
-            raise StreamError(f"--columns: no column named {item!r}" +
+            raise StreamError(f"{option}: no column named {item!r}" +
                               (f" (the header has {', '.join(header)})" if header else " (the input has no header)"),
                               usage=True)
         cols.append(i)
     return cols
+
+
+def _named_columns(spec: str, picked: list[int], header: list[str] | None, source_kind: str | None,
+                   conv: Conventions) -> tuple[str, list[int], str | None] | None:
+    """--columns given by names that name a rotation keep their meaning:
+    ``--columns qx,qy,qz,qw`` is x, y, z, w whatever the flags' order."""
+    items = [s.strip() for s in spec.split(",") if s.strip()]
+    if not header or any(i.isdigit() for i in items):
+        return None
+    named = _rotation_from_header([header[c] for c in picked], source_kind, conv)
+    if named is None or len(named[1]) != len(picked):
+        return None
+    kind, local, seq = named
+    return kind, [picked[i] for i in local], seq
+
+
+def _header_unit(header: list[str] | None, kind: str | None, columns: list[int], conv: Conventions) -> bool | None:
+    """The angle unit the header's suffixes name (``Z1[rad]``), True for
+    degrees, or None when they name none; a unit that contradicts
+    --radians, or two units in one rotation, is bad usage."""
+    if not header or kind not in _ANGLE_COLUMNS:
+        return None
+    units = {_names.split_unit(header[columns[i]])[1] for i in _ANGLE_COLUMNS[kind]} - {None}
+    units = {"deg" if u in ("deg", "degree", "degrees", "°") else "rad" if u in ("rad", "radian", "radians") else u
+             for u in units}
+    units &= {"deg", "rad"}
+    if not units:
+        return None
+    if len(units) > 1:
+        raise StreamError("the header names both degrees and radians for one rotation's angles", usage=True)
+    degrees = units == {"deg"}
+    if not conv.degrees and degrees:
+        raise StreamError("the header says the angles are in degrees ([deg]) but --radians says radians: "
+                          "drop --radians, or fix the header", usage=True)
+    return degrees
+
+
+def _time_column(header: list[str] | None, n: int, rotation: list[int], time_column: str | None,
+                 candidates: list[int] | None = None) -> int:
+    """The keyframes' time: --time-column, else a column named as a time,
+    else the first (numeric) column not used by the rotation."""
+    if time_column is not None:
+        picked = _resolve_columns(time_column, header, n, "--time-column")
+        if len(picked) != 1:
+            raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
+        return picked[0]
+    if header:
+        for name in _names.TIME_NAMES:
+            found = _names.find(header, (name,)) or _names.find(header, (f"field.header.{name}",))
+            if found:
+                return found[0]
+    rest = [i for i in (range(n) if candidates is None else candidates) if i not in rotation]
+    if not rest:
+        raise StreamError("keyframes need a time column besides the rotation: none is left "
+                          "(name it with --time-column)", usage=True)
+    return rest[0]
 
 
 def make_layout(
@@ -188,15 +274,14 @@ def make_layout(
     conv: Conventions,
     source_kind: str | None,
     columns: str | None,
+    time_column: str | None = None,
 ) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags. ``role`` is ``"rotation"``, ``"keyframes"`` (a time, then a
     rotation) or ``"points"`` (x, y, z)."""
     n = len(header) if header else len(first)
     time_col: list[int] = []
-    if role == "keyframes":
-        found = _find(header, ("time",)) or _find(header, ("t",)) if header else None
-        time_col = found or [0]
+    degrees = None
     if columns:
         picked = _resolve_columns(columns, header, n)
         if role == "points":
@@ -204,13 +289,19 @@ def make_layout(
                 raise StreamError(f"--columns: points need 3 columns x,y,z, given {len(picked)}", usage=True)
             kind, seq = None, None
         else:
-            kind = _kind_by_count(len(picked), source_kind)
-            seq = conv.input_seq if kind == "euler" else None
+            named = _named_columns(columns, picked, header, source_kind, conv)
+            if named:
+                kind, picked, seq = named
+                if kind == "euler" and conv.in_seq:
+                    seq = conv.in_seq
+            else:
+                kind = _kind_by_count(len(picked), source_kind)
+                seq = conv.input_seq if kind == "euler" else None
             if len(picked) not in count(kind):
                 raise StreamError(f"--columns: {kind} needs {' or '.join(map(str, count(kind)))} columns, "
                                   f"given {len(picked)}", usage=True)
     elif role == "points":
-        found = _find(header, ("x", "y", "z")) if header else None
+        found = _names.find(header, _names.POINT_NAMES) if header else None
         if found is None and n != 3:
             raise StreamError(f"cannot tell the point in rows of {n} fields: expected x,y,z columns "
                               "(a header naming x, y, z, or --columns)")
@@ -222,18 +313,36 @@ def make_layout(
             if kind == "euler" and conv.in_seq:
                 seq = conv.in_seq
         else:
-            rest = [i for i in range(n) if i not in time_col]
+            if header and _names.find(header, _names.POINT_NAMES):
+                raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
+                                  "point's (to turn points, use quatcli rotate ROT), or name the rotation's "
+                                  "columns with --columns")
+            # Without a header, text in the first row (a label, an ISO time)
+            # is passed through and the rotation read from the numbers.
+            candidates = list(range(n)) if header else [i for i, f in enumerate(first) if _is_number(f)]
+            if role == "keyframes":
+                time_col = [_time_column(header, n, [], time_column, candidates)]
+            rest = [i for i in candidates if i not in time_col]
+            if not rest:
+                raise StreamError(f"the first row holds no numbers ({', '.join(first)}): expected a rotation "
+                                  "(a header line with known names is read as one; --no-header says there is none)")
             kind = _kind_by_count(len(rest), source_kind)
             if len(rest) not in count(kind):
                 raise StreamError(f"{kind} needs {' or '.join(map(str, count(kind)))} numbers a row, "
                                   f"the rows have {len(rest)} (name the columns with --columns)")
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
+    if role == "keyframes" and not time_col:
+        time_col = [_time_column(header, n, picked, time_column)]
+        if time_col[0] in picked:
+            raise StreamError(f"--time-column: column {time_col[0] + 1} is one of the rotation's", usage=True)
+    if role != "points":
+        degrees = _header_unit(header, kind, picked, conv)
     value_columns = time_col + picked
     # Other representations of the same rotation (quatcli's own --to all
     # output read back) would repeat stale column names: they are dropped.
     dropped = set(_all_rotation_columns(header, conv)) if header and role == "rotation" else set()
     passthrough = [] if role == "keyframes" else [i for i in range(n) if i not in value_columns and i not in dropped]
-    return Layout(delimiter, n, header, kind, seq, value_columns, bool(time_col), passthrough)
+    return Layout(delimiter, n, header, kind, seq, value_columns, bool(time_col), passthrough, degrees)
 
 
 @dataclass
@@ -339,6 +448,21 @@ def _excerpt(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit] + "…"
 
 
+def _first_row(raw: RawRows) -> tuple[int, str] | None:
+    """The line number and text of a block's first data row, if any,
+    without splitting a blob into strings."""
+    if raw.rows is not None:
+        return (int(raw.lines[0]), raw.rows[0]) if raw.rows else None
+    pos = 0
+    for offset in range(raw.count):
+        end = raw.blob.find(b"\n", pos)
+        line = raw.blob[pos:end].decode("utf-8", errors="replace").rstrip("\r")
+        pos = end + 1
+        if line.strip() and not line.lstrip().startswith("#"):
+            return raw.start + offset, line
+    return None
+
+
 class RowReader:
     """Reads a binary stream: skips comments and blank lines, finds the
     header, and yields the data rows in blocks with their line numbers.
@@ -348,16 +472,21 @@ class RowReader:
     instead of stopping the stream. ``line_buffered`` reads and yields one
     line at a time, for live pipes. Otherwise the stream is read in blocks of
     about 1 MB, and a block of only data lines is passed on as bytes, never
-    split into Python strings.
+    split into Python strings. ``no_header`` says the first line is data.
     """
 
     BLOCK_BYTES = 1 << 20
 
-    def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False):
+    def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False,
+                 no_header: bool = False):
         self.stream = stream
         self.chunk_rows = 1 if line_buffered else chunk_rows
         self.line_buffered = line_buffered
+        self.no_header = no_header
         self.header: list[str] | None = None
+        #: "# " when the header was the last comment line (TUM, EuRoC): the
+        #: output header is then written as a comment too.
+        self.header_prefix = ""
         self.delimiter: str | None = None
         self.first_line = 0  # the line number of the first data row
         self._next_line = 1  # the number of the next line to be read
@@ -389,49 +518,86 @@ class RowReader:
         start = self._next_line
         count = block.count(b"\n")
         self._next_line += count
-        if start == 1 and block.startswith(b"\xef\xbb\xbf"):
-            block = block[3:]
         return RawRows(start, blob=block, count=count)
+
+    def _prelude(self) -> tuple[str | None, list[tuple[int, str]], bytes]:
+        """Lines up to the point where the header is decided: the last
+        comment before the data, the first data lines (one, or two when the
+        header rule must compare them), and the unread rest of the block."""
+        comment: str | None = None
+        data: list[tuple[int, str]] = []
+        buf, pos, first = b"", 0, True
+        for block in self._blocks:
+            if first and block.startswith(b"\xef\xbb\xbf"):
+                block = block[3:]
+            first = False
+            buf, pos = buf[pos:] + block, 0
+            while True:
+                end = buf.find(b"\n", pos)
+                if end < 0:
+                    break
+                line = buf[pos:end].decode("utf-8", errors="replace").rstrip("\r")
+                pos = end + 1
+                number = self._next_line
+                self._next_line += 1
+                if not line.strip():
+                    continue
+                if line.lstrip().startswith("#"):
+                    if not data:
+                        comment = line
+                    continue
+                data.append((number, line))
+                if self._decided(data):
+                    return comment, data, buf[pos:]
+        return comment, data, b""
+
+    def _decided(self, data: list[tuple[int, str]]) -> bool:
+        if self.no_header or len(data) >= 2:
+            return True
+        fields = split(data[0][1], detect_delimiter(data[0][1]))
+        # A line of numbers is data, and one of text with a known name a
+        # header; any other needs the next data line to compare with.
+        numbers = [_is_number(f) for f in fields]
+        return all(numbers) or (not any(numbers) and any(_names.is_known(f) for f in fields))
 
     def start(self) -> list[str] | None:
         """Read up to the first data row and return its fields (None if
         there is none); a header before it is kept in ``header``."""
-        for block in self._blocks:
-            raw = self._raw(block)
-            first = raw.blob[: raw.blob.find(b"\n")].decode("utf-8", errors="replace").rstrip("\r")
-            if first.strip() and not first.lstrip().startswith("#"):
-                # The usual start, a header or a row on line 1: the rest of the
-                # block stays bytes, for the fast path.
-                rest = raw
-                if self.header is None:
-                    self.delimiter = detect_delimiter(first)
-                    fields = split(first, self.delimiter)
-                    if is_header(fields):
-                        self.header = fields
-                        cut = raw.blob.find(b"\n") + 1
-                        rest = RawRows(raw.start + 1, blob=raw.blob[cut:], count=raw.count - 1)
-                if rest.count:
-                    self._carry = [rest]
-                    self.first_line = rest.start
-                    return split(rest.blob[: rest.blob.find(b"\n")].decode("utf-8", errors="replace")
-                                 .rstrip("\r"), self.delimiter)
-                continue
-            raw.split()
-            if not raw.rows:
-                continue
-            skip = 0
-            if self.header is None:
-                self.delimiter = detect_delimiter(raw.rows[0])
-                fields = split(raw.rows[0], self.delimiter)
-                if is_header(fields):
-                    self.header, skip = fields, 1
-            if skip == len(raw.rows):
-                continue
-            rest = RawRows(int(raw.lines[skip]), rows=raw.rows[skip:], lines=raw.lines[skip:])
-            self._carry = [rest]
-            self.first_line = rest.start
-            return split(rest.rows[0], self.delimiter)
+        comment, data, rest = self._prelude()
+        if not data:
+            return None
+        self.delimiter = detect_delimiter(data[0][1])
+        fields = split(data[0][1], self.delimiter)
+        following = split(data[1][1], self.delimiter) if len(data) > 1 else None
+        if not self.no_header and is_header(fields, following):
+            self.header = fields
+            data = data[1:]
+        elif not self.no_header:
+            self.header = comment_header(comment, self.delimiter, len(fields))
+            if self.header is not None:
+                self.header_prefix = "# " if comment.lstrip()[1:2].isspace() else "#"
+        start_rest = self._next_line
+        self._next_line += rest.count(b"\n")  # the lines of the rest, read later
+        if data:
+            lines = np.array([n for n, _ in data], dtype=np.int64)
+            self._carry.append(RawRows(int(lines[0]), rows=[line for _, line in data], lines=lines))
+        if rest:
+            self._carry.append(RawRows(start_rest, blob=rest, count=rest.count(b"\n")))
+        # The first row: in the lines read, or (after a header) in the rest,
+        # which stays bytes for the fast path.
+        for raw in self._carry_then_stream():
+            found = _first_row(raw)
+            if found is not None:
+                self._carry.insert(0, raw)
+                self.first_line = found[0]
+                return split(found[1], self.delimiter)
         return None
+
+    def _carry_then_stream(self) -> Iterator[RawRows]:
+        while self._carry:
+            yield self._carry.pop(0)
+        for block in self._blocks:
+            yield self._raw(block)
 
     def chunks(self) -> Iterator[RawRows]:
         """Blocks of rows; split ones hold at most ``chunk_rows`` rows."""

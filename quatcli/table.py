@@ -57,7 +57,8 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     arrays: numpy's reductions along a short axis are ten times slower.
     """
     v = np.asarray(values, dtype=np.float64).reshape(-1)
-    product = v * 10.0**precision
+    with np.errstate(over="ignore", invalid="ignore"):  # too large: the check below sends it elsewhere
+        product = v * 10.0**precision
     scaled = np.round(product)
     if not np.all(np.abs(scaled) < 2.0**53):
         return None
@@ -97,50 +98,119 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     return out
 
 
+#: From this magnitude on, numbers are written in exponent form
+#: (``6.378137e+21``): their decimals are all zeros, their digits noise.
+EXPONENT_FROM = 1e16
+
+
+def _one_number(v: float, precision: int | None) -> str:
+    if precision is None or abs(v) >= EXPONENT_FROM:
+        # repr is the shortest round-trip form (exponent form from 1e16);
+        # + 0.0 turns −0.0 into 0.0.
+        return _strip_point_zero(repr(v + 0.0))
+    return _strip(format(v, f".{precision}f"))
+
+
 def format_numbers(values: FloatArray, precision: int | None) -> list[list[str]]:
     """Numbers as text: ``precision`` decimals with trailing zeros stripped
     (``None`` means the shortest string that round-trips the float64), never
-    ``-0``, never ``1e-17`` noise.
+    ``-0``, never ``1e-17`` noise, never hundreds of digits: magnitudes from
+    :data:`EXPONENT_FROM` on are written in exponent form.
 
     >>> format_numbers(np.array([[0.70710678118654757, -1e-17, 90.0, 1.5e-12, -2.5]]), 9)
     [['0.707106781', '0', '90', '0', '-2.5']]
-    >>> format_numbers(np.array([[0.1, -0.0, 90.0]]), None)
-    [['0.1', '0', '90']]
+    >>> format_numbers(np.array([[0.1, -0.0, 90.0, 6.378137e21]]), None)
+    [['0.1', '0', '90', '6.378137e+21']]
+    >>> format_numbers(np.array([[1e300, -1.5e16, 9999999.5]]), 9)
+    [['1e+300', '-1.5e+16', '9999999.5']]
     """
     values = np.asarray(values, dtype=np.float64).reshape(len(values), -1)
-    if precision is None:
-        # repr is the shortest round-trip form; + 0.0 turns −0.0 into 0.0.
-        return [[_strip_point_zero(repr(v + 0.0)) for v in row] for row in values.tolist()]
-    slots = number_bytes(values, precision)
+    slots = number_bytes(values, precision) if precision is not None else None
     if slots is None:
-        spec = f".{precision}f"
-        return [[_strip(format(v, spec)) for v in row] for row in values.tolist()]
+        return [[_one_number(v, precision) for v in row] for row in values.tolist()]
     n, k = values.shape
     texts = [bytes(cell[cell != _ZERO]).decode("ascii") for cell in slots]
     return [texts[i * k:(i + 1) * k] for i in range(n)]
 
 
-def format_lines(values: FloatArray, precision: int | None, delimiter: str) -> bytes:
+def time_decimals(values: FloatArray) -> int | None:
+    """The fewest decimals (at most 9) with which every value is written in
+    its shortest round-trip form, or None when some value needs more (then
+    :func:`format_numbers` with precision None writes it). Times that
+    quatcli generates are written this way, whatever --precision says
+    (SPEC §5): ``1700000000.05``, never ``1700000000.049999952``.
+
+    >>> time_decimals(np.array([0.0, 0.25, 1700000000.05])), time_decimals(np.array([0.1 + 0.2]))
+    (2, None)
+    """
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    if not np.isfinite(v).all():
+        return None
+    for d in range(10):
+        scale = 10.0**d
+        scaled = v * scale
+        whole = np.round(scaled)
+        if not np.all(np.abs(whole) < 2.0**53):
+            return None
+        # k / 10^d (correctly rounded, as a parser reads "k·10⁻ᵈ") is v:
+        # the d-decimal text is a round trip.
+        if np.all(whole / scale == v):
+            return d
+    return None
+
+
+def block_precision(block: Block, precision: int | None) -> int | None:
+    """The decimals a numeric block is written with: ``precision``, except
+    for generated times (kinds ``time`` and ``t``), which are written in
+    their shortest round-trip form."""
+    if block.kind in ("time", "t"):
+        return time_decimals(block.values)
+    return precision
+
+
+def block_texts(block: Block, precision: int | None) -> list[list[str]]:
+    if block.kind == "text":
+        return block.values
+    return format_numbers(block.values, block_precision(block, precision))
+
+
+def format_lines(values: FloatArray, precision: int | None, delimiter: str,
+                 groups: Sequence[tuple[int, int | None]] | None = None) -> bytes:
     """Rows of numbers (N, k) as delimited text lines, without one Python
-    call per number when ``precision`` is a number of decimals: this is the
-    path a million-row stream takes.
+    call per number when the precision is a number of decimals: this is the
+    path a million-row stream takes. ``groups`` gives (columns, precision)
+    for consecutive column groups that differ in precision.
 
     >>> format_lines(np.array([[1.0, -0.5], [0.25, 1e-12]]), 9, ",")
     b'1,-0.5\\n0.25,0\\n'
+    >>> format_lines(np.array([[0.5, 1 / 3]]), 3, ",", groups=[(1, None), (1, 3)])
+    b'0.5,0.333\\n'
     """
     values = np.asarray(values, dtype=np.float64)
     n, k = values.shape
     if n == 0:
         return b""
-    slots = number_bytes(values, precision, spare=1) if precision is not None else None
-    if slots is None:
-        lines = [delimiter.join(row) for row in format_numbers(values, precision)]
-        return ("\n".join(lines) + "\n").encode() if lines else b""
-    cells = slots.reshape(n, k, -1)
-    cells[:, :-1, -1] = ord(delimiter)
-    cells[:, -1, -1] = ord("\n")
-    flat = slots.reshape(-1)
-    return flat[flat != _ZERO].tobytes()
+    groups = list(groups or [(k, precision)])
+    parts, start = [], 0
+    for width, decimals in groups:
+        slots = number_bytes(values[:, start:start + width], decimals, spare=1) if decimals is not None else None
+        if slots is None:
+            break
+        cells = slots.reshape(n, width, -1)
+        cells[:, :, -1] = ord(delimiter)
+        parts.append(slots.reshape(n, -1))
+        start += width
+    else:
+        rows = np.concatenate(parts, axis=1) if len(parts) > 1 else parts[0]
+        rows[:, -1] = ord("\n")  # the last delimiter of each row ends it
+        flat = rows.reshape(-1)
+        return flat[flat != _ZERO].tobytes()
+    columns, start = [], 0
+    for width, decimals in groups:
+        columns.append(format_numbers(values[:, start:start + width], decimals))
+        start += width
+    lines = [delimiter.join(sum((c[i] for c in columns), [])) for i in range(n)]
+    return ("\n".join(lines) + "\n").encode()
 
 
 def _strip_point_zero(text: str) -> str:
@@ -155,7 +225,7 @@ def _strip(text: str) -> str:
 
 def cells(blocks: Sequence[Block], precision: int | None) -> list[list[str]]:
     """Every row of the result as strings, blocks side by side."""
-    parts = [b.values if b.kind == "text" else format_numbers(b.values, precision) for b in blocks]
+    parts = [block_texts(b, precision) for b in blocks]
     n = len(blocks[0]) if blocks else 0
     return [sum((p[i] for p in parts), []) for i in range(n)]
 
@@ -173,7 +243,7 @@ def write_delimited(out, blocks: Sequence[Block], precision: int | None, *, deli
 
 def json_objects(blocks: Sequence[Block], precision: int | None) -> list[str]:
     """One JSON object per row (as text, numbers formatted like the CSV's)."""
-    rendered = [b.values if b.kind == "text" else format_numbers(b.values, precision) for b in blocks]
+    rendered = [block_texts(b, precision) for b in blocks]
     objects = []
     for i in range(len(blocks[0]) if blocks else 0):
         parts = []
@@ -200,8 +270,7 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
     if block.kind == "points":
         return [f'"point": {numbers}']
     if block.kind == "text":
-        return [f"{json.dumps(name)}: {_json_time(value) if name in ('t', 'time') else json.dumps(value)}"
-                for name, value in zip(block.names, row)]
+        return [f"{json.dumps(name)}: {json_value(value)}" for name, value in zip(block.names, row)]
     if block.kind == "seq":
         return [f'"seq": {json.dumps(row[0])}']
     # time, t and any other plain numeric columns: one number under each name
@@ -209,16 +278,24 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
 
 
 _JSON_NUMBER = re.compile(r"-?(0|[1-9]\d*)(\.\d+)?([eE][-+]?\d+)?")
+_ZERO_PADDED = re.compile(r"[-+]?0\d")
 
 
-def _json_time(text: str) -> str:
-    """A passed-through time as a JSON number (SPEC §5), as written when it
-    is one already ("0.5"), else through float ("+.5" → 0.5); a string if it
-    is no finite number."""
+def json_value(text: str) -> str:
+    """A passed-through field in JSON (SPEC §5): a number as a JSON number,
+    as written when it is one already ("0.5", "1e-3"), else through float
+    ("+.5" → 0.5, "1." → 1.0); anything else, and zero-padded codes such as
+    "007" (an id, not the number 7), as a string.
+
+    >>> json_value("1.5"), json_value("+.5"), json_value("007"), json_value("tip"), json_value("nan")
+    ('1.5', '0.5', '"007"', '"tip"', '"nan"')
+    """
     import json
 
     if _JSON_NUMBER.fullmatch(text):
         return text
+    if _ZERO_PADDED.match(text):
+        return json.dumps(text)
     try:
         value = float(text)
     except ValueError:

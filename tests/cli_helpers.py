@@ -3,6 +3,7 @@ CliRunner, and as a real process for pipes, exit codes and signals."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -17,8 +18,8 @@ def run(*args: str, input: str | None = None):
 
 
 def numbers(text: str) -> np.ndarray:
-    """The numeric rows of csv output, as a 2-D array."""
-    rows = [line.split(",") for line in text.strip().splitlines() if line]
+    """The numeric rows of delimited output (comma, tab or space), as a 2-D array."""
+    rows = [re.split(r"[,\t ]+", line.strip()) for line in text.strip().splitlines() if line]
     return np.array(rows, dtype=float)
 
 

@@ -187,7 +187,8 @@ def test_rotate_points_from_stdin_with_passthrough():
     out = ok("rotate", "aa:0,0,1,90", input="name,x,y,z\ntip,1,0,0\nbase,0,2,0\n").stdout
     assert out == "name,x,y,z\ntip,0,1,0\nbase,-2,0,0\n"
     out = ok("rotate", "aa:0,0,1,90", "--inverse", input="1 0 0\n").stdout
-    assert out == "0,-1,0\n"
+    assert out == "0 -1 0\n"  # the input's own delimiter (SPEC §4)
+    assert ok("rotate", "aa:0,0,1,90", "--inverse", "--format", "csv", input="1 0 0\n").stdout == "0,-1,0\n"
     bad = run("rotate", "aa:0,0,1,90", input="1,0,0\n1,inf,0\n")
     assert bad.exit_code == 1 and bad.stdout == "0,1,0\n" and "line 2" in bad.stderr
 
@@ -241,7 +242,7 @@ def test_slerp_keyframes_errors():
     held = ok("slerp", "--at", "-1,4", "--extrapolate", "hold", "--to", "rotvec", input=KEYS).stdout
     np.testing.assert_allclose(numbers(held.split("\n", 1)[1]), [[-1, 0, 0, 0], [4, 0, 0, 180]], atol=1e-9)
     back = run("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n0,1,0,0,0\n2,1,0,0,0\n1,1,0,0,0\n")
-    assert back.exit_code == 1 and "line 4: keyframe times must increase strictly, found 1 after 2" in back.stderr
+    assert back.exit_code == 1 and "line 4: keyframe times (column 't') must increase strictly, found 1 after 2" in back.stderr
     assert numbers(back.stdout.split("\n", 1)[1])[:, 0].tolist() == [0, 0.5, 1, 1.5, 2]
     same = run("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n0,1,0,0,0\n0,1,0,0,0\n")
     assert same.exit_code == 1 and "line 3" in same.stderr

@@ -154,10 +154,11 @@ def _lines(data: bytes) -> list[str]:
 def _first_is_header(data: bytes) -> bool:
     from quatcli.stream import detect_delimiter, is_header, split
 
-    for line in _lines(data):
-        if line.strip() and not line.lstrip().startswith("#"):
-            return is_header(split(line, detect_delimiter(line)))
-    return False
+    rows = [line for line in _lines(data) if line.strip() and not line.lstrip().startswith("#")]
+    if not rows:
+        return False
+    delimiter = detect_delimiter(rows[0])
+    return is_header(split(rows[0], delimiter), split(rows[1], delimiter) if len(rows) > 1 else None)
 
 
 @FUZZ

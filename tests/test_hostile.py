@@ -74,7 +74,7 @@ def test_decreasing_or_repeated_keyframe_times(args, times, line):
     data = "t,qw,qx,qy,qz\n" + "".join(f"{t},1,0,0,0\n" for t in times)
     result = process(*args, input=data)
     assert result.returncode == 1
-    assert f"quatcli: error: line {line}: keyframe times must increase strictly" in stderr_of(result)
+    assert f"quatcli: error: line {line}: keyframe times (column 't') must increase strictly" in stderr_of(result)
 
 
 @pytest.mark.parametrize("args, status", [

@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from quatcli.table import Block, format_lines, format_numbers, write
+from quatcli.table import Block, format_lines, format_numbers, time_decimals, write
 
 
 def reference(v: float, precision: int) -> str:
@@ -28,8 +28,30 @@ def test_no_negative_zero_or_noise():
     assert format_numbers(np.array([[-0.0, -1e-17, 6.123e-17, -4e-10, -6e-10]]), 9) == [["0", "0", "0", "0", "-0.000000001"]]
 
 
-def test_huge_values_fall_back_to_exact_text():
-    assert format_numbers(np.array([[1e20, -3.5e16]]), 9) == [["100000000000000000000", "-35000000000000000"]]
+@given(st.floats(min_value=1e16, max_value=1.7e308), st.sampled_from([None, 0, 3, 9, 17]))
+def test_huge_magnitudes_are_exponent_form_and_round_trip(v, precision):
+    # Never 200 digits (SPEC §5): from 1e16, exponent form, the float's own digits.
+    for x in (v, -v):
+        text = format_numbers(np.array([[x]]), precision)[0][0]
+        assert "e+" in text and len(text) <= 24, text
+        assert float(text) == x
+        assert format_lines(np.array([[x, 1.0]]), precision, ",") == f"{text},1\n".encode()
+
+
+def test_just_below_exponent_form_stays_positional():
+    assert format_numbers(np.array([[9999999999999998.0, 6378137.123456789]]), 9) == [
+        ["9999999999999998", "6378137.123456789"]]
+
+
+@given(st.lists(st.floats(-1e12, 1e12, allow_nan=False), min_size=1, max_size=20))
+def test_times_are_written_in_their_shortest_round_trip_form(times):
+    values = np.array(times)
+    decimals = time_decimals(values)
+    texts = [row[0] for row in format_numbers(values[:, None], decimals)]
+    assert [float(t) for t in texts] == [v + 0.0 for v in times]
+    # No more significant digits than Python's shortest repr needs.
+    digits = lambda text: len(text.split("e")[0].replace("-", "").replace(".", "").strip("0"))
+    assert all(digits(t) <= digits(repr(v)) for t, v in zip(texts, times))
 
 
 def test_lines_and_formats():

@@ -123,16 +123,22 @@ def shared_options(func):
     return wrapper
 
 
-def stream_options(func):
-    """The switches of SPEC §4 for rows read from stdin."""
+def stream_options(func=None, *, holds: str = "the rotation"):
+    """The switches of SPEC §4 for rows read from stdin; ``holds`` says
+    what --columns picks (the rotation, or rotate's points)."""
+    if func is None:
+        return functools.partial(stream_options, holds=holds)
 
-    @click.option("--columns", metavar="A,B,…", help="Which input columns hold the rotation (names or 1-based indices).")
+    @click.option("--columns", metavar="A,B,…",
+                  help=f"Which input columns hold {holds} (names or 1-based indices; names keep their meaning).")
+    @click.option("--no-header", is_flag=True, help="The first line is data, not a header.")
     @click.option("--on-error", type=click.Choice(("fail", "skip")), default="fail", show_default=True,
                   help="A bad row stops the stream (exit 1, after the good rows before it), or is reported and skipped.")
     @click.option("--line-buffered", is_flag=True, help="Process and flush each line as it arrives (live pipes).")
     @functools.wraps(func)
-    def wrapper(*args, columns, on_error, line_buffered, **kwargs):
-        return func(*args, stream=StreamOptions(columns, on_error, line_buffered), **kwargs)
+    def wrapper(*args, columns, no_header, on_error, line_buffered, **kwargs):
+        options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None))
+        return func(*args, stream=options, **kwargs)
 
     return wrapper
 

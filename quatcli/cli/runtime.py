@@ -59,6 +59,8 @@ class StreamOptions:
     columns: str | None = None
     on_error: str = "fail"
     line_buffered: bool = False
+    no_header: bool = False
+    time_column: str | None = None
 
 
 def wants_stream(args: Sequence[str]) -> bool:

@@ -1,13 +1,18 @@
 import click
 import numpy as np
 
-from ..interpolate import ambiguous, grid, resample, slerp as slerp_core
+from ..interpolate import Grid, ambiguous, opposite, resample, slerp as slerp_core
+from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
 from ..quaternion import InvalidRotationError
 from ..table import Block
 from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
                       representation_names)
+
+#: The most samples computed and written at once: the grid streams in
+#: blocks this size, so memory is flat however many samples lie between keys.
+SAMPLE_BLOCK = 16384
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -16,19 +21,23 @@ Examples:
   quatcli slerp identity aa:0,0,1,90 --steps 5 --to euler
   quatcli slerp q:1,0,0,0 aa:0,0,1,270 --steps 3 --long
   quatcli slerp --fps 60 < keys.csv
-  quatcli slerp --at 0.5,1.25 --extrapolate hold < keys.csv
+  quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < keys.csv
 """)
 @click.argument("start", required=False)
 @click.argument("end", required=False)
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
 @click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path.")
-@click.option("--at", "at_times", metavar="T,T,…", help="Keyframes on stdin: sample at these times.")
+@click.option("--at", "at_times", metavar="T,T,…", multiple=True,
+              help="Keyframes on stdin: sample at these times (repeatable; the lists add up).")
 @click.option("--step", "time_step", type=click.FloatRange(min=0, min_open=True),
               help="Keyframes on stdin: sample every DT from the first key time.")
 @click.option("--fps", type=click.FloatRange(min=0, min_open=True), help="Keyframes on stdin: sample F times a second.")
 @click.option("--extrapolate", type=click.Choice(("error", "hold")), default="error", show_default=True,
               help="Query times outside the keyframes: an error, or hold the first and last keyframe.")
+@click.option("--time-column", metavar="NAME|INDEX",
+              help="Keyframes on stdin: the time column [default: t, time, timestamp, stamp or %time, "
+                   "else the first column not used by the rotation].")
 @to_option("quat")
 @continuous_option
 @stream_options
@@ -39,19 +48,24 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
 
     Constant angular speed along the shortest path (at most 180°) unless
     --long. Output starts with a t column. On stdin, rows are keyframes with
-    a time column (header t or time, or the first column) and are resampled
-    with --at, --step or --fps; output is time, then the rotation. Two
-    rotations 180° apart have no unique shortest path: a warning says so.
+    a time column and are resampled with --at, --step or --fps; output is
+    time, then the rotation. Two rotations 180° apart have no unique
+    shortest path: a warning says so.
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
+    sampling = [name for name, given in (("--at", at_times), ("--step", time_step), ("--fps", fps))
+                if given not in (None, ())]
     if start is None or start == "-":
-        sampling = [o for o in (at_times, time_step, fps) if o is not None]
         if len(sampling) != 1:
-            raise click.UsageError("keyframes on stdin need one of --at T,T,…, --step DT or --fps F")
-        resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path, at_text=at_times,
-                        step=time_step or (1.0 / fps if fps else None), extrapolate=extrapolate)
+            raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --step DT or "
+                                   "--fps F" + (f": given {' and '.join(sampling)}" if sampling else ""))
+        resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
+                        at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate)
         return
+    if sampling:
+        raise click.UsageError(f"{' and '.join(sampling)} {'sample' if len(sampling) > 1 else 'samples'} keyframes "
+                               "on stdin; between START and END rotations, give fractions with --t T or --steps N")
     if end is None:
         raise click.UsageError("slerp needs START and END rotations, or keyframes on stdin")
     if bool(ts) == bool(steps):
@@ -60,43 +74,58 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
     if not np.isfinite(t).all():
         raise click.BadParameter(f"expected finite fractions, found {', '.join(map(str, ts))}", param_hint="--t")
     q = read_rotations([start, end], settings, reporter)
-    if not long_path and ambiguous(q[0], q[1]):
+    if long_path and opposite(q[0], q[1]):
+        reporter.warn("the two rotations are q and −q, the same rotation: the long path is a full turn about no "
+                      "particular axis, took one about the start's own x axis")
+    elif not long_path and ambiguous(q[0], q[1]):
         reporter.warn("the two rotations are 180° apart: no unique shortest path, took the one their signs give")
     out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
     emit_rotations(out, targets, settings, reporter, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere,
-                   label=lambda row: f"t = {t[row]:g}")
+                   label=lambda row: f"t = {time_text(t[row])}")
 
 
-def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, extrapolate):
-    """Keyframes in, samples out, a chunk of keyframes at a time (flat memory
-    with --step/--fps; --at keeps the keyframes, which it may need all of)."""
+def _parse_at(at_text) -> np.ndarray:
+    try:
+        return np.array([v for text in at_text for v in parse_numbers(text)], dtype=np.float64)
+    except LiteralError as exc:
+        raise click.UsageError(f"--at: {exc}") from None
+
+
+def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate):
+    """Keyframes in, samples out, a chunk of keyframes at a time. --step and
+    --fps stream in flat memory, however many samples fall between two keys;
+    --at keeps the keyframes, which it may need all of."""
     from ..stream import parse
     from .streaming import begin_stream, evaluate_chunk
 
     conv = settings.conv
+    at = _parse_at(at_text) if at_text else None
+    if at is not None and not np.isfinite(at).all():
+        raise click.UsageError("--at: expected finite times")
     own = ["time", *representation_names(targets, conv)]
     started = begin_stream(settings, reporter, stream, "keyframes", lambda _: own)
     if started is None:
         return
     reader, layout, writer, accounting = started
-    at = None
-    if at_text is not None:
-        try:
-            at = np.array(parse_numbers(at_text), dtype=np.float64)
-        except LiteralError as exc:
-            raise click.UsageError(f"--at: {exc}") from None
     keys = KeyframeSteps(conv)
     kept_t, kept_q = [], []
     last = None  # (time, quat, line) of the newest good keyframe
-    next_sample = 0  # index of the next grid sample, from the first key time
-    first_time = None
+    grid = None
+    next_sample = 0  # index on the grid of the next sample to write
 
     def emit(times, q):
         if len(times):
             blocks, notes = representation_blocks(q, targets, conv, hemisphere)
             for note in notes:
-                reporter.note(f"time {times[note.row]!r}", note)
+                reporter.note(f"time {time_text(times[note.row])}", note)
             writer.write([Block("time", ["time"], times[:, None]), *blocks])
+
+    def emit_grid(seg_t, seg_q, stop):
+        nonlocal next_sample
+        for first in range(next_sample, stop, SAMPLE_BLOCK):
+            times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg_t[-1])
+            emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False))
+        next_sample = max(next_sample, stop)
 
     try:
         for raw in reader.chunks():
@@ -107,26 +136,20 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
                 reporter.note(f"line {line}", note)
             if result.rows:
                 times, q = result.blocks[0].values[:, 0], result.blocks[1].values
-                if first_time is None:
-                    first_time = times[0]
+                if grid is None and at is None:
+                    grid = Grid(times[0], step=step, fps=fps)
                 seg_t = times if last is None else np.concatenate(([last[0]], times))
                 seg_q = q if last is None else np.concatenate((last[1][None], q))
                 seg_lines = result.lines if last is None else np.concatenate(([last[2]], result.lines))
-                if not long_path:
-                    for i in np.flatnonzero(ambiguous(seg_q[:-1], seg_q[1:])):
-                        reporter.warn(f"lines {seg_lines[i]}–{seg_lines[i + 1]}: keyframes 180° apart: no unique "
-                                      "shortest path, took the one their signs give")
+                warn_pairs(reporter, seg_q, seg_lines, long_path)
                 if at is not None:
                     kept_t.append(times)
                     kept_q.append(q)
                 elif len(seg_t) > 1:
-                    samples = grid(first_time, seg_t[-1], step)[next_sample:]
-                    # Only the last good keyframe may take a sample that rounds
-                    # past it; inside the stream, the next chunk will.
-                    if not (result.bad and accounting.on_error == "fail"):
-                        samples = samples[samples < seg_t[-1]]
-                    next_sample += len(samples)
-                    emit(samples, resample(seg_t, seg_q, samples, shortest=not long_path, canonical=False))
+                    # A sample at the newest key belongs to the next chunk's
+                    # segment, unless the stream stops at a bad row here.
+                    final = bool(result.bad) and accounting.on_error == "fail"
+                    emit_grid(seg_t, seg_q, grid.count_until(seg_t[-1], inclusive=final))
                 last = (times[-1], q[-1], int(result.lines[-1]))
                 keys.last_time = last[0]
             for line, message in result.bad:  # after the good samples before them are out
@@ -141,11 +164,30 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
                 raise DataError(f"--at: {exc}") from None
             emit(at, q)
         else:
-            tail = grid(first_time, last[0], step)[next_sample:]
-            emit(tail, np.repeat(last[1][None], len(tail), axis=0))
+            emit_grid(np.array([last[0]]), last[1][None], grid.count_until(last[0]))
     finally:
         writer.close()
     accounting.finish()
+
+
+def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool) -> None:
+    """Neighbouring keyframes whose path is not unique: 180° apart on the
+    shortest path, or q and −q exactly on the long one."""
+    flagged = opposite(q[:-1], q[1:]) if long_path else ambiguous(q[:-1], q[1:])
+    for i in np.flatnonzero(flagged):
+        if long_path:
+            message = ("keyframes are q and −q, the same rotation: the long path is a full turn about no "
+                       "particular axis, took one about the first key's own x axis")
+            topic = "keyframe pairs were q and −q"
+        else:
+            message = "keyframes 180° apart: no unique shortest path, took the one their signs give"
+            topic = "keyframe pairs were 180° apart"
+        reporter.note(f"lines {lines[i]}–{lines[i + 1]}", Note(int(i), message, topic))
+
+
+def time_text(t: float) -> str:
+    """A time in a message, in its shortest round-trip form."""
+    return repr(float(t) + 0.0).removesuffix(".0")
 
 
 class KeyframeSteps:
@@ -164,10 +206,13 @@ class KeyframeSteps:
         before = np.maximum.accumulate(np.concatenate(([self.last_time], times)))[:-1]
         bad = ~np.isfinite(times) | (times <= before)
         if bad.any():
+            where = f" ({layout.time_name})"
+
             def describe(i):
                 if not np.isfinite(times[i]):
-                    return f"a keyframe time must be finite, found {times[i]}"
-                return f"keyframe times must increase strictly, found {times[i]:g} after {before[i]:g}"
+                    return f"a keyframe time{where} must be finite, found {times[i]}"
+                return f"keyframe times{where} must increase strictly, found {time_text(times[i])} after " \
+                       f"{time_text(before[i])}"
 
             raise InvalidRotationError.where(bad, describe)
         q, warnings = self.quats_of(layout, values, self.conv)

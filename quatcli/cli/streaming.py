@@ -10,7 +10,7 @@ import os
 import sys
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import click
 import numpy as np
@@ -18,7 +18,7 @@ import numpy as np
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
-from ..table import Block, cells, format_lines, json_objects
+from ..table import Block, block_precision, cells, format_lines, json_objects
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
                       representation_names)
 
@@ -28,13 +28,14 @@ Processed = tuple[list[Block], kinds.Warnings]
 
 
 def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[RowReader, Layout] | tuple[RowReader, None]:
-    reader = RowReader(sys.stdin.buffer, line_buffered=options.line_buffered)
+    reader = RowReader(sys.stdin.buffer, line_buffered=options.line_buffered, no_header=options.no_header)
     first = reader.start()
     if first is None:
         return reader, None
     try:
         layout = make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
-                             source_kind=settings.source_kind, columns=options.columns)
+                             source_kind=settings.source_kind, columns=options.columns,
+                             time_column=options.time_column)
     except StreamError as exc:
         if exc.usage:
             raise click.UsageError(str(exc)) from None
@@ -47,11 +48,13 @@ def write_header_only(reader: RowReader, settings: Settings, options: StreamOpti
     """A header and no rows: the header the output would have had."""
     try:
         layout = make_layout(reader.header, reader.header, reader.delimiter, role=role, conv=settings.conv,
-                             source_kind=settings.source_kind, columns=options.columns)
+                             source_kind=settings.source_kind, columns=options.columns,
+                             time_column=options.time_column)
         names = output_names(layout, names_for(layout))
     except StreamError:
         names = reader.header
-    Writer(settings, names, with_header=True, flush_each=False).close()
+    Writer(settings, names, with_header=True, flush_each=False, delimiter=output_delimiter(settings, reader),
+           header_prefix=reader.header_prefix).close()
 
 
 #: Formats whose rows render without knowing the rows around them, so that
@@ -60,32 +63,42 @@ STATELESS_FORMATS = ("csv", "tsv", "plain", "jsonl")
 _DELIMITERS = {"csv": ",", "tsv": "\t", "plain": " "}
 
 
-def render_rows(blocks: list[Block], fmt: str, precision: int | None) -> bytes:
-    """Rows of a stateless format as bytes."""
+def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
+    """A stream's csv output keeps the input's delimiter unless --format
+    names one (SPEC §4): a space-separated TUM file stays space-separated."""
+    if settings.fmt is None and settings.output_format == "csv":
+        return reader.delimiter if reader.delimiter is not None else " "
+    return None
+
+
+def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter: str | None = None) -> bytes:
+    """Rows of a stateless format as bytes (``delimiter`` overrides the format's)."""
     if not blocks or not len(blocks[0]):
         return b""
     if fmt == "jsonl":
         return ("\n".join(json_objects(blocks, precision)) + "\n").encode()
-    delimiter = _DELIMITERS[fmt]
+    delimiter = delimiter or _DELIMITERS[fmt]
     if all(b.kind != "text" for b in blocks):
-        return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter)
+        groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
+        return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
     return ("\n".join(delimiter.join(r) for r in cells(blocks, precision)) + "\n").encode()
 
 
 class Writer:
     """Writes stream output in the chosen format, a chunk at a time, as bytes."""
 
-    def __init__(self, settings: Settings, names: list[str], *, with_header: bool, flush_each: bool):
+    def __init__(self, settings: Settings, names: list[str], *, with_header: bool, flush_each: bool,
+                 delimiter: str | None = None, header_prefix: str = ""):
         self.fmt = settings.output_format
         self.precision = settings.precision
         self.out = sys.stdout.buffer
         self.flush_each = flush_each
         self.first_json = True
-        delimiter = _DELIMITERS.get(self.fmt)
+        self.delimiter = delimiter or _DELIMITERS.get(self.fmt)
         self.names = names
         self.table_header = True
-        if delimiter and with_header and self.fmt != "plain":
-            self.out.write((delimiter.join(names) + "\n").encode())
+        if self.delimiter and with_header and self.fmt != "plain":
+            self.out.write((header_prefix + self.delimiter.join(names) + "\n").encode())
         if self.fmt == "json":
             self.out.write(b"[")
         self._flush()
@@ -99,7 +112,7 @@ class Writer:
         if n == 0:
             return
         if self.fmt in STATELESS_FORMATS:
-            self.write_rendered(render_rows(blocks, self.fmt, self.precision))
+            self.write_rendered(render_rows(blocks, self.fmt, self.precision, self.delimiter))
             return
         if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
@@ -178,9 +191,12 @@ def begin_stream(settings: Settings, reporter: Reporter, options: StreamOptions,
     if layout is None:
         if reader.header is not None:
             write_header_only(reader, settings, options, role, names_for)
+        elif settings.output_format == "json":  # no rows is still a JSON array
+            Writer(settings, [], with_header=False, flush_each=False).close()
         return None
     writer = Writer(settings, output_names(layout, names_for(layout)),
-                    with_header=settings.header or layout.header is not None, flush_each=options.line_buffered)
+                    with_header=settings.header or layout.header is not None, flush_each=options.line_buffered,
+                    delimiter=output_delimiter(settings, reader), header_prefix=reader.header_prefix)
     return reader, layout, writer, RowAccounting(reporter, options.on_error)
 
 
@@ -247,11 +263,12 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
     from .parallel import WorkerPool
 
     fmt, precision, strict, on_error = writer.fmt, writer.precision, settings.strict, accounting.on_error
+    delimiter = writer.delimiter
 
     def work(raw):
         chunk = parse(raw, layout)
         result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
-        rendered = render_rows(result.blocks, fmt, precision)
+        rendered = render_rows(result.blocks, fmt, precision, delimiter)
         result.blocks = []
         return len(chunk.lines), result, rendered
 
@@ -356,4 +373,6 @@ def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tup
     """The rotation columns of good rows as unit quaternions, through the
     same conversion the argument path uses."""
     rotation = values[:, 1:] if layout.has_time else values
+    if layout.degrees is not None and layout.degrees != conv.degrees:
+        conv = replace(conv, degrees=layout.degrees)  # the header names the unit (Z1[rad])
     return kinds.to_quat(layout.kind, rotation, conv, seq=layout.seq)
