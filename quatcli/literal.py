@@ -20,6 +20,10 @@ class LiteralError(ValueError):
     was expected and what was found."""
 
 
+class UnknownKindError(LiteralError):
+    """A ``KIND:`` prefix that names no kind: the command line's fault."""
+
+
 @dataclass(frozen=True)
 class Literal:
     """One rotation as written: its kind (``None`` when bare numbers leave it
@@ -35,7 +39,7 @@ def kind_name(name: str) -> str:
     lowered = name.strip().lower()
     lowered = ALIASES.get(lowered, lowered)
     if lowered not in KINDS and lowered != "identity":
-        raise LiteralError(
+        raise UnknownKindError(
             f"unknown rotation kind {name!r}: expected one of quat (q), matrix (m), "
             "axis-angle (aa), rotvec (rv), euler (e), identity"
         )

@@ -125,38 +125,61 @@ def format_numbers(values: FloatArray, precision: int | None) -> list[list[str]]
     [['1e+300', '-1.5e+16', '9999999.5']]
     """
     values = np.asarray(values, dtype=np.float64).reshape(len(values), -1)
-    slots = number_bytes(values, precision) if precision is not None else None
+    slots = _slots(values, precision)
     if slots is None:
+        if precision is not None and np.ndim(precision):
+            precision = None  # per-value decimals that do not fit: shortest form, which they were
         return [[_one_number(v, precision) for v in row] for row in values.tolist()]
     n, k = values.shape
     texts = [bytes(cell[cell != _ZERO]).decode("ascii") for cell in slots]
     return [texts[i * k:(i + 1) * k] for i in range(n)]
 
 
-def time_decimals(values: FloatArray) -> int | None:
-    """The fewest decimals (at most 9) with which every value is written in
-    its shortest round-trip form, or None when some value needs more (then
-    :func:`format_numbers` with precision None writes it). Times that
-    quatcli generates are written this way, whatever --precision says
-    (SPEC §5): ``1700000000.05``, never ``1700000000.049999952``.
+def time_decimals(values: FloatArray) -> NDArray[np.int64] | None:
+    """For each value, the fewest decimals (at most 9) with which it is
+    written in its shortest round-trip form, or None when some value needs
+    more (then :func:`format_numbers` with precision None writes them all).
+    Times that quatcli generates are written this way, whatever --precision
+    says (SPEC §5): ``1700000000.05``, never ``1700000000.049999952``.
 
-    >>> time_decimals(np.array([0.0, 0.25, 1700000000.05])), time_decimals(np.array([0.1 + 0.2]))
-    (2, None)
+    >>> time_decimals(np.array([0.0, 0.25, 1700000000.05])).tolist(), time_decimals(np.array([0.1 + 0.2]))
+    ([0, 2, 2], None)
     """
     v = np.asarray(values, dtype=np.float64).reshape(-1)
     if not np.isfinite(v).all():
         return None
+    decimals = np.full(len(v), -1, dtype=np.int64)
     for d in range(10):
         scale = 10.0**d
-        scaled = v * scale
-        whole = np.round(scaled)
+        whole = np.round(v * scale)
         if not np.all(np.abs(whole) < 2.0**53):
             return None
         # k / 10^d (correctly rounded, as a parser reads "k·10⁻ᵈ") is v:
         # the d-decimal text is a round trip.
-        if np.all(whole / scale == v):
-            return d
+        decimals[(decimals < 0) & (whole / scale == v)] = d
+        if np.all(decimals >= 0):
+            return decimals
     return None
+
+
+def _slots(values: FloatArray, precision, *, spare: int = 0) -> NDArray[np.uint8] | None:
+    """:func:`number_bytes` with one precision, or with one per value (an
+    array): each group of equal precision is spelled on its own, and the
+    narrower slots are padded with the empty byte, which output drops."""
+    if precision is None:
+        return None
+    if np.ndim(precision) == 0:
+        return number_bytes(values, int(precision), spare=spare)
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    groups = {int(d): np.flatnonzero(precision == d) for d in np.unique(precision)}
+    spelled = {d: number_bytes(v[rows], d, spare=spare) for d, rows in groups.items()}
+    if any(slots is None for slots in spelled.values()):
+        return None
+    out = np.zeros((len(v), max(slots.shape[1] for slots in spelled.values())), dtype=np.uint8)
+    for d, rows in groups.items():
+        width = spelled[d].shape[1]
+        out[rows, :width - spare] = spelled[d][:, :width - spare]
+    return out
 
 
 def block_precision(block: Block, precision: int | None) -> int | None:
@@ -193,7 +216,7 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str,
     groups = list(groups or [(k, precision)])
     parts, start = [], 0
     for width, decimals in groups:
-        slots = number_bytes(values[:, start:start + width], decimals, spare=1) if decimals is not None else None
+        slots = _slots(values[:, start:start + width], decimals, spare=1)
         if slots is None:
             break
         cells = slots.reshape(n, width, -1)
@@ -221,6 +244,67 @@ def _strip(text: str) -> str:
     if "." in text:
         text = text.rstrip("0").rstrip(".")
     return "0" if text == "-0" else text
+
+
+def _right_justified(slots: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    """Byte slots (n, W) whose non-empty bytes spell one cell each, moved to
+    the right end of their slot in order, blanks in front; columns blank in
+    every row are dropped."""
+    order = np.argsort(slots != _ZERO, axis=1, kind="stable")
+    packed = np.take_along_axis(slots, order, axis=1)
+    used = np.flatnonzero((packed != _ZERO).any(axis=0))
+    packed = packed[:, used[0]:] if used.size else packed[:, :0]
+    return np.where(packed == _ZERO, np.uint8(ord(" ")), packed)
+
+
+def _column_slots(block: Block, j: int, precision: int | None) -> NDArray[np.uint8]:
+    if block.kind == "text":
+        texts = [row[j].encode("utf-8") for row in block.values]
+    else:
+        decimals = block_precision(block, precision)
+        slots = _slots(block.values[:, j], decimals)
+        if slots is not None:
+            return _right_justified(slots)
+        texts = [row[0].encode() for row in format_numbers(block.values[:, j:j + 1], decimals)]
+    width = max((len(t) for t in texts), default=0)
+    return np.frombuffer(b"".join(t.rjust(width) for t in texts), dtype=np.uint8).reshape(len(texts), width)
+
+
+class AlignedColumns:
+    """Rows as right-aligned columns for a terminal, rendered without a
+    Python call per number: a stream shows each block as it comes, in
+    columns whose widths the first block sets and later blocks only widen.
+    No number is ever cut; a line wider than the terminal wraps."""
+
+    GAP = b"  "
+
+    def __init__(self, names: Sequence[str], *, bold: bool):
+        self.names = list(names)
+        self.bold = bold
+        self.widths = [len(n) for n in self.names]
+        self.header_written = False
+
+    def render(self, blocks: Sequence[Block], precision: int | None) -> bytes:
+        columns = [_column_slots(b, j, precision) for b in blocks for j in range(len(b.names))]
+        if columns:
+            self.widths = [max(w, c.shape[1]) for w, c in zip(self.widths, columns)]
+        n = len(columns[0]) if columns else 0
+        head = b""
+        if not self.header_written:
+            self.header_written = True
+            line = self.GAP.join(name.encode().rjust(w) for name, w in zip(self.names, self.widths))
+            head = (b"\x1b[1m" + line + b"\x1b[0m" if self.bold else line) + b"\n"
+        if n == 0:
+            return head
+        parts = []
+        for i, (c, w) in enumerate(zip(columns, self.widths)):
+            if i:
+                parts.append(np.full((n, len(self.GAP)), ord(" "), dtype=np.uint8))
+            if c.shape[1] < w:
+                parts.append(np.full((n, w - c.shape[1]), ord(" "), dtype=np.uint8))
+            parts.append(c)
+        parts.append(np.full((n, 1), ord("\n"), dtype=np.uint8))
+        return head + np.concatenate(parts, axis=1).tobytes()
 
 
 def cells(blocks: Sequence[Block], precision: int | None) -> list[list[str]]:

@@ -23,7 +23,7 @@ from tests.cli_helpers import process
     (["convert", "1,2"], 1, "found 2 numbers"),
     (["convert", "m:1,0,0,0,0,1,0,0,0,0,1,0,0.1,0,0,1"], 1, "last row 0,0,0,1"),
     (["convert", "q:1,0,0,0", "--to", "quaternion"], 2, "is not a kind"),
-    (["convert", "xyz:1,2,3"], 1, "unknown rotation kind 'xyz'"),
+    (["convert", "xyz:1,2,3"], 2, "unknown rotation kind 'xyz'"),
     (["convert", "q:1,0,0,0", "--seq", "ZZY"], 2, "Error: Invalid value for '--seq'"),
     (["convert", "e:ZZY:1,2,3"], 2, "unknown Euler sequence 'ZZY'"),
     (["convert", "q:1,0,0,0", "--format", "yaml"], 2, "Invalid value for '--format'"),

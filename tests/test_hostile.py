@@ -78,7 +78,7 @@ def test_decreasing_or_repeated_keyframe_times(args, times, line):
 
 
 @pytest.mark.parametrize("args, status", [
-    (["convert", "frob:1,2,3"], 1), (["convert", "e:QQQ:1,2,3"], 2), (["convert", "--format", "xml", "identity"], 2),
+    (["convert", "frob:1,2,3"], 2), (["convert", "e:QQQ:1,2,3"], 2), (["convert", "--format", "xml", "identity"], 2),
     (["convert", "--to", "quaternions", "identity"], 2), (["convert", "--wat", "identity"], 2), (["twist"], 2),
     (["euler", "--seq", "XYZW", "identity"], 2), (["convert", "--precision", "99", "identity"], 2),
 ])

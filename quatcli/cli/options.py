@@ -83,9 +83,19 @@ def to_option(default: str):
     )
 
 
-def shared_options(func):
+def shared_options(func=None, *, writes_rotations: bool = True):
     """The switches of SPEC §1, §5 and §6, gathered into one ``settings``
-    argument so that each command's signature stays about its own job."""
+    argument so that each command's signature stays about its own job.
+    ``writes_rotations=False`` leaves out what only rotation output means
+    (--no-canonical), for rotate, which writes points."""
+    if func is None:
+        return functools.partial(shared_options, writes_rotations=writes_rotations)
+
+    canonical_option = click.option("--no-canonical", is_flag=True,
+                                    help="Keep each quaternion's sign (default: w ≥ 0).")
+    if not writes_rotations:
+        def canonical_option(f):
+            return f
 
     @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False),
                   help="Kind of bare numbers (default: 4 are a quat, 9 or 16 a matrix).")
@@ -95,7 +105,7 @@ def shared_options(func):
     @click.option("--in-seq", type=SEQ_CHOICE, metavar="SEQ", help="Euler sequence of the input only.")
     @click.option("--scalar-last", is_flag=True, help="Quaternions are x,y,z,w (ROS, scipy, Unity, Eigen), in and out.")
     @click.option("--radians", is_flag=True, help="Angles in radians instead of degrees, in and out.")
-    @click.option("--no-canonical", is_flag=True, help="Keep each quaternion's sign (default: w ≥ 0).")
+    @canonical_option
     @click.option("--orthonormalize", is_flag=True, help="Project input matrices to the nearest rotation (SVD).")
     @click.option("--format", "fmt", type=click.Choice(FORMATS),
                   help="Output format [default: table on a terminal, csv otherwise].")
@@ -104,12 +114,14 @@ def shared_options(func):
     @click.option("--header", is_flag=True, help="Write a header line for csv/tsv output.")
     @click.option("--quiet", "-q", is_flag=True, help="Silence warnings.")
     @click.option("--strict", is_flag=True, help="Turn every warning into an error (exit 1).")
+    @click.option("--norm-tol", type=click.FloatRange(min=0), default=1e-6, show_default=True,
+                  help="Warn when a quaternion's norm is off 1 by more than this (it is normalised either way).")
     @functools.wraps(func)
-    def wrapper(*args, source_kind, seq, in_seq, scalar_last, radians, no_canonical, orthonormalize, fmt,
-                precision, header, quiet, strict, **kwargs):
+    def wrapper(*args, source_kind, seq, in_seq, scalar_last, radians, orthonormalize, fmt,
+                precision, header, quiet, strict, norm_tol, no_canonical=False, **kwargs):
         settings = Settings(
             conv=Conventions(seq=seq, in_seq=in_seq, degrees=not radians, scalar_last=scalar_last,
-                             canonical=not no_canonical, orthonormalize=orthonormalize),
+                             canonical=not no_canonical, orthonormalize=orthonormalize, norm_tol=norm_tol),
             source_kind=source_kind.lower() if source_kind else None,
             fmt=fmt,
             precision=None if precision == "exact" else precision,

@@ -20,8 +20,8 @@ Examples:
 @click.argument("points", nargs=-1)
 @click.option("--inverse", is_flag=True, help="Apply the inverse rotation, Rᵀ.")
 @click.option("--about", metavar="X,Y,Z", help="Rotate about this pivot point instead of the origin.")
-@stream_options
-@shared_options
+@stream_options(holds="the point x,y,z")
+@shared_options(writes_rotations=False)
 def rotate(rotation, points, inverse, about, stream, settings):
     """Apply ROTATION to POINTS x,y,z: p ↦ R·p (active, right-handed).
 

@@ -13,7 +13,7 @@ import click
 import numpy as np
 
 from .. import kinds
-from ..literal import KINDS, LiteralError, parse_numbers, parse_rotation
+from ..literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
 from ..euler import SEQUENCES
 from ..quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
 from ..table import Block, write
@@ -151,10 +151,15 @@ def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter)
     the same kind are converted together, through the core's vectorised path."""
     groups: dict[tuple[str, str | None, int], list[int]] = {}
     rows: list[tuple[float, ...]] = []
+    if "-" in texts and len(texts) > 1:
+        raise click.UsageError("'-' reads the rotations from stdin, so it must be the only rotation argument "
+                               f"(given with {len(texts) - 1} other{'s' if len(texts) > 2 else ''})")
     for i, text in enumerate(texts):
         label = argument_label(i)
         try:
             lit = parse_rotation(text)
+        except UnknownKindError as exc:
+            raise click.UsageError(f"{label}: {exc}") from None
         except LiteralError as exc:
             raise DataError(f"{label}: {exc}") from None
         kind = resolve_kind(lit.numbers, lit.kind, settings.source_kind, label, text)

@@ -18,7 +18,7 @@ import numpy as np
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
 from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
-from ..table import Block, block_precision, cells, format_lines, json_objects
+from ..table import AlignedColumns, Block, block_precision, cells, format_lines, json_objects
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
                       representation_names)
 
@@ -96,7 +96,7 @@ class Writer:
         self.first_json = True
         self.delimiter = delimiter or _DELIMITERS.get(self.fmt)
         self.names = names
-        self.table_header = True
+        self.aligned = AlignedColumns(names, bold="NO_COLOR" not in os.environ) if self.fmt == "table" else None
         if self.delimiter and with_header and self.fmt != "plain":
             self.out.write((header_prefix + self.delimiter.join(names) + "\n").encode())
         if self.fmt == "json":
@@ -118,13 +118,10 @@ class Writer:
             objects = json_objects(blocks, self.precision)
             self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode())
             self.first_json = False
-        else:  # table on a terminal
-            from ..render import print_table
-
+        else:  # a table on a terminal: each block as it comes, in aligned columns
+            sys.stderr.flush()
+            self.out.write(self.aligned.render(blocks, self.precision))
             self.out.flush()
-            print_table(blocks, self.precision, no_color="NO_COLOR" in os.environ,
-                        show_header=self.table_header)
-            self.table_header = False
         self._flush()
 
     def write_rendered(self, data: bytes) -> None:
@@ -133,6 +130,8 @@ class Writer:
         self._flush()
 
     def close(self) -> None:
+        if self.aligned is not None and not self.aligned.header_written:
+            self.out.write(self.aligned.render([], self.precision))
         if self.fmt == "json":
             self.out.write(b"]\n" if self.first_json else b"\n]\n")
         self.out.flush()
