@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import codecs
 import importlib
+import os
 import signal
 import sys
 
@@ -25,6 +27,11 @@ class QuatcliGroup(click.Group):
         if name not in COMMANDS:
             return None
         return getattr(importlib.import_module(COMMANDS[name]), name)
+
+    def _main_shell_completion(self, ctx_args, prog_name, complete_var=None):
+        if complete_var is None and os.environ.get("_QUATCLI_COMPLETE"):
+            from . import completion  # noqa: F401  registers quatcli's bash completion class
+        return super()._main_shell_completion(ctx_args, prog_name, complete_var)
 
     def invoke(self, ctx: click.Context):
         import numpy as np
@@ -56,8 +63,35 @@ def cli():
     """
 
 
+#: ASCII for the characters quatcli's help and messages use, for terminals
+#: whose encoding lacks them (SPEC §6: never fail for want of a character).
+ASCII_FALLBACK = {
+    "…": "...", "°": " deg", "·": "*", "−": "-", "–": "-", "—": "-", "↦": "->", "±": "+/-", "ᵀ": "^T",
+    "‖": "||", "≤": "<=", "≥": ">=", "×": "x", "θ": "theta", "ψ": "psi", "π": "pi", "â": "a", "²": "^2",
+    "⁻": "^-", "¹": "1", "√": "sqrt", "∘": "o", "⇄": "<->", "→": "->", "←": "<-",
+}
+
+
+def _ascii_fallback(error: UnicodeError):
+    if not isinstance(error, UnicodeEncodeError):
+        raise error
+    text = error.object[error.start:error.end]
+    return "".join(ASCII_FALLBACK.get(c, "?") for c in text), error.end
+
+
+def _never_fail_for_a_character() -> None:
+    codecs.register_error("quatcli-ascii", _ascii_fallback)
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            try:
+                stream.reconfigure(errors="quatcli-ascii")
+            except (ValueError, OSError):
+                pass  # a stream that cannot be reconfigured keeps its own errors
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: exit statuses of SPEC §6, no tracebacks."""
+    _never_fail_for_a_character()
     # As csvkit does: with SIGPIPE at its default, `quatcli … | head -1` ends
     # quietly the moment head exits, instead of raising BrokenPipeError from
     # whatever write was in flight.
@@ -75,6 +109,6 @@ def main(argv: list[str] | None = None) -> None:
         click.echo("", err=True)
         code = ExitStatus.INTERRUPTED
     except Exception as exc:  # never a traceback: say what broke, as a bug
-        click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it", err=True)
+        click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it", file=sys.stderr)
         code = ExitStatus.BAD_DATA
     sys.exit(int(code))

@@ -1,7 +1,7 @@
 import click
 
 from ..quaternion import multiply
-from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
 
@@ -12,10 +12,10 @@ Examples:
   quatcli compose e:ZYX:30,0,0 e:ZYX:0,10,0 --to euler
   quatcli compose --before aa:0,0,1,90 --after aa:1,0,0,180 < poses.csv
 """)
-@click.argument("rotations", nargs=-1)
+@click.argument("rotations", nargs=-1, type=ROTATION)
 @click.option("--body", is_flag=True, help="Each next rotation is about the moving (body) axes: A·B·C.")
-@click.option("--before", "before_text", metavar="ROT", help="On stdin rows: applied before each row (row·B).")
-@click.option("--after", "after_text", metavar="ROT", help="On stdin rows: applied after each row (A·row).")
+@click.option("--before", "before_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied before each row (row·B).")
+@click.option("--after", "after_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied after each row (A·row).")
 @to_option("quat")
 @continuous_option
 @stream_options

@@ -1,6 +1,6 @@
 import click
 
-from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
 
@@ -12,7 +12,7 @@ Examples:
   quatcli convert q:0,0,0,1 --to all
   quatcli convert --to euler < flight.csv > angles.csv
 """)
-@click.argument("rotations", nargs=-1)
+@click.argument("rotations", nargs=-1, type=ROTATION)
 @to_option("quat")
 @continuous_option
 @stream_options

@@ -7,7 +7,7 @@ from ..euler import SEQUENCES
 from ..kinds import euler_with_notes, gimbal_notes
 from ..literal import parse_rotation
 from ..table import Block
-from .options import QuatcliCommand, shared_options, stream_options, to_option
+from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import (
     Reporter,
     argument_label,
@@ -28,7 +28,7 @@ Examples:
   quatcli euler m:0,-1,0,1,0,0,0,0,1 --all-seqs
   quatcli euler --unwrap < attitude.csv > angles.csv
 """)
-@click.argument("rotations", nargs=-1)
+@click.argument("rotations", nargs=-1, type=ROTATION)
 @click.option("--all-seqs", is_flag=True, help="List the angles in all 24 conventions.")
 @click.option("--gimbal-tol", type=click.FloatRange(min=0), default=1.0, show_default=True,
               help="Warn when the middle angle is within this many degrees of gimbal lock.")

@@ -25,6 +25,29 @@ class QuatcliCommand(click.Command):
         return super().parse_args(ctx, [" " + a if _NEGATIVE_NUMBER.match(a) else a for a in args])
 
 
+class RotationText(click.ParamType):
+    """A rotation argument (``KIND:NUMBERS``, numbers, ``identity``, ``-``)
+    as text: parsed later, all together. Completion offers the kinds, and
+    the sequences after ``e:``."""
+
+    name = "ROTATION"
+
+    def convert(self, value, param, ctx):
+        return value
+
+    def shell_complete(self, ctx, param, incomplete):
+        head, colon, rest = incomplete.partition(":")
+        if colon and head.lower() in ("e", "euler") and ":" not in rest:
+            return [CompletionItem(f"{head}:{seq}:") for seq in SEQUENCES if seq.startswith(rest)]
+        if colon:
+            return []
+        names = [f"{alias}:" for alias in ALIASES] + [f"{kind}:" for kind in KINDS] + ["identity"]
+        return [CompletionItem(n) for n in names if n.startswith(incomplete.lower())]
+
+
+ROTATION = RotationText()
+
+
 class KindList(click.ParamType):
     """``--to``: comma-separated kinds or aliases, or ``all``."""
 

@@ -5,7 +5,7 @@ from ..literal import LiteralError, parse_numbers
 from ..matrix import rotate_points
 from ..quaternion import InvalidRotationError, conjugate
 from ..table import Block
-from .options import QuatcliCommand, shared_options, stream_options
+from .options import ROTATION, QuatcliCommand, shared_options, stream_options
 from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
 
 
@@ -16,7 +16,7 @@ Examples:
   quatcli rotate aa:0,0,1,180 2,0,0 --about 1,0,0
   quatcli rotate e:ZYX:30,0,0 < points.csv
 """)
-@click.argument("rotation")
+@click.argument("rotation", type=ROTATION)
 @click.argument("points", nargs=-1)
 @click.option("--inverse", is_flag=True, help="Apply the inverse rotation, Rᵀ.")
 @click.option("--about", metavar="X,Y,Z", help="Rotate about this pivot point instead of the origin.")

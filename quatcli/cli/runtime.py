@@ -96,7 +96,7 @@ class Reporter:
         if self.strict and strict_applies:
             raise DataError(f"{message} (--strict makes warnings errors)")
         if always or not self.quiet:
-            click.echo(f"quatcli: warning: {message}", err=True)
+            click.echo(f"quatcli: warning: {message}", file=sys.stderr)
 
     def note(self, where: str, note: kinds.Note) -> None:
         """A row's warning, ``where`` naming the row (``line 12``)."""
@@ -115,7 +115,7 @@ class Reporter:
             more = n - self.SHOWN
             if more > 0 and not self.quiet:
                 worst = f", worst {shown} at {where}" if shown else f", the worst at {where}" if where else ""
-                click.echo(f"quatcli: warning: {more:,} more {topic}{worst}", err=True)
+                click.echo(f"quatcli: warning: {more:,} more {topic}{worst}", file=sys.stderr)
         self._topics.clear()
 
 

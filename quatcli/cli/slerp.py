@@ -6,7 +6,7 @@ from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
 from ..quaternion import InvalidRotationError
 from ..table import Block
-from .options import QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
                       representation_names)
 
@@ -23,8 +23,8 @@ Examples:
   quatcli slerp --fps 60 < keys.csv
   quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < keys.csv
 """)
-@click.argument("start", required=False)
-@click.argument("end", required=False)
+@click.argument("start", required=False, type=ROTATION)
+@click.argument("end", required=False, type=ROTATION)
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
 @click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path.")
