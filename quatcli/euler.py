@@ -141,6 +141,7 @@ def _to_euler_kernel(q: FloatArray, out: FloatArray, *, seq: str, degrees: bool)
     out[:, 1] = middle if symmetric else 2.0 * np.arctan2(norm_cd - norm_ab, norm_cd + norm_ab)
     if degrees:
         out[:, :3] = np.rad2deg(out[:, :3])
+    out[:, :3] += 0.0  # no −0.0 (here, while the block is in cache)
     out[:, 3] = degenerate
 
 
@@ -166,7 +167,7 @@ def euler_from_quat(
     q = as_quat(q, scalar_last=scalar_last)
     # Column 3 carries the degenerate flag out of the kernel.
     out = blockwise(partial(_to_euler_kernel, seq=seq, degrees=degrees), (q.reshape(-1, 4),), 4)
-    angles = out[:, :3].reshape(q.shape[:-1] + (3,)) + 0.0
+    angles = out[:, :3].reshape(q.shape[:-1] + (3,))
     if return_degenerate:
         return angles, out[:, 3].astype(bool).reshape(q.shape[:-1])
     return angles

@@ -9,10 +9,13 @@ two equally short paths: :func:`ambiguous` flags them.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .quaternion import FloatArray, as_quat, broadcast_shape, finish, hamilton, unit_and_norm
+from ._blocks import blockwise
+from .quaternion import FloatArray, as_quat, broadcast_shape, finish
 
 #: Relative rotations within about this many radians of 180° are ambiguous
 #: for the shortest path (|q1·q2| below half of it).
@@ -46,6 +49,40 @@ def slerp(q1: ArrayLike, q2: ArrayLike, t: ArrayLike, *, shortest: bool = True, 
     return finish(unit_slerp(q1, q2, t, shortest=shortest), canonical=canonical, scalar_last=scalar_last)
 
 
+def _slerp_kernel(q1: FloatArray, q2: FloatArray, t: FloatArray, out: FloatArray, *, shortest: bool) -> None:
+    w1, x1, y1, z1 = q1.T
+    w2, x2, y2, z2 = q2.T
+    t = t[:, 0]
+    # r = q1⁻¹·q2, the relative rotation (q1 unit, so its inverse is its conjugate).
+    rw = w1 * w2 + x1 * x2 + y1 * y2 + z1 * z2
+    rx = w1 * x2 - x1 * w2 - y1 * z2 + z1 * y2
+    ry = w1 * y2 + x1 * z2 - y1 * w2 - z1 * x2
+    rz = w1 * z2 - x1 * y2 + y1 * x2 - z1 * w2
+    sign = np.where(rw < 0, -1.0, 1.0) if shortest else np.ones_like(rw)
+    rw = rw * sign
+    vnorm = np.hypot(np.hypot(rx, ry), rz)  # no underflow for |v| of 1e-300 (a long path near a full turn)
+    half = np.arctan2(vnorm, rw)
+    # r^t = (cos tψ, sin tψ · v/|v|); sin(tψ)/|v| keeps full precision as |v|
+    # → 0 (ψ ≈ |v| there). |v| = 0 with w < 0 is q2 = −q1 on the long path:
+    # no axis, so the turn is about q1's own x axis.
+    no_axis = vnorm == 0
+    opposite = no_axis & (rw < 0)
+    scale = sign * np.sin(t * half) / np.where(no_axis, 1.0, vnorm)
+    pw = np.cos(t * half)
+    px = np.where(opposite, np.sin(t * half), scale * rx)
+    py = np.where(no_axis, 0.0, scale * ry)
+    pz = np.where(no_axis, 0.0, scale * rz)
+    # The sign folded into scale above turns r back into q1⁻¹·(±q2); pw needs none.
+    out[:, 0] = w1 * pw - x1 * px - y1 * py - z1 * pz
+    out[:, 1] = w1 * px + x1 * pw + y1 * pz - z1 * py
+    out[:, 2] = w1 * py - x1 * pz + y1 * pw + z1 * px
+    out[:, 3] = w1 * pz + x1 * py - y1 * px + z1 * pw
+    # At t = 1 the key itself, not q1·r to within an ulp (t = 0 is exact already).
+    end = t == 1.0
+    if end.any():
+        out[end] = q2[end] * sign[end, None]
+
+
 def unit_slerp(q1: FloatArray, q2: FloatArray, t: FloatArray, *, shortest: bool = True) -> FloatArray:
     """:func:`slerp` of unit quaternions and finite t, unchecked, signs kept.
 
@@ -55,23 +92,10 @@ def unit_slerp(q1: FloatArray, q2: FloatArray, t: FloatArray, *, shortest: bool 
     nearly 0. Only r = −1 exactly (q2 = −q1) has no axis: the path then
     turns about q1's own x axis (see :func:`opposite`).
     """
-    t = np.asarray(t, dtype=np.float64)[..., None]
-    conj1 = q1 * np.array([1.0, -1.0, -1.0, -1.0])
-    r = hamilton(conj1, q2)
-    if shortest:
-        flip = r[..., :1] < 0
-        r = np.where(flip, -r, r)
-        q2 = np.where(flip, -q2, q2)
-    v = r[..., 1:]
-    unit, vnorm = unit_and_norm(v)
-    vnorm = vnorm[..., None]
-    half = np.arctan2(vnorm, r[..., :1])
-    no_axis = vnorm == 0
-    axis = np.where(no_axis & (r[..., :1] < 0), np.array([1.0, 0.0, 0.0]), unit)
-    # r^t = (cos tψ, sin tψ · â): at ψ = 0 (no axis) that is the identity.
-    power = np.concatenate((np.cos(t * half), np.sin(t * half) * axis), axis=-1)
-    # At t = 1 the key itself, not q1·r to within an ulp (t = 0 is exact already).
-    return np.where(t == 1.0, q2, hamilton(q1, power))
+    q1, q2, t = np.broadcast_arrays(q1, q2, np.asarray(t, dtype=np.float64)[..., None])
+    shape = q1.shape
+    flat = [a.reshape(-1, a.shape[-1]) for a in (q1, q2, t[..., :1])]
+    return blockwise(partial(_slerp_kernel, shortest=shortest), tuple(flat), 4).reshape(shape)
 
 
 def ambiguous(q1: ArrayLike, q2: ArrayLike) -> NDArray[np.bool_]:

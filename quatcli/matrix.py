@@ -227,11 +227,14 @@ def rotate_points(q: ArrayLike, points: ArrayLike, *, scalar_last: bool = False)
     q = as_quat(q, scalar_last=scalar_last)
     p = as_array(points, 3, "points")
     if q.ndim == 1:
-        return p @ unit_matrix(q).T + 0.0
-    shape = broadcast_shape(q=(q.shape, 1), points=(p.shape, 1))
-    qb = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
-    pb = np.broadcast_to(p, shape + (3,)).reshape(-1, 3)
-    return blockwise(_apply_kernel, (qb, pb), 3).reshape(shape + (3,)) + 0.0
+        out = p @ np.ascontiguousarray(unit_matrix(q).T)
+    else:
+        shape = broadcast_shape(q=(q.shape, 1), points=(p.shape, 1))
+        qb = np.broadcast_to(q, shape + (4,)).reshape(-1, 4)
+        pb = np.broadcast_to(p, shape + (3,)).reshape(-1, 3)
+        out = blockwise(_apply_kernel, (qb, pb), 3).reshape(shape + (3,))
+    out += 0.0  # −0.0 (the origin, turned) becomes 0.0, in place: no second copy of a point cloud
+    return out
 
 
 def matrix_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) -> FloatArray:

@@ -113,12 +113,14 @@ def as_quat(q: ArrayLike, *, scalar_last: bool = False, name: str = "quaternion"
     arr = as_array(q, 4, name)
     if scalar_last and not named:  # names say the order themselves
         arr = np.roll(arr, 1, axis=-1)
-    norms = check_quat(arr)
+    squares = squared_norms(arr.reshape(-1, 4))
     # Rows unit to the last few ulp are left as they are: dividing would
-    # only move their last bits, and a held keyframe should come out as it went in.
-    off = np.abs(norms - 1.0) > UNIT_ULPS
-    if not off.any():
+    # only move their last bits, and a held keyframe should come out as it
+    # went in. (|q|² within 2·UNIT_ULPS of 1 is |q| within UNIT_ULPS.)
+    if np.all(np.abs(squares - 1.0) <= 2 * UNIT_ULPS):
         return arr
+    norms = check_quat(arr)
+    off = np.abs(norms - 1.0) > UNIT_ULPS
     return np.where(off[..., None], unit_and_norm(arr)[0], arr)
 
 
@@ -225,8 +227,7 @@ def check_quat(q: ArrayLike) -> FloatArray:
     """
     q = as_array(q, 4, "quaternion")
     flat = q.reshape(-1, 4)
-    with np.errstate(over="ignore", invalid="ignore"):
-        squares = np.sum(flat * flat, axis=-1)
+    squares = squared_norms(flat)
     # Summing squares is exact enough unless it overflowed, underflowed or met
     # NaN: only those rows take the scaled (slower) path.
     plain = (squares > 1e-290) & (squares < 1e290)
@@ -246,6 +247,14 @@ def check_quat(q: ArrayLike) -> FloatArray:
             else "a quaternion must be non-zero, found norm 0",
         )
     return norms.reshape(q.shape[:-1])
+
+
+def squared_norms(flat: FloatArray) -> FloatArray:
+    """w² + x² + y² + z² of rows (N, 4), column by column: a sum along the
+    short axis is several times slower in numpy. Overflow gives inf."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        w, x, y, z = flat.T
+        return (w * w + x * x) + (y * y + z * z)
 
 
 def normalize(q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:

@@ -222,6 +222,23 @@ def test_the_grid_keeps_the_last_key_when_it_falls_on_it(start, sampling, frames
     assert len(set(line.split(",")[0] for line in out)) == len(out)  # no time printed twice
 
 
+@pytest.mark.parametrize("fps", ["100", "30", "7"])
+def test_many_keys_at_decimal_times_across_chunks(fps):
+    # Keys at k·0.1 (0.30000000000000004 and friends), read in many blocks.
+    q = random_quats(3000, seed=54)
+    keys = "t,qw,qx,qy,qz\n" + "".join(f"{k * 0.1!r},{','.join(map(repr, row.tolist()))}\n" for k, row in enumerate(q))
+    code = ("import sys, quatcli.stream as s; s.RowReader.BLOCK_BYTES = 8192; "
+            "from quatcli.cli import main; main(sys.argv[1:])")
+    result = subprocess.run([sys.executable, "-c", code, "slerp", "--fps", fps, "-q"], input=keys.encode(),
+                            capture_output=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    got = numbers(result.stdout.decode().split("\n", 1)[1])
+    assert len(got) == int(np.floor(299.9 * float(fps) + 1e-6)) + 1
+    assert got[-1, 0] <= 299.9 + 1e-9
+    ref = Slerp(np.arange(3000) * 0.1, Rotation.from_quat(q, scalar_first=True))
+    assert_same_rotation(got[::37, 1:], ref(got[::37, 0]).as_quat(scalar_first=True), atol=1e-8)
+
+
 def test_epoch_keys_lose_no_frame_and_print_no_noise():
     # The trial: 1700000000.000 and .050 at 100 fps gave 5 rows, and --at .05 printed .049999952.
     keys = "t,qw,qx,qy,qz\n1700000000.000,1,0,0,0\n1700000000.050,0.7071067811865476,0,0,0.7071067811865476\n"

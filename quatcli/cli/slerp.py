@@ -124,7 +124,9 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         nonlocal next_sample
         for first in range(next_sample, stop, SAMPLE_BLOCK):
             times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg_t[-1])
-            emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False))
+            # Grid times lie in the segment up to rounding (the last key's own
+            # sample may sit an ulp before it): hold, never refuse, those.
+            emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False, extrapolate="hold"))
         next_sample = max(next_sample, stop)
 
     try:

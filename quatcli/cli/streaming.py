@@ -96,7 +96,9 @@ class Writer:
         self.first_json = True
         self.delimiter = delimiter or _DELIMITERS.get(self.fmt)
         self.names = names
-        self.aligned = AlignedColumns(names, bold="NO_COLOR" not in os.environ) if self.fmt == "table" else None
+        # Escapes only for a terminal, and not under NO_COLOR (SPEC §5).
+        bold = "NO_COLOR" not in os.environ and sys.stdout.isatty()
+        self.aligned = AlignedColumns(names, bold=bold) if self.fmt == "table" else None
         if self.delimiter and with_header and self.fmt != "plain":
             self.out.write((header_prefix + self.delimiter.join(names) + "\n").encode())
         if self.fmt == "json":
