@@ -15,6 +15,9 @@ QUAT_NAMES = (("qw", "qx", "qy", "qz"), ("w", "x", "y", "z"), ("q_w", "q_x", "q_
 POINT_NAMES = ("x", "y", "z")
 
 _UNIT = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
+_INDEXED = re.compile(r"^(.*?)\[?(\d)\]?$")
+#: A group named so wins over the others (orientation over angular_velocity).
+PREFERRED = ("orientation", "rotation", "quat", "q")
 
 
 MATRIX_NAMES = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
@@ -36,7 +39,7 @@ def split_unit(name: str) -> tuple[str, str | None]:
     """
     text = name.strip().strip('"').strip()
     m = _UNIT.match(text)
-    if m and m.group(1):
+    if m and m.group(1) and not m.group(2).isdigit():  # q[0] is an index, not a unit
         return m.group(1), m.group(2).lower() or None
     return text, None
 
@@ -58,26 +61,95 @@ def is_known(name: str) -> bool:
             or bool(_EULER_NAME.match(split_unit(name)[0])))
 
 
-def find(names: list[str], wanted: tuple[str, ...]) -> list[int] | None:
+class AmbiguousColumns(ValueError):
+    """Two groups of columns name a rotation equally well."""
+
+
+def groups(names: list[str], wanted: tuple[str, ...]) -> dict[str, list[int]]:
+    """Every group of columns spelled ``prefix + wanted[i]``, by prefix: the
+    whole name (prefix ""), or after a prefix ending in ``.``, ``_`` or ``/``
+    (``field.orientation.x``, ``orientation_w``, ``q_RS_w``). Indices are in
+    the order of ``wanted``; the first column of a name wins.
+
+    >>> groups(["t", "field.orientation.x", "field.orientation.y", "field.orientation.z",
+    ...         "field.orientation.w", "field.angular_velocity.x"], ("w", "x", "y", "z"))
+    {'field.orientation.': [4, 1, 2, 3]}
+    """
+    by_prefix: dict[str, dict[str, int]] = {}
+    for i, name in enumerate(names):
+        k = key(name)
+        splits = [("", k)] + [(k[:j + 1], k[j + 1:]) for j, ch in enumerate(k) if ch in "._/"]
+        for prefix, rest in splits:
+            if rest in wanted:
+                by_prefix.setdefault(prefix, {}).setdefault(rest, i)
+    return {p: [m[w] for w in wanted] for p, m in by_prefix.items() if len(m) == len(wanted)}
+
+
+def _last_word(prefix: str) -> str:
+    return re.split(r"[._/\[]", prefix.rstrip("._/["))[-1] if prefix else ""
+
+
+POINT_PREFERRED = ("position", "point", "p", "translation")
+
+
+def choose(found: dict[str, list[int]], what: str, preferred_names: tuple[str, ...] = PREFERRED) -> list[int] | None:
+    """One group of several: the only one, else the one named orientation,
+    rotation, quat or q (``preferred_names``), else the unprefixed one; a
+    true tie raises :class:`AmbiguousColumns`."""
+    if len({tuple(cols) for cols in found.values()}) <= 1:  # one group, however spelled
+        return next(iter(found.values()), None)
+    preferred = [p for p in found if _last_word(p) in preferred_names]
+    if len(preferred) == 1:
+        return found[preferred[0]]
+    if "" in found and not preferred:
+        return found[""]
+    tied = preferred or list(found)
+    raise AmbiguousColumns(f"{len(tied)} groups of columns could be the {what}: "
+                           f"{'; '.join(p.rstrip('._/[') or '(no prefix)' for p in tied)} "
+                           "(say which with --columns)")
+
+
+def find(names: list[str], wanted: tuple[str, ...], what: str = "rotation") -> list[int] | None:
     """Indices of ``wanted`` names among ``names`` (in the order of
-    ``wanted``), or None unless every one is there."""
-    index: dict[str, int] = {}
-    for i, n in enumerate(names):
-        index.setdefault(key(n), i)
-    if all(w in index for w in wanted):
-        return [index[w] for w in wanted]
-    return None
+    ``wanted``), with or without a common prefix (see :func:`groups`), or
+    None unless every one is there."""
+    return choose(groups(names, wanted), what, POINT_PREFERRED if wanted == POINT_NAMES else PREFERRED)
 
 
-def quat_columns(names: list[str]) -> list[int] | None:
+def indexed(names: list[str], first: int) -> dict[str, list[int]]:
+    """Groups of four indexed columns, ``base[first]…base[first+3]`` or
+    ``base{first}…``, by base name (PX4's ``q[0]…q[3]``, MAVLink's ``q1…q4``)."""
+    by_base: dict[str, dict[int, int]] = {}
+    for i, name in enumerate(names):
+        m = _INDEXED.match(key(name))
+        if m and m.group(1):
+            by_base.setdefault(m.group(1) + "[", {}).setdefault(int(m.group(2)), i)
+    wanted = range(first, first + 4)
+    return {b: [m[n] for n in wanted] for b, m in by_base.items() if all(n in m for n in wanted)}
+
+
+def quat_columns(names: list[str], *, with_spelling: bool = False):
     """Where a quaternion's w, x, y, z are among ``names``, in that order,
-    whatever order the names come in (``x,y,z,w`` is scalar last).
+    whatever order the names come in (``x,y,z,w`` is scalar last): named
+    ``qw…``, ``w…`` or ``q_w…`` with or without a prefix, or indexed
+    ``q[0]…q[3]`` / ``q0…q3`` (w first, as PX4 writes them) or ``q1…q4``
+    (MAVLink's w, x, y, z). With ``with_spelling``, also says which:
+    "named", "indexed" or "mavlink" (which deserves a warning).
 
     >>> quat_columns(["time", "x", "y", "z", "w"])
     [4, 1, 2, 3]
+    >>> quat_columns(["timestamp", "q[0]", "q[1]", "q[2]", "q[3]", "delta_q_reset[0]", "delta_q_reset[1]",
+    ...               "delta_q_reset[2]", "delta_q_reset[3]"])
+    [1, 2, 3, 4]
     """
+    found: dict[str, list[int]] = {}
     for group in QUAT_NAMES:
-        found = find(names, group)
-        if found:
-            return found
-    return None
+        for prefix, cols in groups(names, group).items():
+            found.setdefault(prefix, cols)
+    spelling = "named"
+    if not found:
+        found, spelling = indexed(names, 0), "indexed"
+    if not found:
+        found, spelling = indexed(names, 1), "mavlink"
+    cols = choose(found, "quaternion")
+    return (cols, spelling if cols else None) if with_spelling else cols

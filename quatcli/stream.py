@@ -63,6 +63,8 @@ class Layout:
     has_time: bool = False
     passthrough: list[int] = field(default_factory=list)
     degrees: bool | None = None
+    #: Said once when the stream starts (how ambiguous names were read).
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def insert_at(self) -> int:
@@ -265,7 +267,24 @@ def _time_column(header: list[str] | None, n: int, rotation: list[int], time_col
     return rest[0]
 
 
-def make_layout(
+def make_layout(*args, **kwargs) -> Layout:
+    """Decide the columns from the header (or the first data row) and the
+    flags; see :func:`_make_layout`. Names that tie are bad usage."""
+    try:
+        layout = _make_layout(*args, **kwargs)
+    except _names.AmbiguousColumns as exc:
+        raise StreamError(str(exc), usage=True) from None
+    header = layout.header
+    if header and layout.kind == "quat" and _names.quat_columns(header, with_spelling=True)[1] == "mavlink":
+        if set(layout.value_columns) >= set(_names.quat_columns(header)):
+            layout.warnings.append(
+                "read the columns " + ", ".join(header[c] for c in _names.quat_columns(header)) +
+                " as MAVLink's q1…q4 = w, x, y, z; for x, y, z, w data, name the columns by position "
+                "(--columns) with --scalar-last")
+    return layout
+
+
+def _make_layout(
     first: list[str],
     header: list[str] | None,
     delimiter: str | None,
@@ -313,7 +332,7 @@ def make_layout(
             if kind == "euler" and conv.in_seq:
                 seq = conv.in_seq
         else:
-            if header and _names.find(header, _names.POINT_NAMES):
+            if header and _names.groups(header, _names.POINT_NAMES):
                 raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
                                   "point's (to turn points, use quatcli rotate ROT), or name the rotation's "
                                   "columns with --columns")

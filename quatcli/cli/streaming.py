@@ -195,6 +195,8 @@ def begin_stream(settings: Settings, reporter: Reporter, options: StreamOptions,
         elif settings.output_format == "json":  # no rows is still a JSON array
             Writer(settings, [], with_header=False, flush_each=False).close()
         return None
+    for message in layout.warnings:
+        reporter.warn(message)
     writer = Writer(settings, output_names(layout, names_for(layout)),
                     with_header=settings.header or layout.header is not None, flush_each=options.line_buffered,
                     delimiter=output_delimiter(settings, reader), header_prefix=reader.header_prefix)
