@@ -82,6 +82,8 @@ class Layout:
 
 
 def detect_delimiter(line: str) -> str | None:
+    if '"' in line:
+        line = re.sub(r'"[^"]*"', "", line)  # a comma inside quotes delimits nothing
     if "," in line:
         return ","
     if "\t" in line:
@@ -90,9 +92,30 @@ def detect_delimiter(line: str) -> str | None:
 
 
 def split(line: str, delimiter: str | None) -> list[str]:
+    """The fields of a line. Fields in double quotes (RFC 4180, as
+    spreadsheets export) may hold the delimiter, and "" is a quote."""
+    if '"' in line:
+        import csv  # only quoted lines need it
+
+        row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
+        return [f.strip() for f in row if delimiter is not None or f != ""]
     if delimiter is None:
         return line.split()
     return [f.strip() for f in line.split(delimiter)]
+
+
+def delimiter_option(text: str | None) -> str | None | bool:
+    """--delimiter's value: one character, ``tab``/``\\t``, or ``space``
+    (runs of white space); False when it is not given."""
+    if text is None:
+        return False
+    named = {"tab": "\t", "\\t": "\t", "space": None, " ": None, "whitespace": None}
+    if text.lower() in named:
+        return named[text.lower()]
+    if len(text) != 1 or text in '"\n\r' or text.isalnum() or text in ".-+":
+        raise StreamError(f"--delimiter takes one character (or tab, space), not a quote, digit, letter, "
+                          f"point or sign; given {text!r}", usage=True)
+    return text
 
 
 def _is_number(text: str) -> bool:
@@ -412,7 +435,7 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
 
 
 def _fast_layout(layout: Layout) -> bool:
-    return (not layout.passthrough and layout.delimiter in (",", "\t")
+    return (not layout.passthrough and layout.delimiter is not None and layout.delimiter != " "
             and layout.value_columns == list(range(layout.n_fields)))
 
 
@@ -427,11 +450,15 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> FloatArray | None:
     # Well-formed rows put a newline at every k-th separator, and only there.
     if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
         return None
-    text = blob.replace(b"\n", b",") if layout.delimiter == "," else blob
+    if layout.delimiter == "\t":
+        text = blob
+    else:
+        text = blob.replace(layout.delimiter.encode(), b",") if layout.delimiter != "," else blob
+        text = text.replace(b"\n", b",")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            flat = np.fromstring(text, sep="," if layout.delimiter == "," else " ")
+            flat = np.fromstring(text, sep=" " if layout.delimiter == "\t" else ",")
         except ValueError:  # numpy ≥ 2.x raises where it used to warn
             return None
     return flat.reshape(n, k) if flat.size == n * k else None
@@ -497,11 +524,13 @@ class RowReader:
     BLOCK_BYTES = 1 << 20
 
     def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False,
-                 no_header: bool = False):
+                 no_header: bool = False, delimiter: str | None | bool = False):
         self.stream = stream
         self.chunk_rows = 1 if line_buffered else chunk_rows
         self.line_buffered = line_buffered
         self.no_header = no_header
+        #: --delimiter (None: white space); False: detect it from the first data line.
+        self.given_delimiter = delimiter
         self.header: list[str] | None = None
         #: "# " when the header was the last comment line (TUM, EuRoC): the
         #: output header is then written as a comment too.
@@ -570,10 +599,13 @@ class RowReader:
                     return comment, data, buf[pos:]
         return comment, data, b""
 
+    def _delimiter_of(self, line: str) -> str | None:
+        return detect_delimiter(line) if self.given_delimiter is False else self.given_delimiter
+
     def _decided(self, data: list[tuple[int, str]]) -> bool:
         if self.no_header or len(data) >= 2:
             return True
-        fields = split(data[0][1], detect_delimiter(data[0][1]))
+        fields = split(data[0][1], self._delimiter_of(data[0][1]))
         # A line of numbers is data, and one of text with a known name a
         # header; any other needs the next data line to compare with.
         numbers = [_is_number(f) for f in fields]
@@ -585,7 +617,7 @@ class RowReader:
         comment, data, rest = self._prelude()
         if not data:
             return None
-        self.delimiter = detect_delimiter(data[0][1])
+        self.delimiter = self._delimiter_of(data[0][1])
         fields = split(data[0][1], self.delimiter)
         following = split(data[1][1], self.delimiter) if len(data) > 1 else None
         if not self.no_header and is_header(fields, following):

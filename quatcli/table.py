@@ -307,6 +307,25 @@ class AlignedColumns:
         return head + np.concatenate(parts, axis=1).tobytes()
 
 
+def quote(field: str, delimiter: str) -> str:
+    """A text field as RFC 4180 writes it: in double quotes when it holds
+    the delimiter, a quote or a line break.
+
+    >>> quote("Shot 1, take 2", ","), quote("tip", ",")
+    ('"Shot 1, take 2"', 'tip')
+    """
+    if delimiter in field or '"' in field or "\n" in field or (delimiter == " " and "\t" in field):
+        return '"' + field.replace('"', '""') + '"'
+    return field
+
+
+def delimited_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> list[str]:
+    """Rows as delimited text, text fields quoted where they need it."""
+    texts = [b.kind == "text" for b in blocks for _ in b.names]
+    return [delimiter.join(quote(c, delimiter) if is_text else c for c, is_text in zip(row, texts))
+            for row in cells(blocks, precision)]
+
+
 def cells(blocks: Sequence[Block], precision: int | None) -> list[list[str]]:
     """Every row of the result as strings, blocks side by side."""
     parts = [block_texts(b, precision) for b in blocks]
@@ -320,9 +339,9 @@ def header(blocks: Sequence[Block]) -> list[str]:
 
 def write_delimited(out, blocks: Sequence[Block], precision: int | None, *, delimiter: str, with_header: bool) -> None:
     if with_header:
-        out.write(delimiter.join(header(blocks)) + "\n")
-    for row in cells(blocks, precision):
-        out.write(delimiter.join(row) + "\n")
+        out.write(delimiter.join(quote(n, delimiter) for n in header(blocks)) + "\n")
+    for line in delimited_lines(blocks, precision, delimiter):
+        out.write(line + "\n")
 
 
 def json_objects(blocks: Sequence[Block], precision: int | None) -> list[str]:

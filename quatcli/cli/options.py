@@ -167,12 +167,16 @@ def stream_options(func=None, *, holds: str = "the rotation"):
     @click.option("--columns", metavar="A,B,…",
                   help=f"Which input columns hold {holds} (names or 1-based indices; names keep their meaning).")
     @click.option("--no-header", is_flag=True, help="The first line is data, not a header.")
+    @click.option("--delimiter", metavar="CHAR",
+                  help="The input's field delimiter, e.g. ';' (tab, space) [default: comma, tab or spaces, "
+                       "detected]; output keeps it unless --format says otherwise.")
     @click.option("--on-error", type=click.Choice(("fail", "skip")), default="fail", show_default=True,
                   help="A bad row stops the stream (exit 1, after the good rows before it), or is reported and skipped.")
     @click.option("--line-buffered", is_flag=True, help="Process and flush each line as it arrives (live pipes).")
     @functools.wraps(func)
-    def wrapper(*args, columns, no_header, on_error, line_buffered, **kwargs):
-        options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None))
+    def wrapper(*args, columns, no_header, delimiter, on_error, line_buffered, **kwargs):
+        options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
+                                delimiter)
         return func(*args, stream=options, **kwargs)
 
     return wrapper

@@ -61,6 +61,7 @@ class StreamOptions:
     line_buffered: bool = False
     no_header: bool = False
     time_column: str | None = None
+    delimiter: str | None = None
 
 
 def wants_stream(args: Sequence[str]) -> bool:

@@ -17,8 +17,8 @@ import numpy as np
 
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
-from ..stream import Chunk, Layout, RowReader, StreamError, make_layout, parse
-from ..table import AlignedColumns, Block, block_precision, cells, format_lines, json_objects
+from ..stream import Chunk, Layout, RowReader, StreamError, delimiter_option, make_layout, parse
+from ..table import AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
                       representation_names)
 
@@ -28,7 +28,12 @@ Processed = tuple[list[Block], kinds.Warnings]
 
 
 def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[RowReader, Layout] | tuple[RowReader, None]:
-    reader = RowReader(sys.stdin.buffer, line_buffered=options.line_buffered, no_header=options.no_header)
+    try:
+        delimiter = delimiter_option(options.delimiter)
+    except StreamError as exc:
+        raise click.UsageError(str(exc)) from None
+    reader = RowReader(sys.stdin.buffer, line_buffered=options.line_buffered, no_header=options.no_header,
+                       delimiter=delimiter)
     first = reader.start()
     if first is None:
         return reader, None
@@ -81,7 +86,7 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter:
     if all(b.kind != "text" for b in blocks):
         groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
         return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
-    return ("\n".join(delimiter.join(r) for r in cells(blocks, precision)) + "\n").encode()
+    return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode()
 
 
 class Writer:
@@ -100,7 +105,8 @@ class Writer:
         bold = "NO_COLOR" not in os.environ and sys.stdout.isatty()
         self.aligned = AlignedColumns(names, bold=bold) if self.fmt == "table" else None
         if self.delimiter and with_header and self.fmt != "plain":
-            self.out.write((header_prefix + self.delimiter.join(names) + "\n").encode())
+            line = self.delimiter.join(quote(n, self.delimiter) for n in names)
+            self.out.write((header_prefix + line + "\n").encode())
         if self.fmt == "json":
             self.out.write(b"[")
         self._flush()
