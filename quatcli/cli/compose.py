@@ -43,7 +43,7 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
             q = multiply(after, q, canonical=False)
         return q
 
-    if wants_stream(rotations):
+    if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
         if not wrappers:

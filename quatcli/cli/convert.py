@@ -28,7 +28,7 @@ def convert(rotations, targets, continuous, stream, settings):
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
-    if wants_stream(rotations):
+    if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
         run_rotation_rows(settings, reporter, stream, targets, hemisphere)

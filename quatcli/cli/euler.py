@@ -48,7 +48,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     reporter = Reporter(settings)
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
-    if wants_stream(rotations):
+    if wants_stream(rotations, stream):
         from .streaming import quats_of, run_rows  # only streams pay for the reader
 
         if all_seqs:

@@ -44,7 +44,7 @@ def rotate(rotation, points, inverse, about, stream, settings):
     def moved(p):
         return [Block("points", ["x", "y", "z"], rotate_points(q, p - pivot) + pivot)]
 
-    if wants_stream(points):
+    if wants_stream(points, stream, literal=parse_numbers, what="a point x,y,z"):
 
         from .streaming import run_rows  # only streams pay for the reader
 

@@ -62,13 +62,49 @@ class StreamOptions:
     no_header: bool = False
     time_column: str | None = None
     delimiter: str | None = None
+    #: Files to read rows from, in turn; None: stdin.
+    sources: list[str] | None = None
 
 
-def wants_stream(args: Sequence[str]) -> bool:
-    """No rotation argument while stdin is not a terminal, or ``-``."""
+def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
+                 literal=parse_rotation, what: str = "a rotation") -> bool:
+    """Whether the command reads rows: ``-``, no argument while stdin is not
+    a terminal, or arguments that all name files (SPEC §2), which are then
+    put in ``options.sources``. An argument that is neither ``what``
+    (parsed by ``literal``) nor a file is an error saying so; files and
+    literals together are bad usage."""
     if list(args) == ["-"]:
         return True
-    return not args and not sys.stdin.isatty()
+    if not args:
+        return not sys.stdin.isatty()
+    files = []
+    for i, text in enumerate(args):
+        try:
+            literal(text)
+            is_literal = True
+        except LiteralError:
+            is_literal = False
+        is_file = not is_literal and os.path.isfile(text)
+        if not is_literal and not is_file and "-" != text:
+            if os.path.isdir(text):
+                raise DataError(f"{argument_label(i)}: {text!r} is a directory, not {what} or a file of rows")
+            try:
+                literal(text)
+            except UnknownKindError as exc:
+                raise click.UsageError(f"{argument_label(i)}: {exc}") from None
+            except LiteralError as exc:
+                raise DataError(f"{argument_label(i)}: {text.strip()!r} is neither {what} ({exc}) "
+                                "nor a file") from None
+        files.append(is_file)
+    if any(files) and not all(files):
+        raise click.UsageError("files of rows and rotation literals cannot be mixed: give either the files "
+                               f"({', '.join(a for a, f in zip(args, files) if f)}) or the literals")
+    if all(files):
+        if options is None:
+            raise click.UsageError("this argument takes no file")
+        options.sources = list(args)
+        return True
+    return False
 
 
 class Reporter:

@@ -8,7 +8,7 @@ from ..quaternion import InvalidRotationError
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
-                      representation_names)
+                      representation_names, wants_stream)
 
 #: The most samples computed and written at once: the grid streams in
 #: blocks this size, so memory is flat however many samples lie between keys.
@@ -23,7 +23,7 @@ Examples:
   quatcli slerp --fps 60 < keys.csv
   quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < keys.csv
 """)
-@click.argument("start", required=False, type=ROTATION)
+@click.argument("start", required=False, type=ROTATION, metavar="[START|FILE]")
 @click.argument("end", required=False, type=ROTATION)
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
@@ -56,7 +56,7 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
     hemisphere = Hemisphere() if continuous else None
     sampling = [name for name, given in (("--at", at_times), ("--step", time_step), ("--fps", fps))
                 if given not in (None, ())]
-    if start is None or start == "-":
+    if start is None or start == "-" or (end is None and wants_stream([start], stream)):
         if len(sampling) != 1:
             raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --step DT or "
                                    "--fps F" + (f": given {' and '.join(sampling)}" if sampling else ""))
@@ -95,18 +95,30 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
-    from ..stream import parse
-    from .streaming import begin_stream, evaluate_chunk
+    from contextlib import closing
+
+    from .streaming import open_sources
 
     conv = settings.conv
     at = _parse_at(at_text) if at_text else None
     if at is not None and not np.isfinite(at).all():
         raise click.UsageError("--at: expected finite times")
     own = ["time", *representation_names(targets, conv)]
-    started = begin_stream(settings, reporter, stream, "keyframes", lambda _: own)
-    if started is None:
-        return
-    reader, layout, writer, accounting = started
+    accounting = None
+    with closing(open_sources(settings, reporter, stream, "keyframes", lambda _: own)) as sources:
+        for reader, layout, writer, accounting in sources:
+            _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
+                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate)
+    if accounting is not None:
+        accounting.finish()
+
+
+def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
+                     step, fps, extrapolate):
+    from ..stream import parse
+    from .streaming import evaluate_chunk
+
+    conv = settings.conv
     keys = KeyframeSteps(conv)
     kept_t, kept_q = [], []
     last = None  # (time, quat, line) of the newest good keyframe
@@ -129,50 +141,46 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
             emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False, extrapolate="hold"))
         next_sample = max(next_sample, stop)
 
-    try:
-        for raw in reader.chunks():
-            chunk = parse(raw, layout)
-            accounting.seen += len(chunk.lines)
-            result = evaluate_chunk(chunk, layout, keys, strict=settings.strict, on_error=accounting.on_error)
-            for line, note in result.warnings:
-                reporter.note(f"line {line}", note)
-            if result.rows:
-                times, q = result.blocks[0].values[:, 0], result.blocks[1].values
-                if grid is None and at is None:
-                    grid = Grid(times[0], step=step, fps=fps)
-                seg_t = times if last is None else np.concatenate(([last[0]], times))
-                seg_q = q if last is None else np.concatenate((last[1][None], q))
-                seg_lines = result.lines if last is None else np.concatenate(([last[2]], result.lines))
-                warn_pairs(reporter, seg_q, seg_lines, long_path)
-                if at is not None:
-                    kept_t.append(times)
-                    kept_q.append(q)
-                elif len(seg_t) > 1:
-                    # A sample at the newest key belongs to the next chunk's
-                    # segment, unless the stream stops at a bad row here.
-                    final = bool(result.bad) and accounting.on_error == "fail"
-                    emit_grid(seg_t, seg_q, grid.count_until(seg_t[-1], inclusive=final))
-                last = (times[-1], q[-1], int(result.lines[-1]))
-                keys.last_time = last[0]
-            for line, message in result.bad:  # after the good samples before them are out
-                accounting.bad(line, message)
-        if last is None:
-            return
-        if at is not None:
-            try:
-                q = resample(np.concatenate(kept_t), np.concatenate(kept_q), at, extrapolate=extrapolate,
-                             shortest=not long_path, canonical=False)
-            except ValueError as exc:
-                raise DataError(f"--at: {exc}") from None
-            emit(at, q)
-        else:
-            emit_grid(np.array([last[0]]), last[1][None], grid.count_until(last[0]))
-    finally:
-        writer.close()
-    accounting.finish()
+    for raw in reader.chunks():
+        chunk = parse(raw, layout)
+        accounting.seen += len(chunk.lines)
+        result = evaluate_chunk(chunk, layout, keys, strict=settings.strict, on_error=accounting.on_error)
+        for line, note in result.warnings:
+            reporter.note(accounting.where(line), note)
+        if result.rows:
+            times, q = result.blocks[0].values[:, 0], result.blocks[1].values
+            if grid is None and at is None:
+                grid = Grid(times[0], step=step, fps=fps)
+            seg_t = times if last is None else np.concatenate(([last[0]], times))
+            seg_q = q if last is None else np.concatenate((last[1][None], q))
+            seg_lines = result.lines if last is None else np.concatenate(([last[2]], result.lines))
+            warn_pairs(reporter, seg_q, seg_lines, long_path, accounting.prefix)
+            if at is not None:
+                kept_t.append(times)
+                kept_q.append(q)
+            elif len(seg_t) > 1:
+                # A sample at the newest key belongs to the next chunk's
+                # segment, unless the stream stops at a bad row here.
+                final = bool(result.bad) and accounting.on_error == "fail"
+                emit_grid(seg_t, seg_q, grid.count_until(seg_t[-1], inclusive=final))
+            last = (times[-1], q[-1], int(result.lines[-1]))
+            keys.last_time = last[0]
+        for line, message in result.bad:  # after the good samples before them are out
+            accounting.bad(line, message)
+    if last is None:
+        return
+    if at is not None:
+        try:
+            q = resample(np.concatenate(kept_t), np.concatenate(kept_q), at, extrapolate=extrapolate,
+                         shortest=not long_path, canonical=False)
+        except ValueError as exc:
+            raise DataError(f"--at: {exc}") from None
+        emit(at, q)
+    else:
+        emit_grid(np.array([last[0]]), last[1][None], grid.count_until(last[0]))
 
 
-def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool) -> None:
+def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
     """Neighbouring keyframes whose path is not unique: 180° apart on the
     shortest path, or q and −q exactly on the long one."""
     flagged = opposite(q[:-1], q[1:]) if long_path else ambiguous(q[:-1], q[1:])
@@ -184,7 +192,7 @@ def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: 
         else:
             message = "keyframes 180° apart: no unique shortest path, took the one their signs give"
             topic = "keyframe pairs were 180° apart"
-        reporter.note(f"lines {lines[i]}–{lines[i + 1]}", Note(int(i), message, topic))
+        reporter.note(f"{prefix}lines {lines[i]}–{lines[i + 1]}", Note(int(i), message, topic))
 
 
 def time_text(t: float) -> str:

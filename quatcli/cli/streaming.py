@@ -10,6 +10,7 @@ import os
 import sys
 from collections import deque
 from collections.abc import Callable
+from contextlib import closing
 from dataclasses import dataclass, replace
 
 import click
@@ -27,13 +28,16 @@ from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite
 Processed = tuple[list[Block], kinds.Warnings]
 
 
-def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[RowReader, Layout] | tuple[RowReader, None]:
+def open_stream(settings: Settings, options: StreamOptions, role: str, stream=None,
+                where: Callable[[int], str] = lambda line: f"line {line}") -> tuple[RowReader, Layout | None]:
+    """A reader on ``stream`` (stdin by default) and the layout its header
+    and first row decide; no layout when it has no data rows."""
     try:
         delimiter = delimiter_option(options.delimiter)
     except StreamError as exc:
         raise click.UsageError(str(exc)) from None
-    reader = RowReader(sys.stdin.buffer, line_buffered=options.line_buffered, no_header=options.no_header,
-                       delimiter=delimiter)
+    reader = RowReader(stream or sys.stdin.buffer, line_buffered=options.line_buffered,
+                       no_header=options.no_header, delimiter=delimiter)
     first = reader.start()
     if first is None:
         return reader, None
@@ -44,22 +48,20 @@ def open_stream(settings: Settings, options: StreamOptions, role: str) -> tuple[
     except StreamError as exc:
         if exc.usage:
             raise click.UsageError(str(exc)) from None
-        raise DataError(f"line {reader.first_line}: {exc}") from None
+        raise DataError(f"{where(reader.first_line)}: {exc}") from None
     return reader, layout
 
 
-def write_header_only(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
-                      names_for: Callable[[Layout], list[str]]) -> None:
+def header_only_names(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
+                      names_for: Callable[[Layout], list[str]]) -> list[str]:
     """A header and no rows: the header the output would have had."""
     try:
         layout = make_layout(reader.header, reader.header, reader.delimiter, role=role, conv=settings.conv,
                              source_kind=settings.source_kind, columns=options.columns,
                              time_column=options.time_column)
-        names = output_names(layout, names_for(layout))
+        return output_names(layout, names_for(layout))
     except StreamError:
-        names = reader.header
-    Writer(settings, names, with_header=True, flush_each=False, delimiter=output_delimiter(settings, reader),
-           header_prefix=reader.header_prefix).close()
+        return reader.header
 
 
 #: Formats whose rows render without knowing the rows around them, so that
@@ -166,19 +168,24 @@ def output_names(layout: Layout, own: list[str]) -> list[str]:
 
 
 class RowAccounting:
-    """Every input data row is written or reported: this counts both."""
+    """Every input data row is written or reported: this counts both, over
+    every source. ``prefix`` names the file being read in messages."""
 
     def __init__(self, reporter: Reporter, on_error: str):
         self.reporter = reporter
         self.on_error = on_error
         self.seen = 0
         self.skipped = 0
+        self.prefix = ""
+
+    def where(self, line: int) -> str:
+        return f"{self.prefix}line {line}"
 
     def bad(self, line: int, message: str) -> None:
         if self.on_error == "fail":
-            raise DataError(f"line {line}: {message}")
+            raise DataError(f"{self.where(line)}: {message}")
         self.skipped += 1
-        self.reporter.warn(f"line {line}: {message} (row skipped)", strict_applies=False)
+        self.reporter.warn(f"{self.where(line)}: {message} (row skipped)", strict_applies=False)
 
     def finish(self) -> None:
         if self.skipped:
@@ -189,24 +196,58 @@ class RowAccounting:
                                 "(--strict makes that a failure)")
 
 
-def begin_stream(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
-                 names_for: Callable[[Layout], list[str]]) -> tuple[RowReader, Layout, Writer, RowAccounting] | None:
-    """Open stdin, decide the layout, and start the output with its header.
-    None when there are no data rows (empty input, or a header alone, which
-    has been answered with the output's header)."""
-    reader, layout = open_stream(settings, options, role)
-    if layout is None:
-        if reader.header is not None:
-            write_header_only(reader, settings, options, role, names_for)
-        elif settings.output_format == "json":  # no rows is still a JSON array
-            Writer(settings, [], with_header=False, flush_each=False).close()
-        return None
-    for message in layout.warnings:
-        reporter.warn(message)
-    writer = Writer(settings, output_names(layout, names_for(layout)),
-                    with_header=settings.header or layout.header is not None, flush_each=options.line_buffered,
-                    delimiter=output_delimiter(settings, reader), header_prefix=reader.header_prefix)
-    return reader, layout, writer, RowAccounting(reporter, options.on_error)
+def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
+                 names_for: Callable[[Layout], list[str]]):
+    """Each source in turn (stdin, or the files named, each with its own
+    header) that has data rows, as (reader, layout, writer, accounting):
+    one writer and one accounting for all, the output header from the
+    first. A later file whose output columns differ from the first's is an
+    error. Files that are empty, or a header alone, add nothing; if no
+    source has rows, the output is the header the first would have had."""
+    accounting = RowAccounting(reporter, options.on_error)
+    writer: Writer | None = None
+    header_only: tuple[RowReader, list[str]] | None = None
+    try:
+        for path in options.sources or [None]:
+            label = "" if path is None else f"{path}: "
+            accounting.prefix = label
+            with (open(path, "rb") if path is not None else _stdin()) as stream:
+                reader, layout = open_stream(settings, options, role, stream, accounting.where)
+                if layout is None:
+                    if reader.header is not None and header_only is None and writer is None:
+                        header_only = reader, header_only_names(reader, settings, options, role, names_for)
+                    continue
+                for message in layout.warnings:
+                    reporter.warn(f"{label}{message}")
+                names = output_names(layout, names_for(layout))
+                if writer is None:
+                    writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
+                                    flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
+                                    header_prefix=reader.header_prefix)
+                elif names != writer.names:
+                    raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
+                                    f"file's gave {','.join(writer.names)}: convert them separately")
+                yield reader, layout, writer, accounting
+        if writer is None:
+            if header_only is not None:
+                reader, names = header_only
+                Writer(settings, names, with_header=True, flush_each=False,
+                       delimiter=output_delimiter(settings, reader), header_prefix=reader.header_prefix).close()
+            elif settings.output_format == "json":  # no rows is still a JSON array
+                Writer(settings, [], with_header=False, flush_each=False).close()
+    finally:
+        if writer is not None:
+            writer.close()
+
+
+class _stdin:
+    """stdin as a context manager that leaves it open."""
+
+    def __enter__(self):
+        return sys.stdin.buffer
+
+    def __exit__(self, *exc):
+        return False
 
 
 def run_rows(
@@ -223,31 +264,32 @@ def run_rows(
     rows; write what it returns; account for every row. A ``stateless`` step
     (each row's output depends on that row alone) may run in worker
     processes when the stream is long."""
-    started = begin_stream(settings, reporter, options, role, names_for)
-    if started is None:
-        return
-    reader, layout, writer, accounting = started
-    chunks = reader.chunks()
-    try:
-        if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
-            # A second block means a long stream: from the first, it goes to workers.
-            from .parallel import workers_wanted
+    accounting = None
+    with closing(open_sources(settings, reporter, options, role, names_for)) as sources:
+        for reader, layout, writer, accounting in sources:
+            _run_source(reader, layout, writer, accounting, settings, options, step, stateless)
+    if accounting is not None:
+        accounting.finish()
 
-            first, second = next(chunks, None), next(chunks, None)
-            ahead = [c for c in (first, second) if c is not None]
-            workers = workers_wanted()
-            if second is not None and workers > 1:
-                _run_parallel(itertools.chain(ahead, chunks), workers, layout, step, settings, writer, accounting)
-                chunks = iter(())
-            else:
-                chunks = itertools.chain(ahead, chunks)
-        for raw in chunks:
-            chunk = parse(raw, layout)
-            accounting.seen += len(chunk.lines)
-            _process_chunk(chunk, layout, step, settings, writer, accounting)
-    finally:
-        writer.close()
-    accounting.finish()
+
+def _run_source(reader, layout, writer, accounting, settings, options, step, stateless) -> None:
+    """One source's chunks through ``step``: in worker processes when the
+    step is stateless and the source is long (a second block)."""
+    chunks = reader.chunks()
+    if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
+        from .parallel import workers_wanted
+
+        first, second = next(chunks, None), next(chunks, None)
+        ahead = [c for c in (first, second) if c is not None]
+        workers = workers_wanted()
+        if second is not None and workers > 1:
+            _run_parallel(itertools.chain(ahead, chunks), workers, layout, step, settings, writer, accounting)
+            return
+        chunks = itertools.chain(ahead, chunks)
+    for raw in chunks:
+        chunk = parse(raw, layout)
+        accounting.seen += len(chunk.lines)
+        _process_chunk(chunk, layout, step, settings, writer, accounting)
 
 
 def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
@@ -363,7 +405,7 @@ def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting,
     """Report a chunk's warnings, write its rows, then account for its bad rows
     (which stops the stream under --on-error fail)."""
     for line, note in result.warnings:
-        accounting.reporter.note(f"line {line}", note)
+        accounting.reporter.note(accounting.where(line), note)
     if rendered is not None:
         writer.write_rendered(rendered)
     elif result.rows:
