@@ -21,6 +21,10 @@ from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
 from .quaternion import FloatArray
 
+#: A row that starts with this is no row: the rest is the reason, found by
+#: the reader strategy that made it (JSON input that is no object).
+ROW_ERROR = "\x00"
+
 #: The most rows of a block handed on at once (blocks are about 1 MB, so
 #: only very short lines reach it): memory stays flat whatever the input.
 CHUNK_ROWS = 65536
@@ -474,6 +478,11 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
     errors: dict[int, str] = {}
     text: list[list[str]] | None = [] if layout.passthrough else None
     for r, row in enumerate(rows):
+        if row.startswith(ROW_ERROR):  # a reader strategy's own finding (JSON that is no object)
+            errors[r] = row[1:]
+            if text is not None:
+                text.append([""] * len(layout.passthrough))
+            continue
         fields = split(row, layout.delimiter)
         if len(fields) != layout.n_fields:
             errors[r] = f"expected {layout.n_fields} fields, found {len(fields)} ({_excerpt(row)!r})"
@@ -507,6 +516,53 @@ def _first_row(raw: RawRows) -> tuple[int, str] | None:
         if line.strip() and not line.lstrip().startswith("#"):
             return raw.start + offset, line
     return None
+
+
+class Peeked:
+    """A binary stream whose first bytes were read to choose a reader:
+    they are handed out again first."""
+
+    def __init__(self, stream, head: bytes):
+        self.stream, self.head = stream, head
+
+    def read(self, n: int = -1) -> bytes:
+        if self.head:
+            if n is None or n < 0:
+                data, self.head = self.head + self.stream.read(), b""
+                return data
+            data, self.head = self.head[:n], self.head[n:]
+            return data
+        return self.stream.read(n)
+
+    def readline(self) -> bytes:
+        if self.head:
+            cut = self.head.find(b"\n") + 1
+            if cut:
+                data, self.head = self.head[:cut], self.head[cut:]
+                return data
+            data, self.head = self.head + self.stream.readline(), b""
+            return data
+        return self.stream.readline()
+
+
+def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
+                delimiter: str | None | bool = False, scalar_last: bool = False):
+    """The reader strategy for a binary stream: JSON (first non-blank
+    character ``[`` or ``{``) or delimited rows."""
+    head = stream.readline() if line_buffered else stream.read(4096)
+    while head.strip() == b"" and head:
+        more = stream.readline() if line_buffered else stream.read(4096)
+        if not more:
+            break
+        head += more
+    peeked = Peeked(stream, head)
+    from .jsonrows import starts_like_json
+
+    if starts_like_json(head):
+        from .jsonrows import JsonRowReader
+
+        return JsonRowReader(peeked, scalar_last=scalar_last, line_buffered=line_buffered)
+    return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
 
 
 class RowReader:

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
-from ..stream import Chunk, Layout, RowReader, StreamError, delimiter_option, make_layout, parse
+from ..stream import Chunk, Layout, RowReader, StreamError, delimiter_option, make_layout, open_reader, parse
 from ..table import AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
                       representation_names)
@@ -36,9 +36,12 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
         delimiter = delimiter_option(options.delimiter)
     except StreamError as exc:
         raise click.UsageError(str(exc)) from None
-    reader = RowReader(stream or sys.stdin.buffer, line_buffered=options.line_buffered,
-                       no_header=options.no_header, delimiter=delimiter)
-    first = reader.start()
+    try:
+        reader = open_reader(stream or sys.stdin.buffer, line_buffered=options.line_buffered,
+                             no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.scalar_last)
+        first = reader.start()
+    except ValueError as exc:  # JSON that is no array or lines of objects
+        raise DataError(f"{where(1).rsplit('line', 1)[0]}{exc}") from None
     if first is None:
         return reader, None
     try:

@@ -1,0 +1,228 @@
+"""JSON in (SPEC §4): a JSON array, or JSON lines, of objects, read as rows.
+
+Each object is flattened into named fields and handed to the same row
+pipeline as CSV, so the naming rule, the accounting and every command work
+unchanged. quatcli's own keys (SPEC §5) are spelled as its column names:
+``quat`` [4] → qw, qx, qy, qz (qx…qw with --scalar-last), ``matrix`` [[3]×3]
+→ r11…r33, ``axis_angle`` {axis, angle} → ax, ay, az, angle, ``rotvec`` →
+rx, ry, rz, ``euler`` {seq, angles} → Z1, Y2, X3 for ZYX, ``point`` → x, y, z.
+Any other nested object is flattened with dots (``orientation.x``: a ROS
+message as JSON), a list as ``key[0]``… Line numbers are where each object
+starts.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+
+import numpy as np
+
+from .stream import ROW_ERROR, RawRows
+from .table import quote
+
+
+class JsonRowError(ValueError):
+    """Input that starts like JSON but is not an array or lines of objects."""
+
+
+def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            _flatten_key(str(k), v, prefix, out, scalar_last)
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            _flatten(v, f"{prefix}[{i}]", out, scalar_last)
+    else:
+        out[prefix] = _text(obj)
+
+
+def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
+    name = f"{prefix}.{k}" if prefix else k
+    own = None if prefix else _own_key(k, v, scalar_last)
+    if own is not None:
+        out.update(own)
+        return
+    if isinstance(v, (dict, list)):
+        _flatten(v, name, out, scalar_last)
+    else:
+        out[name] = _text(v)
+
+
+def _own_key(k: str, v, scalar_last: bool) -> dict[str, str] | None:
+    """quatcli's own JSON keys as its column names, or None."""
+    def numbers(x, n):
+        return isinstance(x, list) and len(x) == n and all(isinstance(a, (int, float)) for a in x)
+
+    if k == "quat" and numbers(v, 4):
+        names = ("qx", "qy", "qz", "qw") if scalar_last else ("qw", "qx", "qy", "qz")
+        return dict(zip(names, map(_text, v)))
+    if k == "matrix" and isinstance(v, list) and len(v) == 3 and all(numbers(r, 3) for r in v):
+        return {f"r{i + 1}{j + 1}": _text(v[i][j]) for i in range(3) for j in range(3)}
+    if k == "axis_angle" and isinstance(v, dict) and numbers(v.get("axis"), 3) and "angle" in v:
+        return {**dict(zip(("ax", "ay", "az"), map(_text, v["axis"]))), "angle": _text(v["angle"])}
+    if k == "rotvec" and numbers(v, 3):
+        return dict(zip(("rx", "ry", "rz"), map(_text, v)))
+    if k == "euler" and isinstance(v, dict) and isinstance(v.get("seq"), str) and numbers(v.get("angles"), 3):
+        seq = v["seq"]
+        if len(seq) == 3:
+            return {f"{letter}{n}": _text(a) for n, (letter, a) in enumerate(zip(seq, v["angles"]), start=1)}
+    if k == "point" and numbers(v, 3):
+        return dict(zip(("x", "y", "z"), map(_text, v)))
+    return None
+
+
+def _text(value) -> str:
+    if value is None:
+        return ""
+    if value is True or value is False:
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def flatten(obj, *, scalar_last: bool = False) -> dict[str, str]:
+    """One JSON object as named text fields.
+
+    >>> flatten({"t": 0.5, "quat": [1, 0, 0, 0], "orientation": {"x": 0, "w": 1}, "tag": "a,b"})
+    {'t': '0.5', 'qw': '1', 'qx': '0', 'qy': '0', 'qz': '0', 'orientation.x': '0', 'orientation.w': '1', 'tag': 'a,b'}
+    """
+    if not isinstance(obj, dict):
+        raise JsonRowError(f"expected a JSON object, found {type(obj).__name__} {json.dumps(obj)[:40]}")
+    out: dict[str, str] = {}
+    _flatten(obj, "", out, scalar_last)
+    return out
+
+
+def starts_like_json(head: bytes) -> bool:
+    """Input whose first non-blank character is ``[`` or ``{``."""
+    text = head.lstrip(b"\xef\xbb\xbf").lstrip()
+    return text[:1] in (b"[", b"{")
+
+
+class JsonRowReader:
+    """The :class:`~quatcli.stream.RowReader` interface over JSON input:
+    ``start`` returns the first row's fields and sets ``header`` to the
+    first object's names; ``chunks`` yields rows as comma-delimited text
+    (quoted where needed) with their line numbers. JSON lines stream a block
+    at a time; an array is read whole (it is one JSON value)."""
+
+    BLOCK_OBJECTS = 4096
+
+    def __init__(self, stream, *, scalar_last: bool = False, line_buffered: bool = False):
+        self.stream = stream
+        self.scalar_last = scalar_last
+        self.line_buffered = line_buffered
+        self.header: list[str] | None = None
+        self.header_prefix = ""
+        self.delimiter = ","
+        self.first_line = 0
+        self._objects = self._read()
+        self._pending: list[tuple[int, object]] = []
+
+    def _read(self) -> Iterator[tuple[int, object]]:
+        """(line, decoded value) of each object, in order."""
+        decoder = json.JSONDecoder()
+        first = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
+        text_start = first.lstrip(b"\xef\xbb\xbf")
+        if text_start.lstrip()[:1] == b"[":
+            text = (text_start + self.stream.read()).decode("utf-8", errors="replace")
+            yield from self._array(text, decoder)
+            return
+        line_no = 1
+        buf = text_start
+        while True:
+            *complete, buf = buf.split(b"\n")
+            for raw in complete:
+                yield from self._line(raw, line_no, decoder)
+                line_no += 1
+            more = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
+            if not more:
+                break
+            buf += more
+        if buf:
+            yield from self._line(buf, line_no, decoder)
+
+    @staticmethod
+    def _line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
+        text = raw.decode("utf-8", errors="replace").strip()
+        if not text:
+            return
+        try:
+            value, end = decoder.raw_decode(text)
+        except json.JSONDecodeError as exc:
+            yield line_no, JsonRowError(f"not JSON: {exc.msg} at column {exc.colno} ({text[:40]!r})")
+            return
+        if text[end:].strip():
+            yield line_no, JsonRowError(f"expected one JSON object a line, found more after column {end}")
+            return
+        yield line_no, value
+
+    @staticmethod
+    def _array(text: str, decoder) -> Iterator[tuple[int, object]]:
+        try:
+            values = decoder.decode(text)
+        except json.JSONDecodeError as exc:
+            raise JsonRowError(f"line {exc.lineno}: not JSON: {exc.msg} at column {exc.colno}") from None
+        if not isinstance(values, list):
+            raise JsonRowError("expected a JSON array of objects")
+        # Where each element starts: walk the text once with raw_decode.
+        pos = text.index("[") + 1
+        line = text.count("\n", 0, pos) + 1
+        for value in values:
+            while text[pos] in " \t\r\n,":
+                if text[pos] == "\n":
+                    line += 1
+                pos += 1
+            _, end = decoder.raw_decode(text, pos)
+            yield line, value
+            line += text.count("\n", pos, end)
+            pos = end
+
+    def _row(self, line: int, value) -> tuple[int, str]:
+        if isinstance(value, JsonRowError):
+            return line, f"{ROW_ERROR}{value}"
+        try:
+            fields = flatten(value, scalar_last=self.scalar_last)
+        except JsonRowError as exc:
+            return line, f"{ROW_ERROR}{exc}"
+        if self.header is None:
+            self.header = list(fields)
+        if list(fields) != self.header:
+            missing = [k for k in self.header if k not in fields]
+            extra = [k for k in fields if k not in self.header]
+            if missing or extra:
+                what = (f"missing {', '.join(missing)}" if missing else "") + \
+                       ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
+                return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
+        return line, ",".join(quote(fields[k], ",") for k in self.header)
+
+    def start(self) -> list[str] | None:
+        from .stream import split
+
+        for line, value in self._objects:
+            row = self._row(line, value)
+            if row[1].startswith(ROW_ERROR):
+                raise JsonRowError(f"line {line}: {row[1][1:]}")
+            self._pending.append(row)
+            self.first_line = line
+            return split(row[1], ",")
+        return None
+
+    def chunks(self) -> Iterator[RawRows]:
+        block = self._pending
+        self._pending = []
+        size = 1 if self.line_buffered else self.BLOCK_OBJECTS
+        for line, value in self._objects:
+            block.append(self._row(line, value))
+            if len(block) >= size:
+                yield self._raw(block)
+                block = []
+        if block:
+            yield self._raw(block)
+
+    @staticmethod
+    def _raw(block: list[tuple[int, str]]) -> RawRows:
+        lines = np.array([n for n, _ in block], dtype=np.int64)
+        return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
