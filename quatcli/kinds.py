@@ -72,19 +72,41 @@ class Conventions:
         return self.in_seq or self.seq
 
 
+#: Where R and t sit in a pose row: 3×4 [R|t] row-major (KITTI), or the
+#: first 12 of a 4×4 homogeneous matrix.
+POSE_ROTATION = (0, 1, 2, 4, 5, 6, 8, 9, 10)
+POSE_TRANSLATION = (3, 7, 11)
+POSE_NAMES = ["r11", "r12", "r13", "tx", "r21", "r22", "r23", "ty", "r31", "r32", "r33", "tz"]
+TRANSLATION_NAMES = ["tx", "ty", "tz"]
+
+
 def count(kind: str) -> tuple[int, ...]:
-    """The numbers a kind takes; matrix accepts 9 or a 4×4 homogeneous 16."""
-    return {"quat": (4,), "matrix": (9, 16), "axis-angle": (4,), "rotvec": (3,), "euler": (3,), "identity": (0,)}[kind]
+    """The numbers a kind takes; matrix accepts 9 or a 4×4 homogeneous 16,
+    a pose 12 ([R|t]) or 16."""
+    return {"quat": (4,), "matrix": (9, 16), "axis-angle": (4,), "rotvec": (3,), "euler": (3,), "identity": (0,),
+            "pose": (12, 16)}[kind]
 
 
-def kind_for_count(n: int) -> str | None:
-    """The kind bare numbers are without --from: 4 a quaternion, 9 or 16 a
-    matrix; None otherwise (3 could be Euler angles or a rotation vector).
+def kind_for_count(n: int, *, rows: bool = False) -> str | None:
+    """The kind bare numbers are without --from: 4 a quaternion, 9 a
+    matrix, 16 a 4×4 matrix (a pose in rows, whose translation goes out);
+    in rows also 12, a 3×4 [R|t] pose (KITTI); None otherwise (3 could be
+    Euler angles or a rotation vector).
 
-    >>> kind_for_count(4), kind_for_count(16), kind_for_count(3)
-    ('quat', 'matrix', None)
+    >>> kind_for_count(4), kind_for_count(16), kind_for_count(3), kind_for_count(12, rows=True)
+    ('quat', 'matrix', None, 'pose')
     """
+    if rows and n in (12, 16):
+        return "pose"
     return {4: "quat", 9: "matrix", 16: "matrix"}.get(n)
+
+
+def pose_values(q: FloatArray, translation: FloatArray) -> FloatArray:
+    """Rows of 12 numbers, 3×4 [R|t] row-major, of rotations and translations."""
+    out = np.empty((len(q), 12))
+    out[:, list(POSE_ROTATION)] = unit_matrix(q).reshape(-1, 9) + 0.0
+    out[:, list(POSE_TRANSLATION)] = translation
+    return out
 
 
 def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
@@ -122,6 +144,13 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
     warnings: Warnings = []
     if kind == "identity":
         return identity(len(values)), warnings
+    if kind == "pose":  # the rotation of [R|t] (the stream carries t itself)
+        if values.shape[1] == 16:
+            ok = np.all(values[:, 12:] == np.array([0.0, 0.0, 0.0, 1.0]), axis=1)
+            if not ok.all():
+                raise InvalidRotationError.where(
+                    ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}")
+        return to_quat("matrix", values[:, list(POSE_ROTATION)], conv)
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)

@@ -69,11 +69,20 @@ class Layout:
     degrees: bool | None = None
     #: Said once when the stream starts (how ambiguous names were read).
     warnings: list[str] = field(default_factory=list)
+    #: How many values after the time are the rotation's; where in the
+    #: values a translation tx, ty, tz is (a pose row, or named columns).
+    rotation_width: int = 0
+    translation_at: list[int] | None = None
+    #: Columns the output's own replace, when not all value columns (rotate
+    #: per row reads a rotation it passes through, and writes the point).
+    written: list[int] | None = None
 
     @property
     def insert_at(self) -> int:
         """Where the output's own columns go among the passthrough ones."""
-        first = min(self.value_columns[1:] if self.has_time else self.value_columns, default=0)
+        own = self.written if self.written is not None else (
+            self.value_columns[1:] if self.has_time else self.value_columns)
+        first = min(own, default=0)
         return sum(1 for c in self.passthrough if c < first)
 
     def column_name(self, index: int) -> str:
@@ -208,14 +217,14 @@ def _all_rotation_columns(names: list[str], conv: Conventions) -> list[int]:
 
 
 def _kind_by_count(n: int, source_kind: str | None) -> str:
-    kind = source_kind or kind_for_count(n)
+    kind = source_kind or kind_for_count(n, rows=True)
     if kind:
         return kind
     if n == 3:
         raise StreamError("rows of 3 numbers could be Euler angles or rotation vectors: "
                           "say which with --from euler or --from rotvec", usage=True)
-    raise StreamError(f"cannot tell the rotation in rows of {n} fields: expected 4 (quat) or 9 (matrix), "
-                      "or name its columns with --columns and its kind with --from")
+    raise StreamError(f"cannot tell the rotation in rows of {n} fields: expected 4 (quat), 9 (matrix) or 12 "
+                      "or 16 (a pose), or name its columns with --columns and its kind with --from")
 
 
 def _resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: str = "--columns") -> list[int]:
@@ -294,14 +303,29 @@ def _time_column(header: list[str] | None, n: int, rotation: list[int], time_col
     return rest[0]
 
 
-def make_layout(*args, **kwargs) -> Layout:
+def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
-    flags; see :func:`_make_layout`. Names that tie are bad usage."""
+    flags; see :func:`_make_layout`. Names that tie are bad usage. Role
+    ``"posed-points"``: rows that carry a rotation and a point x, y, z (the
+    point's values first, then the rotation's; only the point is written,
+    the rotation passes through)."""
+    if kwargs.get("role") == "posed-points":
+        return _posed_points(*args, **kwargs)
     try:
         layout = _make_layout(*args, **kwargs)
     except _names.AmbiguousColumns as exc:
         raise StreamError(str(exc), usage=True) from None
     header = layout.header
+    first_rotation = 1 if layout.has_time else 0
+    layout.rotation_width = len(layout.value_columns) - first_rotation
+    if layout.kind == "pose":
+        layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
+    elif wants_translation and header and layout.kind is not None:
+        found = _names.find(header, ("tx", "ty", "tz"), "translation")
+        if found and not set(found) & set(layout.value_columns):
+            layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
+            layout.value_columns = layout.value_columns + found
+            layout.passthrough = [c for c in layout.passthrough if c not in found]
     if header and layout.kind == "quat" and _names.quat_columns(header, with_spelling=True)[1] == "mavlink":
         if set(layout.value_columns) >= set(_names.quat_columns(header)):
             layout.warnings.append(
@@ -309,6 +333,22 @@ def make_layout(*args, **kwargs) -> Layout:
                 " as MAVLink's q1…q4 = w, x, y, z; for x, y, z, w data, name the columns by position "
                 "(--columns) with --scalar-last")
     return layout
+
+
+def _posed_points(first, header, delimiter, **kwargs) -> Layout:
+    kwargs["role"] = "rotation"
+    rotation = make_layout(first, header, delimiter, **kwargs)
+    found = _names.groups(header, _names.POINT_NAMES) if header else {}
+    rotation_columns = set(rotation.value_columns)
+    points = [cols for cols in found.values() if not rotation_columns & set(cols)]
+    if len(points) != 1:
+        raise StreamError("rows for rotate without a rotation argument need a header naming the rotation and "
+                          "one point x, y, z beside it" + (f" (found {len(points)} x,y,z groups)" if points else ""))
+    point = points[0]
+    n = len(header)
+    return Layout(delimiter, n, header, rotation.kind, rotation.seq, point + rotation.value_columns,
+                  passthrough=[i for i in range(n) if i not in point], degrees=rotation.degrees,
+                  warnings=rotation.warnings, rotation_width=len(rotation.value_columns), written=point)
 
 
 def _make_layout(

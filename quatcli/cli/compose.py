@@ -1,5 +1,6 @@
 import click
 
+from ..matrix import rotate_points
 from ..quaternion import multiply
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
@@ -36,12 +37,15 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
     before = fixed[0] if before_text is not None else None
     after = fixed[-1] if after_text is not None else None
 
-    def wrap(q):
+    def wrap(q, translation=None):
+        # A·[R|t]·B = [A·R·B | A·t]: a change of frame turns positions too.
         if before is not None:
             q = multiply(q, before, canonical=False)
         if after is not None:
             q = multiply(after, q, canonical=False)
-        return q
+            if translation is not None:
+                translation = rotate_points(after, translation)
+        return q, translation
 
     if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader

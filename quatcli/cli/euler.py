@@ -15,7 +15,6 @@ from .runtime import (
     emit_rotations,
     read_rotations,
     representation_blocks,
-    representation_names,
     wants_stream,
 )
 
@@ -49,7 +48,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
     if wants_stream(rotations, stream):
-        from .streaming import quats_of, run_rows  # only streams pay for the reader
+        from .streaming import output_columns, quats_of, run_rows, translation_of  # only streams pay for the reader
 
         if all_seqs:
             raise click.UsageError("--all-seqs takes rotation arguments, not a stream")
@@ -57,18 +56,20 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
 
         def step(layout, values):
             q, warnings = quats_of(layout, values, conv)
+            translation = translation_of(layout, values)
             if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
                 rotation = values[:, 1:] if layout.has_time else values
                 warnings += gimbal_notes(rotation, layout.seq, conv, what="input ")
-            blocks, notes = representation_blocks(q, targets, conv)
+            blocks, notes = representation_blocks(q, targets, conv, translation=translation)
             if unwrapper is not None:
                 for block in blocks:
                     if block.kind == "euler":
                         block.values = unwrapper(block.values)
             return blocks, warnings + notes
 
+        stream.wants_translation = "pose" in targets
         run_rows(settings, reporter, stream, role="rotation",
-                 names_for=lambda layout: representation_names(targets, conv), step=step,
+                 names_for=lambda layout: output_columns(layout, targets, conv), step=step,
                  stateless=unwrapper is None)
         return
     if not rotations:

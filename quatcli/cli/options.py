@@ -62,8 +62,8 @@ class KindList(click.ParamType):
         out = []
         for name in names:
             kind = ALIASES.get(name, name)
-            if kind not in KINDS:
-                self.fail(f"{name!r} is not a kind: expected all, or a list of {', '.join(KINDS)} "
+            if kind not in KINDS and kind != "pose":
+                self.fail(f"{name!r} is not a kind: expected all, or a list of {', '.join(KINDS)}, pose "
                           f"(aliases {', '.join(ALIASES)})", param, ctx)
             out.append(kind)
         if not out:
@@ -73,7 +73,7 @@ class KindList(click.ParamType):
     def shell_complete(self, ctx, param, incomplete):
         head, _, last = incomplete.rpartition(",")
         prefix = head + "," if head else ""
-        return [CompletionItem(prefix + k) for k in (*KINDS, "all") if k.startswith(last)]
+        return [CompletionItem(prefix + k) for k in (*KINDS, "pose", "all") if k.startswith(last)]
 
 
 class Precision(click.ParamType):
@@ -102,7 +102,8 @@ SEQ_CHOICE = click.Choice(SEQUENCES, case_sensitive=True)
 def to_option(default: str):
     return click.option(
         "--to", "targets", type=KindList(), default=default, show_default=True,
-        help="Output representation(s), comma-separated, or all: quat, matrix, axis-angle, rotvec, euler.",
+        help="Output representation(s), comma-separated, or all: quat, matrix, axis-angle, rotvec, euler; "
+             "pose (3×4 [R|t], 12 numbers) for rows that carry a translation.",
     )
 
 

@@ -64,6 +64,8 @@ class StreamOptions:
     delimiter: str | None = None
     #: Files to read rows from, in turn; None: stdin.
     sources: list[str] | None = None
+    #: Read tx, ty, tz columns as the rows' translation (for --to pose).
+    wants_translation: bool = False
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
@@ -252,15 +254,26 @@ class Hemisphere:
 
 
 def representation_names(targets: Sequence[str], conv: kinds.Conventions) -> list[str]:
-    return [name for kind in targets for name in kinds.columns(kind, conv)]
+    return [name for kind in targets for name in (kinds.POSE_NAMES if kind == "pose" else kinds.columns(kind, conv))]
 
 
 def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
-                          hemisphere: Hemisphere | None = None) -> tuple[list[Block], kinds.Warnings]:
+                          hemisphere: Hemisphere | None = None,
+                          translation: FloatArray | None = None) -> tuple[list[Block], kinds.Warnings]:
     """The output blocks of unit quaternions in the asked representations,
-    and the warnings writing them deserves (Euler angles near gimbal lock)."""
+    and the warnings writing them deserves (Euler angles near gimbal lock).
+    A ``translation`` goes out as tx, ty, tz before the rotation, or inside
+    the pose for ``pose``."""
     blocks, notes = [], []
+    if translation is not None and "pose" not in targets:
+        blocks.append(Block("translation", kinds.TRANSLATION_NAMES, translation))
     for kind in targets:
+        if kind == "pose":
+            if translation is None:
+                raise click.UsageError("--to pose needs a translation: rows of a pose (12 or 16 numbers, "
+                                       "[R|t]) or tx,ty,tz columns beside the rotation")
+            blocks.append(Block("pose", kinds.POSE_NAMES, kinds.pose_values(q, translation)))
+            continue
         if kind == "quat" and hemisphere is not None:
             values = hemisphere(q)
             values = to_scalar_last(values) if conv.scalar_last else values

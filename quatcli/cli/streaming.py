@@ -47,7 +47,7 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     try:
         layout = make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
                              source_kind=settings.source_kind, columns=options.columns,
-                             time_column=options.time_column)
+                             time_column=options.time_column, wants_translation=options.wants_translation)
     except StreamError as exc:
         if exc.usage:
             raise click.UsageError(str(exc)) from None
@@ -296,20 +296,44 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
 
 
 def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
-                      transform: Callable[[FloatArray], FloatArray] | None = None) -> None:
+                      transform: Callable | None = None) -> None:
     """Rows of rotations in, each ``transform``-ed (or as it is), out in the
-    asked representations: the stream form of convert and compose."""
+    asked representations: the stream form of convert and compose.
+    ``transform(q, translation)`` returns both (translation None when the
+    rows carry none)."""
+    options.wants_translation = "pose" in targets
 
     def step(layout, values):
         q, warnings = quats_of(layout, values, settings.conv)
+        translation = translation_of(layout, values)
         if transform is not None:
-            q = transform(q)
-        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere)
+            q, translation = transform(q, translation)
+        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation)
         return blocks, warnings + notes
 
     run_rows(settings, reporter, options, role="rotation",
-             names_for=lambda layout: representation_names(targets, settings.conv), step=step,
+             names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
              stateless=hemisphere is None)
+
+
+def translation_of(layout: Layout, values: FloatArray) -> FloatArray | None:
+    """The rows' translations tx, ty, tz, when the layout has one."""
+    return values[:, layout.translation_at] if layout.translation_at is not None else None
+
+
+def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str]:
+    """The output's own column names for rows read with ``layout``."""
+    check_pose_target(targets, layout)
+    names = representation_names(targets, conv)
+    if layout.translation_at is not None and "pose" not in targets:
+        names = kinds.TRANSLATION_NAMES + names
+    return names
+
+
+def check_pose_target(targets, layout: Layout | None) -> None:
+    if "pose" in targets and (layout is None or layout.translation_at is None):
+        raise click.UsageError("--to pose needs a translation: rows of a pose (12 or 16 numbers, [R|t]) or "
+                               "tx,ty,tz columns beside the rotation")
 
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
@@ -426,7 +450,8 @@ def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, write
 def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, list[tuple[int, str]]]:
     """The rotation columns of good rows as unit quaternions, through the
     same conversion the argument path uses."""
-    rotation = values[:, 1:] if layout.has_time else values
+    first = 1 if layout.has_time else 0
+    rotation = values[:, first:first + layout.rotation_width]
     if layout.degrees is not None and layout.degrees != conv.degrees:
         conv = replace(conv, degrees=layout.degrees)  # the header names the unit (Z1[rad])
     return kinds.to_quat(layout.kind, rotation, conv, seq=layout.seq)
