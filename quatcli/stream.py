@@ -76,6 +76,9 @@ class Layout:
     #: Columns the output's own replace, when not all value columns (rotate
     #: per row reads a rotation it passes through, and writes the point).
     written: list[int] | None = None
+    #: A last passthrough column written on its own line after its row
+    #: (COLMAP's POINTS2D line), not beside it.
+    trailer: bool = False
 
     @property
     def insert_at(self) -> int:
@@ -587,8 +590,9 @@ class Peeked:
 
 def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
                 delimiter: str | None | bool = False, scalar_last: bool = False):
-    """The reader strategy for a binary stream: JSON (first non-blank
-    character ``[`` or ``{``) or delimited rows."""
+    """The reader strategy for a binary stream: COLMAP images.txt (by its
+    comment header), JSON (first non-blank character ``[`` or ``{``) or
+    delimited rows."""
     head = stream.readline() if line_buffered else stream.read(4096)
     while head.strip() == b"" and head:
         more = stream.readline() if line_buffered else stream.read(4096)
@@ -596,8 +600,13 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
             break
         head += more
     peeked = Peeked(stream, head)
+    from .colmap import looks_like_colmap
     from .jsonrows import starts_like_json
 
+    if looks_like_colmap(head):
+        from .colmap import ColmapRowReader
+
+        return ColmapRowReader(peeked, line_buffered=line_buffered)
     if starts_like_json(head):
         from .jsonrows import JsonRowReader
 

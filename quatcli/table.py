@@ -23,9 +23,10 @@ FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
 @dataclass
 class Block:
     """Columns of one kind: ``kind`` is a representation, ``"time"``, ``"t"``,
-    ``"points"``, ``"seq"`` or ``"text"`` (passed-through input, kept as
-    strings); ``names`` its column names; ``values`` an (N, k) float array,
-    or for text an (N, k) list of strings."""
+    ``"points"``, ``"seq"``, ``"text"`` (passed-through input, kept as
+    strings) or ``"trailer"`` (text written on its own line after its row);
+    ``names`` its column names; ``values`` an (N, k) float array, or for
+    text an (N, k) list of strings."""
 
     kind: str
     names: list[str]
@@ -192,7 +193,7 @@ def block_precision(block: Block, precision: int | None) -> int | None:
 
 
 def block_texts(block: Block, precision: int | None) -> list[list[str]]:
-    if block.kind == "text":
+    if block.kind in ("text", "trailer"):
         return block.values
     return format_numbers(block.values, block_precision(block, precision))
 
@@ -258,7 +259,7 @@ def _right_justified(slots: NDArray[np.uint8]) -> NDArray[np.uint8]:
 
 
 def _column_slots(block: Block, j: int, precision: int | None) -> NDArray[np.uint8]:
-    if block.kind == "text":
+    if block.kind in ("text", "trailer"):
         texts = [row[j].encode("utf-8") for row in block.values]
     else:
         decimals = block_precision(block, precision)
@@ -320,10 +321,16 @@ def quote(field: str, delimiter: str) -> str:
 
 
 def delimited_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> list[str]:
-    """Rows as delimited text, text fields quoted where they need it."""
-    texts = [b.kind == "text" for b in blocks for _ in b.names]
-    return [delimiter.join(quote(c, delimiter) if is_text else c for c, is_text in zip(row, texts))
-            for row in cells(blocks, precision)]
+    """Rows as delimited text, text fields quoted where they need it; a
+    trailer block's text goes on its own line after its row, as it came."""
+    trailer = bool(blocks) and blocks[-1].kind == "trailer"
+    body = blocks[:-1] if trailer else blocks
+    texts = [b.kind == "text" for b in body for _ in b.names]
+    lines = [delimiter.join(quote(c, delimiter) if is_text else c for c, is_text in zip(row, texts))
+             for row in cells(body, precision)]
+    if trailer:
+        lines = [f"{line}\n{extra[0]}" for line, extra in zip(lines, blocks[-1].values)]
+    return lines
 
 
 def cells(blocks: Sequence[Block], precision: int | None) -> list[list[str]]:
@@ -374,6 +381,8 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
         return [f'"point": {numbers}']
     if block.kind == "text":
         return [f"{json.dumps(name)}: {json_value(value)}" for name, value in zip(block.names, row)]
+    if block.kind == "trailer":
+        return [f"{json.dumps(name)}: {json.dumps(value)}" for name, value in zip(block.names, row)]
     if block.kind == "seq":
         return [f'"seq": {json.dumps(row[0])}']
     # time, t and any other plain numeric columns: one number under each name

@@ -303,3 +303,17 @@ def test_rotate_turns_each_rows_point_by_its_own_rotation(seed):
 def test_rotate_per_row_needs_a_point_and_a_rotation():
     assert run("rotate", input="qw,qx,qy,qz\n1,0,0,0\n").exit_code == 1
     assert run("rotate", input="name,x,y,z\na,1,0,0\n").exit_code == 1
+
+
+def test_inverse_inverts_rotations_and_poses():
+    q = random_quats(8, seed=76)
+    text = "qw,qx,qy,qz\n" + "".join(",".join(map(r, row)) + "\n" for row in q)
+    got = numbers(ok("convert", "--inverse", "--precision", "exact", input=text).stdout.split("\n", 1)[1])
+    assert_same_rotation(got, Rotation.from_quat(q, scalar_first=True).inv().as_quat(scalar_first=True), atol=1e-15)
+    angles = numbers(ok("euler", "e:ZYX:10,20,30", "--inverse").stdout)
+    expected = Rotation.from_euler("ZYX", [10, 20, 30], degrees=True).inv().as_euler("ZYX", degrees=True)
+    np.testing.assert_allclose(angles[0], expected, atol=1e-8)
+    poses, R, t = kitti(n=6, seed=77)
+    inv = numbers(ok("convert", "--inverse", "--to", "pose", input=poses).stdout)
+    np.testing.assert_allclose(inv[:, [3, 7, 11]], -R.inv().apply(t), atol=1e-8)
+    np.testing.assert_allclose(inv[:, [0, 1, 2, 4, 5, 6, 8, 9, 10]].reshape(-1, 3, 3), R.inv().as_matrix(), atol=1e-9)

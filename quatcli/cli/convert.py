@@ -1,7 +1,7 @@
 import click
 
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
+from .runtime import Hemisphere, Reporter, emit_rotations, inverse_option, inverted, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -11,13 +11,15 @@ Examples:
   quatcli convert --from quat -0.5,0.5,0.5,0.5 --to euler --seq xyz
   quatcli convert q:0,0,0,1 --to all
   quatcli convert --to euler < flight.csv > angles.csv
+  quatcli convert --inverse < images.txt          # COLMAP world-to-camera → camera poses
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @to_option("quat")
+@inverse_option
 @continuous_option
 @stream_options
 @shared_options
-def convert(rotations, targets, continuous, stream, settings):
+def convert(rotations, targets, inverse, continuous, stream, settings):
     """Write every ROTATION in the asked representation(s).
 
     A ROTATION is KIND:NUMBERS (quat, matrix, axis-angle, rotvec, euler, or
@@ -31,8 +33,9 @@ def convert(rotations, targets, continuous, stream, settings):
     if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, inverted if inverse else None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-    emit_rotations(read_rotations(rotations, settings, reporter), targets, settings, reporter, hemisphere=hemisphere)
+    q = read_rotations(rotations, settings, reporter)
+    emit_rotations(inverted(q)[0] if inverse else q, targets, settings, reporter, hemisphere=hemisphere)

@@ -13,6 +13,8 @@ from .runtime import (
     argument_label,
     emit,
     emit_rotations,
+    inverse_option,
+    inverted,
     read_rotations,
     representation_blocks,
     wants_stream,
@@ -33,9 +35,10 @@ Examples:
               help="Warn when the middle angle is within this many degrees of gimbal lock.")
 @click.option("--unwrap", is_flag=True, help="On a stream, keep each angle continuous across ±180° from row to row.")
 @to_option("euler")
+@inverse_option
 @stream_options
 @shared_options
-def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
+def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, settings):
     """Euler angles of any ROTATIONS, in --seq (default ZYX: yaw, pitch, roll).
 
     Ranges: first and third angle in (−180°, 180°]; middle in [−90°, 90°]
@@ -57,6 +60,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
         def step(layout, values):
             q, warnings = quats_of(layout, values, conv)
             translation = translation_of(layout, values)
+            if inverse:
+                q, translation = inverted(q, translation)
             if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
                 rotation = values[:, 1:] if layout.has_time else values
                 warnings += gimbal_notes(rotation, layout.seq, conv, what="input ")
@@ -75,6 +80,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, stream, settings):
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
     q = read_rotations(rotations, settings, reporter)
+    if inverse:
+        q = inverted(q)[0]
     if writes_euler or all_seqs:
         for i, text in enumerate(rotations):
             lit = parse_rotation(text)

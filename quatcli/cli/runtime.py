@@ -239,6 +239,22 @@ def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
     return np.array(points, dtype=np.float64).reshape(-1, 3)
 
 
+def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[FloatArray, FloatArray | None]:
+    """--inverse: each rotation inverted, and with a translation the inverse
+    pose [Rᵀ | −Rᵀ·t] (camera-to-world into world-to-camera, and back)."""
+    from ..matrix import rotate_points
+
+    inverse = q * np.array([1.0, -1.0, -1.0, -1.0])
+    if translation is not None:
+        translation = -rotate_points(inverse, translation)
+    return inverse, translation
+
+
+inverse_option = click.option(
+    "--inverse", is_flag=True,
+    help="Invert each rotation first (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world into world-to-camera.")
+
+
 class Hemisphere:
     """--continuous: each output quaternion in the hemisphere of the one
     before it, across arguments and across the chunks of a stream."""

@@ -52,6 +52,9 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
         if exc.usage:
             raise click.UsageError(str(exc)) from None
         raise DataError(f"{where(reader.first_line)}: {exc}") from None
+    trailer = getattr(reader, "trailer", None)
+    if trailer and layout.header and layout.header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
+        layout.trailer = True
     return reader, layout
 
 
@@ -77,7 +80,8 @@ def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
     """A stream's csv output keeps the input's delimiter unless --format
     names one (SPEC §4): a space-separated TUM file stays space-separated."""
     if settings.fmt is None and settings.output_format == "csv":
-        return reader.delimiter if reader.delimiter is not None else " "
+        own = getattr(reader, "output_delimiter", reader.delimiter)
+        return own if own is not None else " "
     return None
 
 
@@ -88,7 +92,7 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter:
     if fmt == "jsonl":
         return ("\n".join(json_objects(blocks, precision)) + "\n").encode()
     delimiter = delimiter or _DELIMITERS[fmt]
-    if all(b.kind != "text" for b in blocks):
+    if all(b.kind not in ("text", "trailer") for b in blocks):
         groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
         return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
     return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode()
@@ -98,7 +102,7 @@ class Writer:
     """Writes stream output in the chosen format, a chunk at a time, as bytes."""
 
     def __init__(self, settings: Settings, names: list[str], *, with_header: bool, flush_each: bool,
-                 delimiter: str | None = None, header_prefix: str = ""):
+                 delimiter: str | None = None, header_prefix: str = "", header_lines=None):
         self.fmt = settings.output_format
         self.precision = settings.precision
         self.out = sys.stdout.buffer
@@ -110,8 +114,11 @@ class Writer:
         bold = "NO_COLOR" not in os.environ and sys.stdout.isatty()
         self.aligned = AlignedColumns(names, bold=bold) if self.fmt == "table" else None
         if self.delimiter and with_header and self.fmt != "plain":
-            line = self.delimiter.join(quote(n, self.delimiter) for n in names)
-            self.out.write((header_prefix + line + "\n").encode())
+            if header_lines is not None:  # the input format's own header form (COLMAP)
+                self.out.write(header_lines(names, self.delimiter).encode())
+            else:
+                line = self.delimiter.join(quote(n, self.delimiter) for n in names)
+                self.out.write((header_prefix + line + "\n").encode())
         if self.fmt == "json":
             self.out.write(b"[")
         self._flush()
@@ -157,15 +164,22 @@ def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.nda
     names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     at = layout.insert_at
     picked = [chunk_text[i] for i in rows]
+    end = len(names) - 1 if layout.trailer else len(names)
     before = Block("text", names[:at], [r[:at] for r in picked])
-    after = Block("text", names[at:], [r[at:] for r in picked])
-    return [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+    after = Block("text", names[at:end], [r[at:end] for r in picked])
+    blocks = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+    if layout.trailer:  # on its own line after the row (COLMAP's POINTS2D)
+        blocks.append(Block("trailer", names[-1:], [r[-1:] for r in picked]))
+    return blocks
 
 
 def output_names(layout: Layout, own: list[str]) -> list[str]:
+    """The output header: the passthrough columns in their places around
+    the command's own (a trailer, written on its own line, has none)."""
     if not layout.passthrough:
         return own
-    names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
+    columns = layout.passthrough[:-1] if layout.trailer else layout.passthrough
+    names = [layout.header[c] if layout.header else f"column{c + 1}" for c in columns]
     at = layout.insert_at
     return names[:at] + own + names[at:]
 
@@ -226,7 +240,8 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                 if writer is None:
                     writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
                                     flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
-                                    header_prefix=reader.header_prefix)
+                                    header_prefix=reader.header_prefix,
+                                    header_lines=getattr(reader, "header_lines", None))
                 elif names != writer.names:
                     raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
                                     f"file's gave {','.join(writer.names)}: convert them separately")

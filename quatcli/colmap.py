@@ -1,0 +1,110 @@
+"""COLMAP ``images.txt`` (SPEC §4), recognised by its comment header
+``IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME``.
+
+After the comments, lines come in pairs: an image line (a world-to-camera
+rotation and translation, space-separated), then its POINTS2D line, which
+may be empty (an image with no points). Each pair is one row whose last
+field, the POINTS2D line, is a *trailer*: written back unchanged on its own
+line after the converted image line, so the output is still a COLMAP file.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+
+import numpy as np
+
+from .stream import RawRows
+
+HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
+TRAILER = "POINTS2D[]"
+_SIGNATURE = re.compile(rb"^\s*#.*IMAGE_ID,\s*QW,\s*QX,\s*QY,\s*QZ", re.IGNORECASE | re.MULTILINE)
+
+
+def looks_like_colmap(head: bytes) -> bool:
+    """Whether the first bytes hold COLMAP's images.txt comment header."""
+    return bool(_SIGNATURE.search(head))
+
+
+class ColmapRowReader:
+    """The :class:`~quatcli.stream.RowReader` interface over images.txt:
+    rows are the image lines' fields joined by tabs, then the POINTS2D
+    line; the output keeps COLMAP's spaces (``output_delimiter``)."""
+
+    BLOCK_PAIRS = 4096
+
+    def __init__(self, stream, *, line_buffered: bool = False):
+        self.stream = stream
+        self.line_buffered = line_buffered
+        self.header = HEADER + [TRAILER]
+        self.header_prefix = "# "
+        self.delimiter = "\t"
+        self.output_delimiter = " "
+        self.trailer = TRAILER
+        self.first_line = 0
+        self._pairs = self._read()
+        self._pending: list[tuple[int, str]] = []
+
+    def _lines(self) -> Iterator[tuple[int, str]]:
+        number = 0
+        tail = b""
+        while True:
+            block = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
+            if not block:
+                break
+            *complete, tail = (tail + block).split(b"\n")
+            for raw in complete:
+                number += 1
+                yield number, raw.decode("utf-8", errors="replace").rstrip("\r")
+        if tail:
+            yield number + 1, tail.decode("utf-8", errors="replace").rstrip("\r")
+
+    def _read(self) -> Iterator[tuple[int, str]]:
+        lines = self._lines()
+        for number, line in lines:
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue  # the comments (and any blank line) before the first image
+            image = (number, line)
+            break
+        else:
+            return
+        while image is not None:
+            number, line = image
+            points = next(lines, None)
+            yield number, "\t".join(line.lstrip("\ufeff").split()) + "\t" + ("" if points is None else points[1])
+            image = None
+            for later in lines:
+                if later[1].strip():
+                    image = later
+                    break
+
+    @staticmethod
+    def header_lines(names: list[str], delimiter: str) -> str:
+        """The output's header as COLMAP writes it, so the output is read as
+        COLMAP again (by quatcli too)."""
+        return (f"# Image list with two lines of data per image:\n#   {', '.join(names)}\n"
+                f"#   POINTS2D[] as (X, Y, POINT3D_ID)\n")
+
+    def start(self) -> list[str] | None:
+        for number, row in self._pairs:
+            self._pending.append((number, row))
+            self.first_line = number
+            return row.split("\t")
+        return None
+
+    def chunks(self) -> Iterator[RawRows]:
+        block, self._pending = self._pending, []
+        size = 1 if self.line_buffered else self.BLOCK_PAIRS
+        for pair in self._pairs:
+            block.append(pair)
+            if len(block) >= size:
+                yield self._raw(block)
+                block = []
+        if block:
+            yield self._raw(block)
+
+    @staticmethod
+    def _raw(block: list[tuple[int, str]]) -> RawRows:
+        lines = np.array([n for n, _ in block], dtype=np.int64)
+        return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
