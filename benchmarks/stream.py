@@ -41,11 +41,12 @@ def write_quats(path: Path, n: int, seed: int = 0) -> None:
             np.savetxt(f, q, fmt="%.17g", delimiter=",")
 
 
-def run(argv: list[str], stdin: Path) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``: the
-    largest of the process and its children (quatcli's workers), each
-    counted alone, as ru_maxrss reports them."""
-    with open(stdin, "rb") as src, open(os.devnull, "wb") as sink:
+def run(argv: list[str], stdin: Path | None) -> tuple[float, float]:
+    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``
+    (None: /dev/null, for a file argument): the largest of the process and
+    its children (quatcli's workers), each counted alone, as ru_maxrss
+    reports them."""
+    with open(stdin or os.devnull, "rb") as src, open(os.devnull, "wb") as sink:
         start = time.perf_counter()
         pid = os.fork()
         if pid == 0:
@@ -121,8 +122,37 @@ def main() -> None:
         ]:
             t = statistics.median(run(argv, path)[0] for _ in range(args.rounds))
             print(f"| {label} | {rows_in:,} | {rows_out:,} | {t:.2f} s | {rows_out / t:,.0f} |")
+        input_formats(quatcli, big, tmp, args.rounds)
     finally:
         shutil.rmtree(tmp)
+
+
+def input_formats(quatcli: str, big: Path, tmp: Path, rounds: int) -> None:
+    """The same 1e6 rotations as plain CSV on stdin, as a file argument, as
+    spreadsheet-style quoted CSV (a quoted label holding the delimiter, and
+    quoted numbers), and as JSON lines, through `quatcli convert --to euler`."""
+    q = np.loadtxt(big, delimiter=",", skiprows=1)
+    quoted, jsonl = tmp / "quoted.csv", tmp / "q.jsonl"
+    with open(quoted, "w") as f:
+        f.write('"label","qw","qx","qy","qz"\n')
+        f.writelines(f'"row {i}, a",{w!r},{x!r},"{y!r}",{z!r}\n' for i, (w, x, y, z) in enumerate(q.tolist()))
+    with open(jsonl, "w") as f:
+        f.writelines(f'{{"label": "row {i}", "quat": [{w!r}, {x!r}, {y!r}, {z!r}]}}\n'
+                     for i, (w, x, y, z) in enumerate(q.tolist()))
+    del q  # a forked child counts the parent's pages until it execs: keep them out of its peak
+    cmd = [quatcli, "convert", "--to", "euler", "--quiet"]
+    cases = [("plain CSV on stdin", cmd, big), ("the same file as an argument", [*cmd, str(big)], None),
+             ("quoted CSV (spreadsheet export)", cmd, quoted), ("JSON lines", cmd, jsonl)]
+    times: dict[str, list[tuple[float, float]]] = {label: [] for label, _, _ in cases}
+    for _ in range(rounds):
+        for label, argv, stdin in cases:
+            times[label].append(run(argv, stdin))
+    print("\n1e6 rows through `quatcli convert --to euler`, by input format\n")
+    print("| input | wall | rows/s | peak RSS |")
+    print("|---|---:|---:|---:|")
+    for label, runs in times.items():
+        t = statistics.median(r[0] for r in runs)
+        print(f"| {label} | {t:.2f} s | {1e6 / t:,.0f} | {max(r[1] for r in runs):.0f} MiB |")
 
 
 if __name__ == "__main__":

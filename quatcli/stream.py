@@ -120,6 +120,27 @@ def split(line: str, delimiter: str | None) -> list[str]:
     return [f.strip() for f in line.split(delimiter)]
 
 
+def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
+    """The fields of many lines: one csv reader for a block with quotes in
+    it (a reader per line costs five times as much), else plain splits. An
+    unclosed quote would let the reader run on into the next line: then
+    every line of the block is split on its own, so a row never takes
+    another's fields."""
+    if delimiter is not None and any('"' in row for row in rows):
+        import csv
+
+        reader = csv.reader(rows, delimiter=delimiter, skipinitialspace=True)
+        out = []
+        for fields in reader:
+            if reader.line_num != len(out) + 1:
+                break
+            out.append([f.strip() for f in fields])
+        else:
+            if len(out) == len(rows):
+                return out
+    return [split(row, delimiter) for row in rows]
+
+
 def delimiter_option(text: str | None) -> str | None | bool:
     """--delimiter's value: one character, ``tab``/``\\t``, or ``space``
     (runs of white space); False when it is not given."""
@@ -520,13 +541,12 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
     values = np.full((n, k), np.nan)
     errors: dict[int, str] = {}
     text: list[list[str]] | None = [] if layout.passthrough else None
-    for r, row in enumerate(rows):
+    for r, (row, fields) in enumerate(zip(rows, split_rows(rows, layout.delimiter))):
         if row.startswith(ROW_ERROR):  # a reader strategy's own finding (JSON that is no object)
             errors[r] = row[1:]
             if text is not None:
                 text.append([""] * len(layout.passthrough))
             continue
-        fields = split(row, layout.delimiter)
         if len(fields) != layout.n_fields:
             errors[r] = f"expected {layout.n_fields} fields, found {len(fields)} ({_excerpt(row)!r})"
             if text is not None:

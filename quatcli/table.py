@@ -322,12 +322,20 @@ def quote(field: str, delimiter: str) -> str:
 
 def delimited_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> list[str]:
     """Rows as delimited text, text fields quoted where they need it; a
-    trailer block's text goes on its own line after its row, as it came."""
+    trailer block's text goes on its own line after its row, as it came.
+    Numeric blocks are spelled a block at a time (:func:`format_lines`),
+    so a row costs one join, not a Python call per number."""
     trailer = bool(blocks) and blocks[-1].kind == "trailer"
     body = blocks[:-1] if trailer else blocks
-    texts = [b.kind == "text" for b in body for _ in b.names]
-    lines = [delimiter.join(quote(c, delimiter) if is_text else c for c, is_text in zip(row, texts))
-             for row in cells(body, precision)]
+    segments = []
+    for b in body:
+        if b.kind == "text":
+            segments.append([delimiter.join(quote(c, delimiter) for c in row) for row in b.values])
+        elif len(b):
+            groups = [(b.values.shape[1], block_precision(b, precision))]
+            spelled = format_lines(b.values, precision, delimiter, groups=groups)
+            segments.append(spelled.decode("ascii").split("\n")[:-1])
+    lines = [delimiter.join(parts) for parts in zip(*segments)] if segments else []
     if trailer:
         lines = [f"{line}\n{extra[0]}" for line, extra in zip(lines, blocks[-1].values)]
     return lines

@@ -42,6 +42,7 @@ def completed_line(typed: str) -> str:
     ("quatcli slerp identity e:ZXZ", "quatcli slerp identity e:ZXZ:"),
     ("quatcli convert --to mat", "quatcli convert --to matrix"),
     ("quatcli convert --to quat,rot", "quatcli convert --to quat,rotvec"),
+    (f"quatcli euler {ROOT}/examples/fli", f"quatcli euler {ROOT}/examples/flight.csv"),
 ])
 def test_bash_completes_kinds_and_sequences(typed, expected):
     assert completed_line(typed) == expected

@@ -317,3 +317,10 @@ def test_inverse_inverts_rotations_and_poses():
     inv = numbers(ok("convert", "--inverse", "--to", "pose", input=poses).stdout)
     np.testing.assert_allclose(inv[:, [3, 7, 11]], -R.inv().apply(t), atol=1e-8)
     np.testing.assert_allclose(inv[:, [0, 1, 2, 4, 5, 6, 8, 9, 10]].reshape(-1, 3, 3), R.inv().as_matrix(), atol=1e-9)
+
+
+def test_an_unclosed_quote_spoils_only_its_own_row():
+    text = 'name,qw,qx,qy,qz\n"a",1,0,0,0\n"b,1,0,0,0\n"c",0,0,0,1\n'
+    result = run("convert", "--to", "rotvec", "--on-error", "skip", input=text)
+    assert result.stdout == 'name,rx,ry,rz\na,0,0,0\nc,0,0,180\n'
+    assert "line 3" in result.stderr and "skipped 1 bad row of 3" in result.stderr

@@ -26,9 +26,10 @@ class QuatcliCommand(click.Command):
 
 
 class RotationText(click.ParamType):
-    """A rotation argument (``KIND:NUMBERS``, numbers, ``identity``, ``-``)
-    as text: parsed later, all together. Completion offers the kinds, and
-    the sequences after ``e:``."""
+    """A rotation argument (``KIND:NUMBERS``, numbers, ``identity``, ``-``,
+    or a file of rows) as text: parsed later, all together. Completion
+    offers the kinds, the sequences after ``e:``, and files when no kind
+    fits what is typed."""
 
     name = "ROTATION"
 
@@ -42,7 +43,9 @@ class RotationText(click.ParamType):
         if colon:
             return []
         names = [f"{alias}:" for alias in ALIASES] + [f"{kind}:" for kind in KINDS] + ["identity"]
-        return [CompletionItem(n) for n in names if n.startswith(incomplete.lower())]
+        kinds = [CompletionItem(n) for n in names if n.startswith(incomplete.lower())]
+        # An argument may also be a file of rows: when no kind fits, the shell completes paths.
+        return kinds or [CompletionItem(incomplete, type="file")]
 
 
 ROTATION = RotationText()
