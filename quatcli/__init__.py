@@ -15,6 +15,7 @@ __version__ = "0.1.0"
 from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
 from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
 from .interpolate import ambiguous, opposite, resample, slerp
+from .measures import align, cumulative, delta, mean, random, spread
 from .matrix import (
     check_matrix,
     euler_from_matrix,
@@ -44,6 +45,7 @@ from .quaternion import (
 __all__ = [
     "InvalidRotationError",
     "SEQUENCES",
+    "align",
     "ambiguous",
     "angle",
     "axis_angle_from_quat",
@@ -52,6 +54,8 @@ __all__ = [
     "check_quat",
     "conjugate",
     "continuous",
+    "cumulative",
+    "delta",
     "distance",
     "euler_from_matrix",
     "euler_from_quat",
@@ -62,6 +66,7 @@ __all__ = [
     "matrix_defects",
     "matrix_from_euler",
     "matrix_from_quat",
+    "mean",
     "multiply",
     "nearest_rotation",
     "normalize",
@@ -70,9 +75,11 @@ __all__ = [
     "quat_from_euler",
     "quat_from_matrix",
     "quat_from_rotvec",
+    "random",
     "resample",
     "rotate_points",
     "rotvec_from_quat",
     "slerp",
+    "spread",
     "to_scalar_last",
 ]

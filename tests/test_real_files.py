@@ -29,8 +29,17 @@ def lines(text):
 
 # --- the header rule: a data row is never taken for a header -----------------
 
+def _is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+# Labels that are not numbers (a label '0e0' is one, and then the first line is a header by the rule).
 labels = st.text(alphabet="abcdefghijklmnopqrstuvwxyz_-:T0123456789", min_size=1, max_size=12).filter(
-    lambda s: not s.replace(".", "").replace("-", "").isdigit() and s.lower() not in ("nan", "inf", "infinity"))
+    lambda s: not _is_number(s))
 
 
 @given(st.lists(labels, min_size=2, max_size=5), st.integers(0, 2**31))

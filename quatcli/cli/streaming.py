@@ -413,7 +413,13 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
     while True:
         good = np.flatnonzero(ok)
         try:
-            blocks, warnings = step(layout, chunk.values[good]) if len(good) else ([], [])
+            processed = step(layout, chunk.values[good]) if len(good) else ([], [])
+            blocks, warnings = processed[0], processed[1]
+            # A step may leave rows out that it reported itself (distance
+            # --match-time: no partner in time); they are counted, not written.
+            left_out = processed[2] if len(processed) > 2 else None
+            if left_out is not None and left_out.any():
+                blocks = [Block(b.kind, b.names, b.values[~left_out], b.seq) for b in blocks]
             check_finite(blocks)
             break
         except InvalidRotationError as exc:  # names every bad row: retry without them
@@ -421,6 +427,17 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
                 bad[int(good[row])] = reason
             ok[good[exc.rows]] = False
     warned: dict[int, list[kinds.Note]] = {}
+    if left_out is not None and left_out.any():
+        kept = ~left_out
+        for note in warnings:
+            if left_out[note.row]:
+                if strict:
+                    bad.setdefault(int(good[note.row]), note.message + " (--strict makes warnings errors)")
+                else:
+                    warned.setdefault(int(good[note.row]), []).append(note)
+        index = np.cumsum(kept) - 1
+        warnings = [n._replace(row=int(index[n.row])) for n in warnings if kept[n.row]]
+        good = good[kept]
     keep = np.ones(len(good), dtype=bool)
     for note in sorted(warnings, key=lambda n: n.row):
         if strict:
