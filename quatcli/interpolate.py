@@ -216,15 +216,16 @@ class Grid:
             t = np.round(t, self.decimals)
         return t
 
-    def _slack(self, end: float) -> float:
+    def slack(self, end: float) -> float:
+        """How close to ``end`` a sample counts as on it: a few ulp of the times."""
         return 8 * float(np.spacing(max(abs(self.start), abs(end), 1.0)))
 
     def count_until(self, end: float, *, inclusive: bool = True) -> int:
         """How many samples fall at or before ``end`` (within rounding), or
         strictly before it (less than the rounding) with ``inclusive=False``."""
-        if not np.isfinite(end) or end < self.start - self._slack(end):
+        if not np.isfinite(end) or end < self.start - self.slack(end):
             return 0
-        slack = self._slack(end) * (1 if inclusive else -1)
+        slack = self.slack(end) * (1 if inclusive else -1)
         k = int(np.floor((end - self.start) / self.spacing))
         while self.times(k + 1, k + 2)[0] <= end + slack:
             k += 1

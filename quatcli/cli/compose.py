@@ -1,5 +1,6 @@
 import click
 
+from .. import measures
 from ..matrix import rotate_points
 from ..quaternion import multiply
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
@@ -12,23 +13,31 @@ Examples:
   quatcli compose aa:0,0,1,90 aa:1,0,0,90 --body   # z first, then body x
   quatcli compose e:ZYX:30,0,0 e:ZYX:0,10,0 --to euler
   quatcli compose --before aa:0,0,1,90 --after aa:1,0,0,180 < poses.csv
+  quatcli compose --cumulative < gyro_increments.csv > attitude.csv
+  quatcli compose --delta --body < attitude.csv
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @click.option("--body", is_flag=True, help="Each next rotation is about the moving (body) axes: A·B·C.")
 @click.option("--before", "before_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied before each row (row·B).")
 @click.option("--after", "after_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied after each row (A·row).")
+@click.option("--cumulative", is_flag=True,
+              help="On rows: the running composition, r_k·…·r_1 (--body: r_1·…·r_k), one row out per row in.")
+@click.option("--delta", is_flag=True,
+              help="On rows: the rotation from each row to the next, q_k·q_{k−1}⁻¹ (--body: q_{k−1}⁻¹·q_k); "
+                   "--cumulative undoes it.")
 @to_option("quat")
 @continuous_option
 @stream_options
 @shared_options
-def compose(rotations, body, before_text, after_text, targets, continuous, stream, settings):
+def compose(rotations, body, before_text, after_text, cumulative, delta, targets, continuous, stream, settings):
     """Compose ROTATIONS into one.
 
     compose A B C applies A first, then B, then C, each about the fixed
     (world) axes: the result is C·B·A. With --body each next rotation turns
     about the axes as already rotated: A·B·C. On stdin rows, --before B
     --after A gives A·row·B for each row (B first, then the row, then A: a
-    sensor's mounting offset, a change of frame).
+    sensor's mounting offset, a change of frame); --cumulative chains the
+    rows (gyro increments into an attitude), --delta takes them apart.
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
@@ -50,11 +59,22 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
     if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
-        if not wrappers:
+        series = [name for name, on in (("--cumulative", cumulative), ("--delta", delta)) if on]
+        if len(series) > 1:
+            raise click.UsageError("--cumulative and --delta undo each other: give one")
+        if series and wrappers:
+            raise click.UsageError(f"{series[0]} composes the rows with each other, --before/--after with fixed "
+                                   "rotations: run them one after another in a pipe")
+        if not wrappers and not series:
             raise click.UsageError("compose on stdin rows needs --before ROT and/or --after ROT, which each row "
-                                   "is composed with; to compose rotations, give them as arguments: compose A B C")
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere, wrap)
+                                   "is composed with, or --cumulative or --delta, which compose the rows with each "
+                                   "other; to compose rotations, give them as arguments: compose A B C")
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere,
+                          Series(body, delta) if series else wrap, stateless=not series)
         return
+    if cumulative or delta:
+        raise click.UsageError("--cumulative and --delta compose rows of a stream; with ROTATIONS as arguments, "
+                               "compose A B C gives the composition")
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin with --before/--after")
     if wrappers:
@@ -66,3 +86,23 @@ def compose(rotations, body, before_text, after_text, targets, continuous, strea
         # multiply renormalises: a long chain does not drift off unit length.
         result = multiply(result, nxt, canonical=False) if body else multiply(nxt, result, canonical=False)
     emit_rotations(result, targets, settings, reporter, hemisphere=hemisphere)
+
+
+class Series:
+    """--cumulative and --delta over a stream read in chunks: the row (or
+    running product) before each chunk is carried to the next. Rows skipped
+    as bad are not part of the series."""
+
+    def __init__(self, body: bool, delta: bool):
+        self.body, self.delta = body, delta
+        self.previous = None
+
+    def __call__(self, q, translation=None):
+        if self.delta:
+            out = measures.delta(q, body=self.body, previous=self.previous, canonical=False)
+            carry = q[-1] if len(q) else self.previous
+        else:
+            out = measures.cumulative(q, body=self.body, previous=self.previous, canonical=False)
+            carry = out[-1] if len(out) else self.previous
+        self.previous = carry
+        return out, translation

@@ -66,6 +66,8 @@ class StreamOptions:
     sources: list[str] | None = None
     #: Read tx, ty, tz columns as the rows' translation (for --to pose).
     wants_translation: bool = False
+    #: Also read the rows' time (as the last value; the column still passes through).
+    extra_time: bool = False
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,

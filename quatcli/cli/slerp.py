@@ -136,6 +136,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         nonlocal next_sample
         for first in range(next_sample, stop, SAMPLE_BLOCK):
             times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg_t[-1])
+            # A sample within rounding of the key is the key, at the key's own time.
+            times = np.where(np.abs(times - seg_t[-1]) <= grid.slack(seg_t[-1]), seg_t[-1], times)
             # Grid times lie in the segment up to rounding (the last key's own
             # sample may sit an ulp before it): hold, never refuse, those.
             emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False, extrapolate="hold"))

@@ -55,7 +55,22 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     trailer = getattr(reader, "trailer", None)
     if trailer and layout.header and layout.header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
         layout.trailer = True
+    if options.extra_time:
+        try:
+            time_col = time_column_of(layout, options.time_column)
+        except StreamError as exc:
+            raise click.UsageError(str(exc)) from None
+        layout.written = list(layout.value_columns)
+        layout.value_columns = layout.value_columns + [time_col]
     return reader, layout
+
+
+def time_column_of(layout: Layout, time_column: str | None) -> int:
+    """The rows' time column beside the rotation (names, --time-column, or
+    the first numeric column the rotation does not use)."""
+    from ..stream import _time_column
+
+    return _time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
 
 
 def header_only_names(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
@@ -214,13 +229,15 @@ class RowAccounting:
 
 
 def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
-                 names_for: Callable[[Layout], list[str]]):
+                 names_for: Callable[[Layout], list[str]], *, writes_rows: bool = True):
     """Each source in turn (stdin, or the files named, each with its own
     header) that has data rows, as (reader, layout, writer, accounting):
     one writer and one accounting for all, the output header from the
     first. A later file whose output columns differ from the first's is an
     error. Files that are empty, or a header alone, add nothing; if no
-    source has rows, the output is the header the first would have had."""
+    source has rows, the output is the header the first would have had.
+    ``writes_rows=False`` (a one-row summary of all rows): no writer is
+    made, the command writes its row itself at the end."""
     accounting = RowAccounting(reporter, options.on_error)
     writer: Writer | None = None
     header_only: tuple[RowReader, list[str]] | None = None
@@ -236,6 +253,9 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     continue
                 for message in layout.warnings:
                     reporter.warn(f"{label}{message}")
+                if not writes_rows:
+                    yield reader, layout, None, accounting
+                    continue
                 names = output_names(layout, names_for(layout))
                 if writer is None:
                     writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
@@ -246,7 +266,7 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
                                     f"file's gave {','.join(writer.names)}: convert them separately")
                 yield reader, layout, writer, accounting
-        if writer is None:
+        if writer is None and writes_rows:
             if header_only is not None:
                 reader, names = header_only
                 Writer(settings, names, with_header=True, flush_each=False,
@@ -311,7 +331,7 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
 
 
 def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
-                      transform: Callable | None = None) -> None:
+                      transform: Callable | None = None, *, stateless: bool = True) -> None:
     """Rows of rotations in, each ``transform``-ed (or as it is), out in the
     asked representations: the stream form of convert and compose.
     ``transform(q, translation)`` returns both (translation None when the
@@ -328,7 +348,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
-             stateless=hemisphere is None)
+             stateless=stateless and hemisphere is None)
 
 
 def translation_of(layout: Layout, values: FloatArray) -> FloatArray | None:
