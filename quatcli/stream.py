@@ -359,6 +359,31 @@ def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
     return layout
 
 
+VECTOR_NAMES = ("ux", "uy", "uz", "vx", "vy", "vz")
+
+
+def _vectors(first, header, delimiter, n, columns) -> Layout:
+    """Rows of two vectors u, v (``ux…vz``, or six numbers) and an optional
+    ``weight``: the value columns are u, v, then the weight if any."""
+    if columns:
+        picked = _resolve_columns(columns, header, n)
+        if len(picked) not in (6, 7):
+            raise StreamError(f"--columns: align needs 6 columns ux,uy,uz,vx,vy,vz (and a weight), "
+                              f"given {len(picked)}", usage=True)
+    else:
+        found = _names.find(header, VECTOR_NAMES, "vector pair") if header else None
+        weight = _names.find(header, ("weight",), "weight") if header else None
+        if found:
+            picked = found + (weight or [])
+        elif n in (6, 7):
+            picked = list(range(n))
+        else:
+            raise StreamError(f"cannot tell the vectors in rows of {n} fields: expected ux,uy,uz,vx,vy,vz columns "
+                              "(and an optional weight), or rows of 6 numbers (7 with a weight)")
+    passthrough = [i for i in range(n) if i not in picked]
+    return Layout(delimiter, n, header, None, None, picked, passthrough=passthrough, rotation_width=6)
+
+
 def _posed_points(first, header, delimiter, **kwargs) -> Layout:
     kwargs["role"] = "rotation"
     rotation = make_layout(first, header, delimiter, **kwargs)
@@ -392,6 +417,8 @@ def _make_layout(
     n = len(header) if header else len(first)
     time_col: list[int] = []
     degrees = None
+    if role == "vectors":
+        return _vectors(first, header, delimiter, n, columns)
     if columns:
         picked = _resolve_columns(columns, header, n)
         if role == "points":

@@ -68,6 +68,8 @@ class StreamOptions:
     wants_translation: bool = False
     #: Also read the rows' time (as the last value; the column still passes through).
     extra_time: bool = False
+    #: Also read this column (a name or 1-based index) as the last value (mean --weights).
+    extra_column: str | None = None
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
@@ -155,7 +157,7 @@ class Reporter:
         for topic, (n, _, shown, where) in self._topics.items():
             more = n - self.SHOWN
             if more > 0 and not self.quiet:
-                worst = f", worst {shown} at {where}" if shown else f", the worst at {where}" if where else ""
+                worst = f", worst {shown} at {where}" if shown else f", the first at {where}" if where else ""
                 click.echo(f"quatcli: warning: {more:,} more {topic}{worst}", file=sys.stderr)
         self._topics.clear()
 
@@ -332,7 +334,8 @@ def emit(blocks: Sequence[Block], settings: Settings, label=argument_label) -> N
 
 
 def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, reporter: Reporter,
-                   leading: Sequence[Block] = (), hemisphere: Hemisphere | None = None, label=argument_label) -> None:
+                   leading: Sequence[Block] = (), hemisphere: Hemisphere | None = None, label=argument_label,
+                   trailing: Sequence[Block] = ()) -> None:
     """Write rotations in the asked representations, warning as writing them
     deserves (``label(row)`` names a row); ``--to all`` on a terminal shows
     one panel per rotation instead."""
@@ -345,7 +348,7 @@ def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, re
     blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere)
     for note in notes:
         reporter.note(label(note.row), note)
-    emit([*leading, *blocks], settings, label)
+    emit([*leading, *blocks, *trailing], settings, label)
 
 
 def panels(q: FloatArray, settings: Settings) -> None:

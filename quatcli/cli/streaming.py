@@ -55,13 +55,19 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     trailer = getattr(reader, "trailer", None)
     if trailer and layout.header and layout.header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
         layout.trailer = True
-    if options.extra_time:
+    if options.extra_time or options.extra_column:
+        from ..stream import _resolve_columns
+
         try:
-            time_col = time_column_of(layout, options.time_column)
+            extra = (time_column_of(layout, options.time_column) if options.extra_time
+                     else _resolve_columns(options.extra_column, layout.header, layout.n_fields, "--weights")[0])
         except StreamError as exc:
             raise click.UsageError(str(exc)) from None
+        if extra in layout.value_columns:
+            raise click.UsageError(f"column {extra + 1} is the rotation's, not a time or a weight")
         layout.written = list(layout.value_columns)
-        layout.value_columns = layout.value_columns + [time_col]
+        layout.value_columns = layout.value_columns + [extra]
+        layout.passthrough = [c for c in layout.passthrough if c != extra or options.extra_time]
     return reader, layout
 
 

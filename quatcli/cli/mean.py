@@ -1,0 +1,120 @@
+from contextlib import closing
+
+import click
+import numpy as np
+
+from ..measures import MeanSum
+from ..quaternion import InvalidRotationError, unit_distance
+from ..table import Block
+from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
+from .runtime import DataError, Reporter, emit_rotations, read_rotations, wants_stream
+
+
+@click.command(cls=QuatcliCommand, epilog="""\b
+Examples:
+  quatcli mean q:1,0,0,0 aa:0,0,1,20 aa:0,0,1,40
+  quatcli mean < repeated_measurements.csv
+  quatcli mean --weights quality --to euler < samples.csv
+""")
+@click.argument("rotations", nargs=-1, type=ROTATION)
+@click.option("--weights", metavar="COLUMN", help="Weigh each row by this column (a name or 1-based index).")
+@to_option("quat")
+@stream_options
+@shared_options
+def mean(rotations, weights, targets, stream, settings):
+    """The mean rotation of ROTATIONS or of rows: the one minimising the
+    summed squared chordal distance (scipy's Rotation.mean).
+
+    Writes the rotation, then n, and the RMS and the largest angle from the
+    rows to it (degrees, or radians with --radians).
+    """
+    reporter = Reporter(settings)
+    if wants_stream(rotations, stream):
+        stream.extra_column = weights
+        acc, spool = _read_rows(settings, reporter, stream, weights is not None)
+        settings.header = settings.header or not stream.no_header  # rows in: the summary row is named
+    else:
+        if weights:
+            raise click.UsageError("--weights names a column of rows; ROTATIONS given as arguments weigh the same")
+        if not rotations:
+            raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
+        acc, spool = MeanSum(), Spool(4)
+        q = read_rotations(rotations, settings, reporter)
+        acc.add(q)
+        spool.write(q)
+    if acc.count == 0:
+        raise DataError("no rotations to average: the input has no data rows")
+    try:
+        centre = acc.mean()
+    except ValueError as exc:
+        raise DataError(str(exc).replace("Expected", "expected")) from None
+    angles = np.concatenate([unit_distance(block, centre) for block in spool.read()] or [np.zeros(0)])
+    if settings.conv.degrees:
+        angles = np.rad2deg(angles)
+    unit = "" if settings.conv.degrees else "[rad]"
+    stats = Block("stats", ["n", f"rms{unit}", f"max{unit}"],
+                  np.array([[acc.count, np.sqrt(np.mean(angles ** 2)), np.max(angles)]]))
+    emit_rotations(centre[None], targets, settings, reporter, trailing=[stats], label=lambda row: "the mean")
+
+
+class Spool:
+    """Rows of floats kept in a temporary file, not in memory, to be read
+    again after a first pass (the mean, then the angles to it)."""
+
+    BLOCK = 65536
+
+    def __init__(self, width: int):
+        import tempfile
+
+        self.width = width
+        self.file = tempfile.TemporaryFile()
+        self.rows = 0
+
+    def write(self, values: np.ndarray) -> None:
+        self.file.write(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+        self.rows += len(values)
+
+    def read(self):
+        self.file.seek(0)
+        while True:
+            data = self.file.read(self.BLOCK * self.width * 8)
+            if not data:
+                return
+            yield np.frombuffer(data, dtype=np.float64).reshape(-1, self.width)
+
+
+def _read_rows(settings, reporter, stream, weighted: bool):
+    from ..stream import parse
+    from .streaming import evaluate_chunk, open_sources, quats_of
+
+    acc, spool = MeanSum(), Spool(4)
+
+    def step(layout, values):
+        q, notes = quats_of(layout, values, settings.conv)
+        if weighted:
+            w = values[:, -1]
+            bad = ~np.isfinite(w) | (w < 0)
+            if bad.any():
+                raise InvalidRotationError.where(bad, lambda i: f"a weight must be finite and not negative, "
+                                                                f"found {w[i]!r}")
+            q = np.column_stack((q, w))
+        return [Block("quat", [], q)], notes
+
+    accounting = None
+    with closing(open_sources(settings, reporter, stream, "rotation", lambda _: [], writes_rows=False)) as sources:
+        for reader, layout, _, accounting in sources:
+            for raw in reader.chunks():
+                chunk = parse(raw, layout)
+                accounting.seen += len(chunk.lines)
+                result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=accounting.on_error)
+                for line, note in result.warnings:
+                    reporter.note(accounting.where(line), note)
+                if result.rows:
+                    values = next(b for b in result.blocks if b.kind == "quat").values
+                    acc.add(values[:, :4], values[:, 4] if weighted else None)
+                    spool.write(values[:, :4])
+                for line, message in result.bad:
+                    accounting.bad(line, message)
+    if accounting is not None:
+        accounting.finish()
+    return acc, spool
