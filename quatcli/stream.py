@@ -19,6 +19,8 @@ from . import names as _names
 from .euler import SEQUENCES
 from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
+from numpy.typing import NDArray
+
 from .quaternion import FloatArray
 
 #: A row that starts with this is no row: the rest is the reason, found by
@@ -522,41 +524,122 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
     in place, row by row (skipping comments, naming each bad row) otherwise."""
     if raw.rows is None and _fast_layout(layout):
         n = raw.count
-        values = _parse_blob(raw.blob, layout, n)
-        if values is not None:
-            return Chunk(np.arange(raw.start, raw.start + n), values, {}, None)
+        parsed = _parse_blob(raw.blob, layout, n)
+        if parsed is not None:
+            return Chunk(np.arange(raw.start, raw.start + n), parsed[0], {}, parsed[1])
     raw.split()
     return parse_rows(raw.rows, raw.lines, layout)
 
 
 def _fast_layout(layout: Layout) -> bool:
-    return (not layout.passthrough and layout.delimiter is not None and layout.delimiter != " "
-            and layout.value_columns == list(range(layout.n_fields)))
+    return layout.delimiter != " " and not layout.trailer
 
 
-def _parse_blob(blob: bytes, layout: Layout, n: int) -> FloatArray | None:
-    """All rows of a blob at once, or None when any line is not exactly
-    n_fields numbers: a comment, a blank line, a bad row (the row-by-row
-    path then skips or names it). A CR before the newline is whitespace
-    to the parser, so CRLF files stay on this path."""
-    k = layout.n_fields
-    codes = np.frombuffer(blob, dtype=np.uint8)
-    separators = np.flatnonzero((codes == ord(layout.delimiter)) | (codes == 10))
+class TextSlots:
+    """Passed-through columns of a block read on the fast path, as bytes:
+    one (n, W) uint8 array a column, each cell's bytes left-aligned and
+    padded with 0 (a byte no text line holds), never split into Python
+    strings unless asked: ``rows[i]`` gives row i's fields as text."""
+
+    def __init__(self, columns: list[NDArray[np.uint8]]):
+        self.columns = columns
+
+    def __len__(self) -> int:
+        return len(self.columns[0]) if self.columns else 0
+
+    def __getitem__(self, i: int) -> list[str]:
+        return [bytes(col[i][col[i] != 0]).decode("utf-8", errors="replace") for col in self.columns]
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    def take(self, rows) -> TextSlots:
+        return TextSlots([col[rows] for col in self.columns])
+
+    def select(self, start: int, stop: int) -> TextSlots:
+        return TextSlots(self.columns[start:stop])
+
+
+def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> None:
+    """Move field bounds past spaces and CRs at their edges, in place."""
+    while True:
+        inside = starts < ends
+        front = inside & np.isin(codes[np.minimum(starts, len(codes) - 1)], (32, 9, 13))
+        if not front.any():
+            break
+        starts[front] += 1
+    while True:
+        inside = starts < ends
+        back = inside & np.isin(codes[np.maximum(ends - 1, 0)], (32, 9, 13))
+        if not back.any():
+            break
+        ends[back] -= 1
+
+
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int):
+    """(starts, ends) of every field of a blob of n lines, n·k each, or None
+    unless every line holds exactly k fields."""
+    newline = codes == 10
+    if delimiter is None:
+        space = newline | (codes == 32) | (codes == 9) | (codes == 13)
+        starts = np.flatnonzero(~space & np.concatenate(([True], space[:-1])))
+        ends = np.flatnonzero(~space & np.concatenate((space[1:], [True]))) + 1
+        if len(starts) != n * k:
+            return None
+        row = np.searchsorted(np.flatnonzero(newline), starts)
+        if not np.array_equal(row, np.repeat(np.arange(n), k)):
+            return None
+        return starts, ends
+    separators = np.flatnonzero((codes == ord(delimiter)) | newline)
     # Well-formed rows put a newline at every k-th separator, and only there.
     if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
         return None
-    if layout.delimiter == "\t":
-        text = blob
+    starts = np.concatenate(([0], separators[:-1] + 1))
+    ends = separators.copy()
+    _trim(codes, starts, ends)
+    return starts, ends
+
+
+def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
+    width = int(np.max(ends - starts, initial=0))
+    index = starts[:, None] + np.arange(width)
+    cells = codes[np.minimum(index, len(codes) - 1)]
+    return np.where(index < ends[:, None], cells, 0).astype(np.uint8)
+
+
+def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
+    """All rows of a blob at once: the value columns as floats, and the
+    passthrough columns as :class:`TextSlots` (when every field is a
+    number); None when any line is not exactly n_fields numbers - a
+    comment, a blank line, a bad row, a quote or a text field - and the
+    row-by-row path then reads, skips or names it. A CR before the newline
+    is whitespace to the parser, so CRLF files stay on this path."""
+    k = layout.n_fields
+    if b'"' in blob:
+        return None
+    codes = np.frombuffer(blob, dtype=np.uint8)
+    bounds = _field_bounds(codes, layout.delimiter, n, k)
+    if bounds is None:
+        return None
+    if layout.delimiter is None or layout.delimiter == "\t":
+        text, sep = blob, " "
     else:
         text = blob.replace(layout.delimiter.encode(), b",") if layout.delimiter != "," else blob
-        text = text.replace(b"\n", b",")
+        text, sep = text.replace(b"\n", b","), ","
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            flat = np.fromstring(text, sep=" " if layout.delimiter == "\t" else ",")
+            flat = np.fromstring(text, sep=sep)
         except ValueError:  # numpy ≥ 2.x raises where it used to warn
             return None
-    return flat.reshape(n, k) if flat.size == n * k else None
+    if flat.size != n * k:
+        return None
+    table = flat.reshape(n, k)
+    values = table if layout.value_columns == list(range(k)) else table[:, layout.value_columns]
+    if not layout.passthrough:
+        return values, None
+    starts, ends = (b.reshape(n, k) for b in bounds)
+    return values, TextSlots([_slots(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])
 
 
 def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:

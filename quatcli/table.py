@@ -259,6 +259,9 @@ def _right_justified(slots: NDArray[np.uint8]) -> NDArray[np.uint8]:
 
 
 def _column_slots(block: Block, j: int, precision: int | None) -> NDArray[np.uint8]:
+    columns = getattr(block.values, "columns", None)
+    if columns is not None:  # text already as byte slots
+        return _right_justified(columns[j].copy())
     if block.kind in ("text", "trailer"):
         texts = [row[j].encode("utf-8") for row in block.values]
     else:
@@ -318,6 +321,38 @@ def quote(field: str, delimiter: str) -> str:
     if delimiter in field or '"' in field or "\n" in field or (delimiter == " " and "\t" in field):
         return '"' + field.replace('"', '""') + '"'
     return field
+
+
+def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> bytes | None:
+    """Rows whose text columns are byte slots (the fast path's
+    :class:`~quatcli.stream.TextSlots`) and whose other columns are
+    numbers, rendered without a Python call per row: every cell a
+    zero-padded slot, a delimiter slot after each, the empty bytes dropped.
+    None when some block cannot go this way (text as strings, huge values)."""
+    n = len(blocks[0]) if blocks else 0
+    sep = np.uint8(ord(delimiter))
+    parts = []
+    for b in blocks:
+        if b.kind == "text":
+            columns = getattr(b.values, "columns", None)
+            if columns is None:
+                return None
+            for col in columns:
+                parts += [col, np.full((n, 1), sep)]
+        elif b.kind == "trailer":
+            return None
+        else:
+            width = b.values.shape[1]
+            slots = _slots(b.values, block_precision(b, precision), spare=1)
+            if slots is None:
+                return None
+            cells = slots.reshape(n, width, -1)
+            cells[:, :, -1] = sep
+            parts.append(cells.reshape(n, -1))
+    rows = np.concatenate(parts, axis=1)
+    rows[:, -1] = ord("\n")
+    flat = rows.reshape(-1)
+    return flat[flat != _ZERO].tobytes()
 
 
 def delimited_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> list[str]:

@@ -242,3 +242,25 @@ def test_overflowing_rows_are_errors_naming_the_line_and_keep_the_rows_before():
 def test_huge_magnitudes_print_in_exponent_form():
     out = ok("rotate", "identity", "6.378137e21,0,1e-3", input=None).stdout
     assert out == "6.378137e+21,0,0.001\n"
+
+
+@given(st.sampled_from([",", "\t", " ", "   ", ";"]), st.integers(0, 3), st.integers(0, 1000),
+       st.sampled_from(["euler", "convert --to rotvec,quat", "convert --to quat --scalar-last", "rotate identity"]))
+def test_the_fast_path_writes_what_the_row_by_row_path_writes(sep, extra, seed, command):
+    # Passed-through numeric columns (timestamps, positions) are cut from the bytes on the
+    # fast path; a comment line in the block sends the same rows down the row-by-row path.
+    rng = np.random.default_rng(seed)
+    q = random_quats(20, seed=seed)
+    stamps = [f"{1305031102 + i * 0.0333:.6f}" for i in range(20)]
+    cols = [rng.normal(size=20) * 10.0 ** rng.integers(-3, 9) for _ in range(extra)]
+    is_rotate = command.startswith("rotate")
+    names = ["timestamp", *[f"c{j}" for j in range(extra)], *(["x", "y", "z"] if is_rotate else ["qw", "qx", "qy", "qz"])]
+    body = []
+    for i in range(20):
+        numbers_ = [f"{c[i]:.7g}" for c in cols] + [f"{v:.9f}" for v in (q[i, 1:] if is_rotate else q[i])]
+        body.append(sep.join([stamps[i], *numbers_]))
+    delimiter = ["--delimiter", ";"] if sep == ";" else []
+    fast = "\n".join([sep.join(names), *body]) + "\n"
+    slow = "\n".join([sep.join(names), body[0], "# a comment sends this block row by row", *body[1:]]) + "\n"
+    args = [*command.split(), "--quiet", *delimiter]
+    assert ok(*args, input=fast).stdout == ok(*args, input=slow).stdout

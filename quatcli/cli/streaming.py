@@ -18,8 +18,10 @@ import numpy as np
 
 from .. import kinds
 from ..quaternion import FloatArray, InvalidRotationError
-from ..stream import Chunk, Layout, RowReader, StreamError, delimiter_option, make_layout, open_reader, parse
-from ..table import AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote
+from ..stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimiter_option, make_layout, open_reader,
+                      parse)
+from ..table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
+                     slot_lines)
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
                       representation_names)
 
@@ -116,6 +118,9 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter:
     if all(b.kind not in ("text", "trailer") for b in blocks):
         groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
         return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
+    fast = slot_lines(blocks, precision, delimiter)
+    if fast is not None:
+        return fast
     return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode()
 
 
@@ -184,8 +189,13 @@ def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.nda
         return out
     names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     at = layout.insert_at
-    picked = [chunk_text[i] for i in rows]
     end = len(names) - 1 if layout.trailer else len(names)
+    if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
+        picked = chunk_text.take(rows)
+        before = Block("text", names[:at], picked.select(0, at))
+        after = Block("text", names[at:end], picked.select(at, end))
+        return [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+    picked = [chunk_text[i] for i in rows]
     before = Block("text", names[:at], [r[:at] for r in picked])
     after = Block("text", names[at:end], [r[at:end] for r in picked])
     blocks = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
