@@ -16,8 +16,20 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from stream import run  # noqa: E402  the same fork/wait4 measurement as the stream benchmark
+
+
+def run(argv: list[str], stdin=None) -> tuple[float, float]:
+    """Wall seconds and peak RSS (MiB) of one process, as GNU time reports
+    it for the process itself (a fork of this one would count our pages)."""
+    import subprocess
+    import time
+
+    with tempfile.NamedTemporaryFile() as report:
+        start = time.perf_counter()
+        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report.name, *argv], check=True,
+                       stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+        wall = time.perf_counter() - start
+        return wall, int(open(report.name).read().split()[-1]) / 1024
 
 DISTANCE = """
 import sys

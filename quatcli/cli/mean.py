@@ -48,12 +48,15 @@ def mean(rotations, weights, targets, stream, settings):
         centre = acc.mean()
     except ValueError as exc:
         raise DataError(str(exc).replace("Expected", "expected")) from None
-    angles = np.concatenate([unit_distance(block, centre) for block in spool.read()] or [np.zeros(0)])
-    if settings.conv.degrees:
-        angles = np.rad2deg(angles)
+    squares, largest = 0.0, 0.0
+    for block in spool.read():  # a block at a time: memory stays flat
+        angles = unit_distance(block, centre)
+        angles = np.rad2deg(angles) if settings.conv.degrees else angles
+        squares += float(np.sum(angles * angles))
+        largest = max(largest, float(np.max(angles, initial=0.0)))
     unit = "" if settings.conv.degrees else "[rad]"
     stats = Block("stats", ["n", f"rms{unit}", f"max{unit}"],
-                  np.array([[acc.count, np.sqrt(np.mean(angles ** 2)), np.max(angles)]]))
+                  np.array([[acc.count, np.sqrt(squares / acc.count), largest]]))
     emit_rotations(centre[None], targets, settings, reporter, trailing=[stats], label=lambda row: "the mean")
 
 
