@@ -147,7 +147,7 @@ class JsonRowReader:
     @staticmethod
     def _line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
         text = raw.decode("utf-8", errors="replace").strip()
-        if not text:
+        if not text or text.startswith("#"):  # blank and comment lines, as in every stream
             return
         try:
             value, end = decoder.raw_decode(text)

@@ -115,8 +115,11 @@ def split(line: str, delimiter: str | None) -> list[str]:
     if '"' in line:
         import csv  # only quoted lines need it
 
-        row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
-        return [f.strip() for f in row if delimiter is not None or f != ""]
+        try:
+            row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
+            return [f.strip() for f in row if delimiter is not None or f != ""]
+        except csv.Error:  # a stray CR or the like: split plainly; the row checks then name it
+            pass
     if delimiter is None:
         return line.split()
     return [f.strip() for f in line.split(delimiter)]
@@ -133,13 +136,16 @@ def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
 
         reader = csv.reader(rows, delimiter=delimiter, skipinitialspace=True)
         out = []
-        for fields in reader:
-            if reader.line_num != len(out) + 1:
-                break
-            out.append([f.strip() for f in fields])
-        else:
-            if len(out) == len(rows):
-                return out
+        try:
+            for fields in reader:
+                if reader.line_num != len(out) + 1:
+                    break
+                out.append([f.strip() for f in fields])
+            else:
+                if len(out) == len(rows):
+                    return out
+        except csv.Error:
+            pass
     return [split(row, delimiter) for row in rows]
 
 

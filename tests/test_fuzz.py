@@ -80,6 +80,22 @@ def test_rotation_arguments(command, literals, options):
 
 
 @FUZZ
+@given(st.lists(rotation_literal(), min_size=1, max_size=3), st.sampled_from(
+    [[], ["--to", "rotvec"], ["--summary"], ["--radians"], ["--to", "pose"]]))
+def test_distance_and_mean_arguments(literals, options):
+    check(CliRunner().invoke(cli, ["distance", *literals, *options]))
+    mean_options = [] if options == ["--summary"] else options
+    check(CliRunner().invoke(cli, ["mean", *literals, *mean_options]))
+
+
+@FUZZ
+@given(st.integers(-2, 70000), st.sampled_from([[], ["--seed", "3"], ["--seed", "-1"], ["--to", "all"],
+                                               ["--to", "pose"], ["--format", "json"]]))
+def test_random_arguments(n, options):
+    check(CliRunner().invoke(cli, ["random", "-n", str(n), *options]))
+
+
+@FUZZ
 @given(rotation_literal(), rotation_literal(), st.sampled_from([["--t", "0.5"], ["--steps", "3"], ["--t", "nan"],
                                                                  ["--steps", "0"], [], ["--long", "--t", "2"]]),
        st.sampled_from(OPTIONS))
@@ -97,7 +113,9 @@ def test_rotate_arguments(rotation, points, options):
 
 HEADERS = ["", "qw,qx,qy,qz\n", "w,x,y,z\n", "x,y,z,w\n", "time,qw,qx,qy,qz\n", "t,qw,qx,qy,qz\n",
            "Z1,Y2,X3\n", "yaw,pitch,roll\n", "rx,ry,rz\n", "a,b,c,d\n", "r11,r12,r13,r21,r22,r23,r31,r32,r33\n",
-           "x,y,z\n", "# comment\n", "\ufeffqw,qx,qy,qz\r\n"]
+           "x,y,z\n", "# comment\n", "\ufeffqw,qx,qy,qz\r\n", "# timestamp tx ty tz qx qy qz qw\n",
+           "ux,uy,uz,vx,vy,vz\n", "qw,qx,qy,qz,x,y,z\n", "q[0],q[1],q[2],q[3]\n", "field.orientation.x,field.orientation.y,"
+           "field.orientation.z,field.orientation.w\n", '"name","qw","qx","qy","qz"\n', '{"quat": [1, 0, 0, 0]}\n', "[\n"]
 
 
 @st.composite
@@ -127,7 +145,12 @@ def stream_text(draw) -> tuple[bytes, int]:
 COMMANDS = [["convert"], ["convert", "--to", "euler"], ["compose", "--before", "aa:0,0,1,90"], ["euler"],
             ["euler", "--unwrap"], ["convert", "--continuous"], ["rotate", "aa:0,0,1,90"],
             ["slerp", "--fps", "2"], ["slerp", "--at", "0.5"], ["convert", "--from", "euler"],
-            ["convert", "--columns", "2,3,4,5"], ["convert", "--format", "json"]]
+            ["convert", "--columns", "2,3,4,5"], ["convert", "--format", "json"],
+            ["compose", "--cumulative"], ["compose", "--delta", "--body"], ["convert", "--inverse"],
+            ["convert", "--to", "pose"], ["convert", "--delimiter", ";"], ["rotate"], ["distance", "identity"],
+            ["distance", "identity", "--summary"], ["mean"], ["align"], ["euler", "--no-header"]]
+#: Commands that write one row for all rows (no per-row accounting to check).
+SUMMARIES = ("mean", "align")
 
 
 @FUZZ
@@ -137,13 +160,22 @@ def test_streams(command, stream, on_error):
     result = CliRunner().invoke(cli, [*command, "--on-error", on_error], input=data)
     check(result)
     # Every data row is written or reported (a header line is not a data row).
-    if on_error == "skip" and result.exit_code == 0 and command[0] != "slerp":
-        out = [line for line in result.stdout.splitlines() if line]
+    if (on_error == "skip" and result.exit_code == 0 and command[0] not in ("slerp", *SUMMARIES)
+            and "--summary" not in command):
+        out = [line for line in result.stdout.splitlines() if line and not line.startswith("#")]  # a comment header
         reported = len(re.findall(r"\(row skipped\)", result.stderr))
-        had_header = _first_is_header(data)
-        written = len(out) - (1 if had_header and out else 0)
-        if "--format" not in command:
+        json_in = starts_like_json(data)
+        had_header = not json_in and _first_is_header(data)
+        written = len(out) - (1 if (had_header or json_in) and out else 0)  # JSON's keys make the output's header
+        array = json_in and data.lstrip(b"\xef\xbb\xbf").lstrip()[:1] == b"["  # objects span lines: no count
+        if "--format" not in command and not array:
             assert written + reported == rows - (1 if had_header else 0), (data, result.stdout, result.stderr)
+
+
+def starts_like_json(data: bytes) -> bool:
+    from quatcli.jsonrows import starts_like_json as rule
+
+    return rule(data)
 
 
 def _lines(data: bytes) -> list[str]:

@@ -87,3 +87,10 @@ def test_unknown_kinds_sequences_formats_and_options(args, status):
     assert result.returncode == status
     text = stderr_of(result)
     assert ("quatcli: error:" if status == 1 else "Error:") in text
+
+
+def test_a_stray_carriage_return_in_a_quoted_line_is_one_bad_row():
+    # Found by the fuzz suite: the csv module raised on it.
+    result = process("convert", "--on-error", "skip", input=b'qw,qx,qy,qz\n"a\rb",1,0,0\n1,0,0,0\n')
+    assert result.returncode == 0 and result.stdout == b"qw,qx,qy,qz\n1,0,0,0\n"
+    assert b"line 2" in result.stderr and b"Traceback" not in result.stderr
