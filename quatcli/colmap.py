@@ -13,9 +13,8 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 
-import numpy as np
 
-from .stream import RawRows
+from .stream import RawRows, row_blocks
 
 HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
 TRAILER = "POINTS2D[]"
@@ -94,17 +93,5 @@ class ColmapRowReader:
         return None
 
     def chunks(self) -> Iterator[RawRows]:
-        block, self._pending = self._pending, []
-        size = 1 if self.line_buffered else self.BLOCK_PAIRS
-        for pair in self._pairs:
-            block.append(pair)
-            if len(block) >= size:
-                yield self._raw(block)
-                block = []
-        if block:
-            yield self._raw(block)
-
-    @staticmethod
-    def _raw(block: list[tuple[int, str]]) -> RawRows:
-        lines = np.array([n for n, _ in block], dtype=np.int64)
-        return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
+        pending, self._pending = self._pending, []
+        yield from row_blocks(pending, self._pairs, 1 if self.line_buffered else self.BLOCK_PAIRS)

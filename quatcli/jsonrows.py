@@ -16,9 +16,8 @@ from __future__ import annotations
 import json
 from collections.abc import Iterator
 
-import numpy as np
 
-from .stream import ROW_ERROR, RawRows
+from .stream import ROW_ERROR, RawRows, row_blocks
 from .table import quote
 
 
@@ -211,18 +210,6 @@ class JsonRowReader:
         return None
 
     def chunks(self) -> Iterator[RawRows]:
-        block = self._pending
-        self._pending = []
-        size = 1 if self.line_buffered else self.BLOCK_OBJECTS
-        for line, value in self._objects:
-            block.append(self._row(line, value))
-            if len(block) >= size:
-                yield self._raw(block)
-                block = []
-        if block:
-            yield self._raw(block)
-
-    @staticmethod
-    def _raw(block: list[tuple[int, str]]) -> RawRows:
-        lines = np.array([n for n, _ in block], dtype=np.int64)
-        return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
+        pending, self._pending = self._pending, []
+        rows = (self._row(line, value) for line, value in self._objects)
+        yield from row_blocks(pending, rows, 1 if self.line_buffered else self.BLOCK_OBJECTS)

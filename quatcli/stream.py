@@ -697,6 +697,24 @@ def _first_row(raw: RawRows) -> tuple[int, str] | None:
     return None
 
 
+def row_blocks(pending: list[tuple[int, str]], rows: Iterator[tuple[int, str]], size: int) -> Iterator[RawRows]:
+    """(line number, text) rows, the ``pending`` ones first, in blocks of
+    ``size``: how reader strategies (JSON, COLMAP) hand rows on."""
+    block = list(pending)
+    for row in rows:
+        block.append(row)
+        if len(block) >= size:
+            yield _raw_rows(block)
+            block = []
+    if block:
+        yield _raw_rows(block)
+
+
+def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
+    lines = np.array([n for n, _ in block], dtype=np.int64)
+    return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
+
+
 class Peeked:
     """A binary stream whose first bytes were read to choose a reader:
     they are handed out again first."""

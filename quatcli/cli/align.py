@@ -29,8 +29,7 @@ def align(files, targets, stream, settings):
     Writes the rotation, then n and the rmsd √(Σ w‖v − R·u‖² / Σ w). A
     warning says when the vectors do not fix the rotation (all parallel).
     """
-    from ..stream import parse
-    from .streaming import evaluate_chunk, open_sources
+    from .streaming import evaluated, open_sources
 
     reporter = Reporter(settings)
     if files and not wants_stream(files, stream, what="a file of rows"):
@@ -51,16 +50,12 @@ def align(files, targets, stream, settings):
     accounting = None
     with closing(open_sources(settings, reporter, stream, "vectors", lambda _: [], writes_rows=False)) as sources:
         for reader, layout, _, accounting in sources:
-            for raw in reader.chunks():
-                chunk = parse(raw, layout)
-                accounting.seen += len(chunk.lines)
-                result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=accounting.on_error)
+            for result in evaluated(reader, layout, accounting, step, settings):
                 if result.rows:
                     pairs = next(b for b in result.blocks if b.kind == "pairs").values
                     acc.add(pairs[:, :3], pairs[:, 3:6], pairs[:, 6])
                     spool.write(pairs)
-                for line, message in result.bad:
-                    accounting.bad(line, message)
+                accounting.report_bad(result)
     if accounting is not None:
         accounting.finish()
     try:

@@ -90,8 +90,7 @@ class Reference:
     reference must be sound."""
 
     def __init__(self, path: str, settings, reporter, *, timed: bool, time_column: str | None):
-        from ..stream import parse
-        from .streaming import evaluate_chunk, open_sources, quats_of
+        from .streaming import evaluated, open_sources, quats_of
 
         options = StreamOptions(on_error="fail", extra_time=timed, time_column=time_column, sources=[path])
         self.path = path
@@ -103,7 +102,7 @@ class Reference:
             return [Block("quat", [], q), Block("time", [], times)], notes
 
         self._sources = closing(open_sources(settings, reporter, options, "rotation", lambda _: [], writes_rows=False))
-        self._iter = self._read(parse, evaluate_chunk, step)
+        self._iter = self._read(evaluated, step, settings)
         if timed:
             parts = list(self._iter)
             lines = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, dtype=np.int64)
@@ -113,12 +112,10 @@ class Reference:
             self.lines, self.q, self.times = lines[order], q[order], times[order]
         self._buffer = (np.zeros(0, dtype=np.int64), np.zeros((0, 4)))
 
-    def _read(self, parse, evaluate_chunk, step):
+    def _read(self, evaluated, step, settings):
         with self._sources as sources:
             for reader, layout, _, accounting in sources:
-                for raw in reader.chunks():
-                    chunk = parse(raw, layout)
-                    result = evaluate_chunk(chunk, layout, step, strict=False, on_error="fail")
+                for result in evaluated(reader, layout, accounting, step, settings, on_error="fail"):
                     if result.bad:
                         line, message = result.bad[0]
                         raise DataError(f"{self.path}: line {line}: {message} (--against needs every row sound)")
@@ -152,8 +149,7 @@ class Reference:
 
 
 def _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time) -> None:
-    from ..stream import parse
-    from .streaming import apply_result, evaluate_chunk, open_sources, output_names, quats_of
+    from .streaming import evaluated, open_sources, quats_of
 
     conv = settings.conv
     timed = match_time is not None
@@ -182,23 +178,23 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         rel, more = representation_blocks(_relative(q, base), targets, conv)
         return ([*blocks, *rel], notes + more, left_out) if left_out is not None else ([*blocks, *rel], notes + more)
 
+    def pair(chunk):
+        if ref is not None and not timed:
+            # Row k against row k of FILE, bad rows included: the pairing is by position.
+            chunk.values = np.hstack((chunk.values, ref.take(len(chunk.lines))))
+
     accounting = None
     with closing(open_sources(settings, reporter, stream, "rotation", lambda layout: own,
                               writes_rows=not summary)) as sources:
         for reader, layout, writer, accounting in sources:
-            for raw in reader.chunks():
-                chunk = parse(raw, layout)
-                accounting.seen += len(chunk.lines)
-                if ref is not None and not timed:
-                    # Row k against row k of FILE, bad rows included: the pairing is by position.
-                    chunk.values = np.hstack((chunk.values, ref.take(len(chunk.lines))))
-                result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=accounting.on_error)
+            for result in evaluated(reader, layout, accounting, step, settings, prepare=pair):
                 if summary:
                     if result.rows:
                         all_angles.append(next(b for b in result.blocks if b.kind == "angle").values[:, 0])
                         all_lines.append(result.lines)
-                    result.blocks, result.rows = [], 0
-                apply_result(result, writer, accounting) if writer is not None else _report(result, accounting)
+                elif result.rows:
+                    writer.write(result.blocks)
+                accounting.report_bad(result)
     if ref is not None and not timed:
         extra = ref.left_over()
         if extra:
@@ -209,13 +205,6 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         emit(_summary_blocks(angles, lines, settings), replace(settings, header=True))
     if accounting is not None:
         accounting.finish()
-
-
-def _report(result, accounting) -> None:
-    for line, note in result.warnings:
-        accounting.reporter.note(accounting.where(line), note)
-    for line, message in result.bad:
-        accounting.bad(line, message)
 
 
 def _summary_blocks(angles: np.ndarray, lines: np.ndarray, settings) -> list[Block]:

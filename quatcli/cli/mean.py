@@ -87,8 +87,7 @@ class Spool:
 
 
 def _read_rows(settings, reporter, stream, weighted: bool):
-    from ..stream import parse
-    from .streaming import evaluate_chunk, open_sources, quats_of
+    from .streaming import evaluated, open_sources, quats_of
 
     acc, spool = MeanSum(), Spool(4)
 
@@ -106,18 +105,12 @@ def _read_rows(settings, reporter, stream, weighted: bool):
     accounting = None
     with closing(open_sources(settings, reporter, stream, "rotation", lambda _: [], writes_rows=False)) as sources:
         for reader, layout, _, accounting in sources:
-            for raw in reader.chunks():
-                chunk = parse(raw, layout)
-                accounting.seen += len(chunk.lines)
-                result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=accounting.on_error)
-                for line, note in result.warnings:
-                    reporter.note(accounting.where(line), note)
+            for result in evaluated(reader, layout, accounting, step, settings):
                 if result.rows:
                     values = next(b for b in result.blocks if b.kind == "quat").values
                     acc.add(values[:, :4], values[:, 4] if weighted else None)
                     spool.write(values[:, :4])
-                for line, message in result.bad:
-                    accounting.bad(line, message)
+                accounting.report_bad(result)
     if accounting is not None:
         accounting.finish()
     return acc, spool

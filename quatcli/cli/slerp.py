@@ -115,8 +115,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
                      step, fps, extrapolate):
-    from ..stream import parse
-    from .streaming import evaluate_chunk
+    from .streaming import evaluated
 
     conv = settings.conv
     keys = KeyframeSteps(conv)
@@ -143,12 +142,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False, extrapolate="hold"))
         next_sample = max(next_sample, stop)
 
-    for raw in reader.chunks():
-        chunk = parse(raw, layout)
-        accounting.seen += len(chunk.lines)
-        result = evaluate_chunk(chunk, layout, keys, strict=settings.strict, on_error=accounting.on_error)
-        for line, note in result.warnings:
-            reporter.note(accounting.where(line), note)
+    for result in evaluated(reader, layout, accounting, keys, settings):
         if result.rows:
             times, q = result.blocks[0].values[:, 0], result.blocks[1].values
             if grid is None and at is None:
@@ -167,8 +161,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 emit_grid(seg_t, seg_q, grid.count_until(seg_t[-1], inclusive=final))
             last = (times[-1], q[-1], int(result.lines[-1]))
             keys.last_time = last[0]
-        for line, message in result.bad:  # after the good samples before them are out
-            accounting.bad(line, message)
+        accounting.report_bad(result)  # after the good samples before them are out
     if last is None:
         return
     if at is not None:

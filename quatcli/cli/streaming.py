@@ -235,6 +235,12 @@ class RowAccounting:
         self.skipped += 1
         self.reporter.warn(f"{self.where(line)}: {message} (row skipped)", strict_applies=False)
 
+    def report_bad(self, result: "ChunkResult") -> None:
+        """A chunk's bad rows, after its good ones were used (stops the
+        stream under --on-error fail)."""
+        for line, message in result.bad:
+            self.bad(line, message)
+
     def finish(self) -> None:
         if self.skipped:
             self.reporter.warn(f"skipped {self.skipped:,} bad row{'s' if self.skipped != 1 else ''} "
@@ -324,6 +330,25 @@ def run_rows(
             _run_source(reader, layout, writer, accounting, settings, options, step, stateless)
     if accounting is not None:
         accounting.finish()
+
+
+def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step, settings: Settings, *,
+              prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None):
+    """Each chunk of a source parsed, counted and evaluated through ``step``,
+    with its warnings reported: for commands that use the rows themselves
+    (a mean, keyframes) rather than write one row per row. The caller uses
+    each result's rows, then calls ``accounting.report_bad(result)``.
+    ``prepare`` may add values to a chunk before it is evaluated."""
+    for raw in reader.chunks():
+        chunk = parse(raw, layout)
+        accounting.seen += len(chunk.lines)
+        if prepare is not None:
+            prepare(chunk)
+        result = evaluate_chunk(chunk, layout, step, strict=settings.strict,
+                                on_error=on_error or accounting.on_error)
+        for line, note in result.warnings:
+            accounting.reporter.note(accounting.where(line), note)
+        yield result
 
 
 def _run_source(reader, layout, writer, accounting, settings, options, step, stateless) -> None:
@@ -505,8 +530,7 @@ def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting,
         writer.write_rendered(rendered)
     elif result.rows:
         writer.write(result.blocks)
-    for line, message in result.bad:
-        accounting.bad(line, message)
+    accounting.report_bad(result)
 
 
 def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, writer: Writer,
