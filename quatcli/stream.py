@@ -81,6 +81,8 @@ class Layout:
     #: A last passthrough column written on its own line after its row
     #: (COLMAP's POINTS2D line), not beside it.
     trailer: bool = False
+    #: Keyframes' other numeric columns, read as the last values (interpolated).
+    extras: list[int] = field(default_factory=list)
 
     @property
     def insert_at(self) -> int:
@@ -349,7 +351,7 @@ def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
         raise StreamError(str(exc), usage=True) from None
     header = layout.header
     first_rotation = 1 if layout.has_time else 0
-    layout.rotation_width = len(layout.value_columns) - first_rotation
+    layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
     if layout.kind == "pose":
         layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
     elif wants_translation and header and layout.kind is not None:
@@ -486,8 +488,16 @@ def _make_layout(
     # Other representations of the same rotation (quatcli's own --to all
     # output read back) would repeat stale column names: they are dropped.
     dropped = set(_all_rotation_columns(header, conv)) if header and role == "rotation" else set()
-    passthrough = [] if role == "keyframes" else [i for i in range(n) if i not in value_columns and i not in dropped]
-    return Layout(delimiter, n, header, kind, seq, value_columns, bool(time_col), passthrough, degrees)
+    passthrough = [i for i in range(n) if i not in value_columns and i not in dropped]
+    extras: list[int] = []
+    if role == "keyframes":
+        # SPEC §8: every other column of a keyframe comes out at each sample;
+        # one whose first value is a number is interpolated, the others held.
+        extras = [i for i in passthrough if i < len(first) and _is_number(first[i])]
+        passthrough = [i for i in passthrough if i not in extras]
+    layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
+    layout.extras = extras
+    return layout
 
 
 @dataclass

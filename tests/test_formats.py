@@ -119,8 +119,9 @@ def test_rostopic_keyframes_use_the_header_stamp_as_time():
     q = random_quats(5, seed=63)
     text, _ = rostopic_imu(q)
     out = ok("slerp", "--at", "1700000000020000000", "--to", "quat", input=text).stdout.splitlines()
-    assert out[0] == "time,qw,qx,qy,qz"
-    assert_same_rotation(numbers(out[1])[:, 1:], q[2], atol=1e-8)
+    assert out[0].startswith("time,qw,qx,qy,qz,%time,field.header.seq,") and out[0].endswith(",field.header.frame_id")
+    assert_same_rotation(numbers(",".join(out[1].split(",")[1:5])), q[2], atol=1e-8)
+    assert out[1].endswith(",imu_link")  # text columns held from the key
 
 
 @pytest.mark.parametrize("names", [

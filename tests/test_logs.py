@@ -57,7 +57,8 @@ def test_euroc_out_is_euroc_in():
 def test_euroc_keyframes_resample_on_nanosecond_stamps():
     text, stamps, q, _ = euroc(n=3, seed=82)
     out = ok("slerp", "--at", stamps[1], "--quiet", input=text).stdout.splitlines()
-    assert_same_rotation(numbers(out[1])[:, 1:], q[1], atol=1e-8)
+    assert out[0].startswith("#time,qw,qx,qy,qz,p_RS_R_x [m]")  # still a comment header, as it came
+    assert_same_rotation(numbers(out[1])[:, 1:5], q[1], atol=1e-8)
 
 
 def colmap(n=6, seed=83):

@@ -201,7 +201,8 @@ def test_time_column_option_and_errors_name_the_column():
     result = run("slerp", "--at", "0.5", "--time-column", "sec", input=data)
     assert result.exit_code == 1 and "column 'sec'" in result.stderr and "found 4 after 5" in result.stderr
     out = ok("slerp", "--at", "0.5", "--time-column", "frame", "--to", "rotvec", input=data).stdout
-    np.testing.assert_allclose(numbers(out.splitlines()[1]), [[0.5, 0, 0, 45]], atol=1e-9)
+    assert out.splitlines()[0] == "time,rx,ry,rz,sec"
+    np.testing.assert_allclose(numbers(out.splitlines()[1]), [[0.5, 0, 0, 45, 4.5]], atol=1e-9)
     assert run("slerp", "--at", "0.5", "--time-column", "qw", input=data).exit_code == 2
 
 

@@ -103,9 +103,12 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     at = _parse_at(at_text) if at_text else None
     if at is not None and not np.isfinite(at).all():
         raise click.UsageError("--at: expected finite times")
-    own = ["time", *representation_names(targets, conv)]
+    def names_for(layout):
+        return ["time", *representation_names(targets, conv), *(layout.header[c] if layout.header else
+                                                                  f"column{c + 1}" for c in layout.extras)]
+
     accounting = None
-    with closing(open_sources(settings, reporter, stream, "keyframes", lambda _: own)) as sources:
+    with closing(open_sources(settings, reporter, stream, "keyframes", names_for)) as sources:
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
                              long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate)
@@ -113,66 +116,116 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         accounting.finish()
 
 
+class Keys:
+    """Keyframes as arrays: times (K,), quaternions (K, 4), the other numeric
+    columns (K, M) and the text columns (K lists), with their lines."""
+
+    def __init__(self, t, q, extra, text, lines):
+        self.t, self.q, self.extra, self.text, self.lines = t, q, extra, text, lines
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @classmethod
+    def join(cls, parts: list["Keys"]) -> "Keys":
+        return cls(np.concatenate([p.t for p in parts]), np.concatenate([p.q for p in parts]),
+                   np.concatenate([p.extra for p in parts]), [r for p in parts for r in p.text],
+                   np.concatenate([p.lines for p in parts]))
+
+    def last(self) -> "Keys":
+        return Keys(self.t[-1:], self.q[-1:], self.extra[-1:], self.text[-1:], self.lines[-1:])
+
+    def others_at(self, times: np.ndarray) -> tuple[np.ndarray, list[list[str]]]:
+        """The other columns at sample times: numbers by linear interpolation
+        (the slerp's own time weights; exact at the keys, held beyond them),
+        text from the latest key at or before each time (SPEC §8)."""
+        index = np.searchsorted(self.t, times, side="right") - 1
+        held = np.clip(index, 0, len(self.t) - 1)
+        if len(self.t) == 1 or not self.extra.shape[1]:
+            numbers = self.extra[held]
+        else:
+            i = np.clip(index, 0, len(self.t) - 2)
+            frac = np.clip((times - self.t[i]) / (self.t[i + 1] - self.t[i]), 0.0, 1.0)[:, None]
+            numbers = (1.0 - frac) * self.extra[i] + frac * self.extra[i + 1]  # a at 0, b at 1, exactly
+        text = [self.text[j] for j in held] if self.text and self.text[0] else [[] for _ in held]
+        return numbers, text
+
+
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
                      step, fps, extrapolate):
     from .streaming import evaluated
 
     conv = settings.conv
-    keys = KeyframeSteps(conv)
-    kept_t, kept_q = [], []
-    last = None  # (time, quat, line) of the newest good keyframe
+    steps = KeyframeSteps(conv)
+    kept: list[Keys] = []
+    last: Keys | None = None  # the newest good keyframe
     grid = None
     next_sample = 0  # index on the grid of the next sample to write
+    extra_names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.extras]
+    text_names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
+    at_text = layout.insert_at
 
-    def emit(times, q):
-        if len(times):
-            blocks, notes = representation_blocks(q, targets, conv, hemisphere)
-            for note in notes:
-                reporter.note(f"time {time_text(times[note.row])}", note)
-            writer.write([Block("time", ["time"], times[:, None]), *blocks])
+    def emit(times, q, keys: Keys):
+        if not len(times):
+            return
+        blocks, notes = representation_blocks(q, targets, conv, hemisphere)
+        for note in notes:
+            reporter.note(f"time {time_text(times[note.row])}", note)
+        numbers, text = keys.others_at(times)
+        out = [Block("time", ["time"], times[:, None]), *blocks]
+        if extra_names:
+            out.append(Block("extras", extra_names, numbers))
+        if text_names:
+            before = Block("text", text_names[:at_text], [r[:at_text] for r in text])
+            after = Block("text", text_names[at_text:], [r[at_text:] for r in text])
+            out = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+        writer.write(out)
 
-    def emit_grid(seg_t, seg_q, stop):
+    def emit_grid(seg: Keys, stop):
         nonlocal next_sample
         for first in range(next_sample, stop, SAMPLE_BLOCK):
-            times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg_t[-1])
+            times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg.t[-1])
             # A sample within rounding of the key is the key, at the key's own time.
-            times = np.where(np.abs(times - seg_t[-1]) <= grid.slack(seg_t[-1]), seg_t[-1], times)
+            times = np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
             # Grid times lie in the segment up to rounding (the last key's own
             # sample may sit an ulp before it): hold, never refuse, those.
-            emit(times, resample(seg_t, seg_q, times, shortest=not long_path, canonical=False, extrapolate="hold"))
+            q = resample(seg.t, seg.q, times, shortest=not long_path, canonical=False, extrapolate="hold")
+            emit(times, q, seg)
         next_sample = max(next_sample, stop)
 
-    for result in evaluated(reader, layout, accounting, keys, settings):
+    for result in evaluated(reader, layout, accounting, steps, settings):
         if result.rows:
-            times, q = result.blocks[0].values[:, 0], result.blocks[1].values
+            by_kind = {b.kind: b.values for b in result.blocks}
+            text = [sum(r, []) for r in zip(*(b.values for b in result.blocks if b.kind == "text"))] \
+                if text_names else [[] for _ in range(result.rows)]
+            keys = Keys(by_kind["time"][:, 0], by_kind["quat"], by_kind["extras"], text, result.lines)
             if grid is None and at is None:
-                grid = Grid(times[0], step=step, fps=fps)
-            seg_t = times if last is None else np.concatenate(([last[0]], times))
-            seg_q = q if last is None else np.concatenate((last[1][None], q))
-            seg_lines = result.lines if last is None else np.concatenate(([last[2]], result.lines))
-            warn_pairs(reporter, seg_q, seg_lines, long_path, accounting.prefix)
+                grid = Grid(keys.t[0], step=step, fps=fps)
+            seg = keys if last is None else Keys.join([last, keys])
+            warn_pairs(reporter, seg.q, seg.lines, long_path, accounting.prefix)
             if at is not None:
-                kept_t.append(times)
-                kept_q.append(q)
-            elif len(seg_t) > 1:
+                kept.append(keys)
+            else:
                 # A sample at the newest key belongs to the next chunk's
-                # segment, unless the stream stops at a bad row here.
+                # segment, unless the stream stops at a bad row here: then
+                # every sample up to the last good key goes out first.
                 final = bool(result.bad) and accounting.on_error == "fail"
-                emit_grid(seg_t, seg_q, grid.count_until(seg_t[-1], inclusive=final))
-            last = (times[-1], q[-1], int(result.lines[-1]))
-            keys.last_time = last[0]
+                if len(seg) > 1 or final:
+                    emit_grid(seg, grid.count_until(seg.t[-1], inclusive=final))
+            last = keys.last()
+            steps.last_time = last.t[0]
         accounting.report_bad(result)  # after the good samples before them are out
     if last is None:
         return
     if at is not None:
+        every = Keys.join(kept)
         try:
-            q = resample(np.concatenate(kept_t), np.concatenate(kept_q), at, extrapolate=extrapolate,
-                         shortest=not long_path, canonical=False)
+            q = resample(every.t, every.q, at, extrapolate=extrapolate, shortest=not long_path, canonical=False)
         except ValueError as exc:
             raise DataError(f"--at: {exc}") from None
-        emit(at, q)
+        emit(at, q, every)
     else:
-        emit_grid(np.array([last[0]]), last[1][None], grid.count_until(last[0]))
+        emit_grid(last, grid.count_until(last.t[0]))
 
 
 def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
@@ -221,4 +274,5 @@ class KeyframeSteps:
 
             raise InvalidRotationError.where(bad, describe)
         q, warnings = self.quats_of(layout, values, self.conv)
-        return [Block("time", ["time"], times[:, None]), Block("quat", [], q)], warnings
+        extras = values[:, 1 + layout.rotation_width:]
+        return [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)], warnings

@@ -1,0 +1,93 @@
+"""Keyframes are poses (SPEC §8, the first part of issue 10): every other
+column of a keyframe stream comes out at each sample, numbers linearly
+with slerp's own time weights (checked against np.interp), text from the
+latest keyframe at or before the sample."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation, Slerp
+
+from tests.cli_helpers import numbers, run
+from tests.rotations import assert_same_rotation, random_quats
+
+
+def ok(*args, input=None):
+    result = run(*args, input=input)
+    assert result.exit_code == 0, (result.stdout, result.stderr)
+    return result
+
+
+def keyframes(n, seed):
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.1, 2.0, n))  # uneven times
+    q = random_quats(n, seed=seed)
+    pos = rng.normal(size=(n, 3)) * 100
+    fov = rng.uniform(20, 90, n)
+    shot = [f"shot {i // 3}" for i in range(n)]
+    lines = ["shot,t,x,y,z,qw,qx,qy,qz,fov"]
+    for i in range(n):
+        lines.append(",".join([shot[i], repr(float(t[i])), *map(repr, pos[i].tolist()), *map(repr, q[i].tolist()),
+                               repr(float(fov[i]))]))
+    return "\n".join(lines) + "\n", t, q, pos, fov, shot
+
+
+@given(st.integers(0, 10_000), st.integers(2, 12))
+def test_numbers_interpolate_and_text_holds(seed, n):
+    text, t, q, pos, fov, shot = keyframes(n, seed)
+    at = np.sort(np.random.default_rng(seed).uniform(t[0], t[-1], 7))
+    out = ok("slerp", "--at", ",".join(map(repr, at.tolist())), "--precision", "exact", input=text).stdout
+    lines = out.splitlines()
+    assert lines[0] == "shot,time,qw,qx,qy,qz,x,y,z,fov"
+    rows = [line.split(",") for line in lines[1:]]
+    got = np.array([[float(v) for v in r[1:]] for r in rows])
+    np.testing.assert_array_equal(got[:, 0], at)
+    for j in range(3):
+        np.testing.assert_allclose(got[:, 5 + j], np.interp(at, t, pos[:, j]), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(got[:, 8], np.interp(at, t, fov), rtol=1e-12)
+    latest = np.searchsorted(t, at, side="right") - 1
+    assert [r[0] for r in rows] == [shot[i] for i in latest]
+    ref = Slerp(t, Rotation.from_quat(q, scalar_first=True))
+    assert_same_rotation(got[:, 1:5], ref(at).as_quat(scalar_first=True), atol=1e-12)
+
+
+def test_the_interpolant_passes_through_every_key_exactly():
+    text, t, q, pos, fov, shot = keyframes(6, 1)
+    out = ok("slerp", "--at", ",".join(map(repr, t.tolist())), "--precision", "exact", input=text).stdout
+    got = numbers("\n".join(line.split(",", 1)[1] for line in out.splitlines()[1:]))
+    np.testing.assert_array_equal(got[:, 5:8], pos)
+    np.testing.assert_array_equal(got[:, 8], fov)
+
+
+def test_a_grid_across_many_blocks_keeps_every_column():
+    text, t, q, pos, fov, shot = keyframes(2000, 2)
+    code = ("import sys, quatcli.stream as s; s.RowReader.BLOCK_BYTES = 8192; "
+            "from quatcli.cli import main; main(sys.argv[1:])")
+    out = subprocess.run([sys.executable, "-c", code, "slerp", "--fps", "3", "--precision", "exact", "-q"],
+                         input=text.encode(), capture_output=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    rows = [line.split(",") for line in out.stdout.decode().splitlines()[1:]]
+    s = np.array([float(r[1]) for r in rows])
+    got = np.array([[float(v) for v in r[6:]] for r in rows])
+    np.testing.assert_allclose(got[:, 0], np.interp(s, t, pos[:, 0]), rtol=1e-11, atol=1e-8)
+    np.testing.assert_allclose(got[:, 3], np.interp(s, t, fov), rtol=1e-11)
+    latest = np.searchsorted(t, s, side="right") - 1
+    assert [r[0] for r in rows] == [shot[i] for i in latest]
+
+
+def test_a_later_non_number_in_a_numeric_column_is_an_error_naming_its_line():
+    data = "t,qw,qx,qy,qz,fov\n0,1,0,0,0,60\n1,1,0,0,0,wide\n2,1,0,0,0,40\n"
+    result = run("slerp", "--fps", "1", input=data)
+    assert result.exit_code == 1 and "line 3: expected a number, found 'wide'" in result.stderr
+    assert result.stdout.splitlines()[1:] == ["0,1,0,0,0,60"]
+
+
+@pytest.mark.parametrize("extrapolate", ["hold"])
+def test_held_beyond_the_keys(extrapolate):
+    data = "t,qw,qx,qy,qz,x\n0,1,0,0,0,1\n1,1,0,0,0,3\n"
+    out = ok("slerp", "--at", "-1,0.5,5", "--extrapolate", extrapolate, input=data).stdout.splitlines()[1:]
+    assert [line.split(",")[-1] for line in out] == ["1", "2", "3"]
