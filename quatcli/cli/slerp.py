@@ -47,10 +47,11 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
     Constant angular speed along the shortest path (at most 180°) unless
-    --long. Output starts with a t column. On stdin, rows are keyframes with
-    a time column and are resampled with --at, --step or --fps; output is
-    time, then the rotation. Two rotations 180° apart have no unique
-    shortest path: a warning says so.
+    --long. Output starts with a t column. On stdin or in a FILE, rows are
+    keyframes with a time column, resampled with --at, --step or --fps;
+    output is time, the rotation, then the keyframes' other columns (numbers
+    interpolated, text held from the latest key). Two rotations 180° apart
+    have no unique shortest path: a warning says so.
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
