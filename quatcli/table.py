@@ -289,6 +289,14 @@ class AlignedColumns:
         self.header_written = False
 
     def render(self, blocks: Sequence[Block], precision: int | None) -> bytes:
+        trailer = blocks[-1] if blocks and blocks[-1].kind == "trailer" else None
+        if trailer is not None:  # its own line under each row (COLMAP's POINTS2D), as in the file
+            with_header = not self.header_written
+            body = self.render(blocks[:-1], precision)
+            head, rows = body.split(b"\n", 1) if with_header else (None, body)
+            joined = b"".join(line + b"\n" + extra[0].encode("utf-8") + b"\n"
+                              for line, extra in zip(rows.split(b"\n")[:-1], trailer.values))
+            return (head + b"\n" if head is not None else b"") + joined
         columns = [_column_slots(b, j, precision) for b in blocks for j in range(len(b.names))]
         if columns:
             self.widths = [max(w, c.shape[1]) for w, c in zip(self.widths, columns)]

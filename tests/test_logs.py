@@ -118,3 +118,19 @@ def test_a_bad_colmap_image_line_is_named_and_its_points_line_is_not_a_row(on_er
     body = [line for line in result.stdout.splitlines() if not line.startswith("#")]
     assert len(body) == (2 if on_error == "fail" else 4)
     assert result.exit_code == (1 if on_error == "fail" else 0)
+
+
+def test_a_colmap_table_on_a_terminal_shows_the_points2d_lines(tmp_path):
+    import shutil
+    import subprocess
+    import sys
+    if not shutil.which("script"):
+        pytest.skip("needs script(1)")
+    text, q, t, points = colmap(n=3, seed=87)
+    path = tmp_path / "images.txt"
+    path.write_text(text)
+    shown = subprocess.run(["script", "-qc", f"NO_COLOR=1 {sys.executable} -m quatcli convert {path}", "/dev/null"],
+                           capture_output=True, stdin=subprocess.DEVNULL, timeout=60).stdout.decode().replace("\r", "")
+    lines = shown.splitlines()
+    assert lines[0].split()[:2] == ["IMAGE_ID", "qw"]
+    assert lines[2::2] == points  # under each image row, as in the file (an empty one too)

@@ -344,3 +344,11 @@ def test_a_stream_on_a_terminal_shows_every_row_aligned(tmp_path):
     assert [r.split()[0] for r in rows] == [f"{ti:.6f}" for ti in t.tolist()]
     piped = process("euler", "-q", "--format", "csv", input=path.read_bytes()).stdout.decode().splitlines()[1:]
     assert [r.split() for r in rows] == [p.split(",") for p in piped]
+
+
+@pytest.mark.parametrize("args", [["euler", "--format", "table"], ["convert", "--format", "table", "--to", "all"]])
+def test_a_table_into_a_pipe_has_no_escapes(args):
+    # SPEC §5: no terminal means no ANSI escapes at all, even when a table is asked for.
+    result = process(*args, input="time,qw,qx,qy,qz\n0,1,0,0,0\n1,0.5,0.5,0.5,0.5\n")
+    assert result.returncode == 0 and b"\x1b" not in result.stdout
+    assert result.stdout.split()[:2] == [b"time", b"qw" if "convert" in args else b"Z1"]
