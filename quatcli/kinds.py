@@ -47,6 +47,31 @@ class Note(NamedTuple):
     topic: str | None = None
     figure: float = 0.0
     shown: str = ""
+    #: An aggregate of many rows of one topic (the worst one is ``row``):
+    #: how many, and which (so --strict can still fail each of them).
+    count: int = 1
+    rows: tuple[int, ...] | None = None
+
+
+#: Warnings of one topic written out one by one per chunk; the rest of the
+#: chunk's go into one aggregate note (the reporter shows 5 in all anyway).
+ONE_BY_ONE = 5
+
+
+def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, shown, aggregate: str) -> Warnings:
+    """Notes for ``rows`` of one repeating topic, without a Python object per
+    row: the first :data:`ONE_BY_ONE` each with ``message(i)``, the rest as
+    one aggregate at the worst row (``aggregate`` its message)."""
+    rows = np.asarray(rows)
+    notes = [Note(int(i), message(int(i)), topic, float(f), shown(int(i)))
+             for i, f in zip(rows[:ONE_BY_ONE], figures[:ONE_BY_ONE])]
+    rest, rest_figures = rows[ONE_BY_ONE:], figures[ONE_BY_ONE:]
+    if len(rest):
+        worst = int(np.argmax(rest_figures))
+        i = int(rest[worst])
+        notes.append(Note(i, aggregate, topic, float(rest_figures[worst]), shown(i), len(rest),
+                          tuple(int(r) for r in rest)))
+    return notes
 
 
 Warnings = list[Note]
@@ -155,9 +180,10 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
         off = np.abs(norms - 1.0)
-        warnings += [Note(int(i), f"quaternion norm is {norms[i]:.9g}, not 1: normalised", "rows had a non-unit norm",
-                          float(off[i]), f"{norms[i]:.9g}")
-                     for i in np.flatnonzero(off > conv.norm_tol)]
+        rows = np.flatnonzero(off > conv.norm_tol)
+        warnings += topic_notes(rows, off[rows], lambda i: f"quaternion norm is {norms[i]:.9g}, not 1: normalised",
+                                "rows had a non-unit norm", lambda i: f"{norms[i]:.9g}",
+                                "quaternion norm is not 1: normalised")
         # Unit to the last ulps: kept as written, so exact output reads back identical.
         return np.where((off > UNIT_ULPS)[:, None], q / norms[:, None], q), warnings
     if kind == "matrix":

@@ -352,3 +352,10 @@ def test_a_table_into_a_pipe_has_no_escapes(args):
     result = process(*args, input="time,qw,qx,qy,qz\n0,1,0,0,0\n1,0.5,0.5,0.5,0.5\n")
     assert result.returncode == 0 and b"\x1b" not in result.stdout
     assert result.stdout.split()[:2] == [b"time", b"qw" if "convert" in args else b"Z1"]
+
+
+def test_strict_fails_every_warned_row_even_past_the_first_five():
+    rows = "".join(f"{1 + k / 10},0,0,0\n" for k in range(1, 9))
+    result = run("convert", "--strict", "--on-error", "skip", input="qw,qx,qy,qz\n" + rows + "1,0,0,0\n")
+    assert result.exit_code == 1 and result.stdout == "qw,qx,qy,qz\n1,0,0,0\n"
+    assert len(re.findall(r"\(row skipped\)", result.stderr)) == 8 and "8 rows were skipped" in result.stderr

@@ -147,8 +147,8 @@ class Reporter:
             self.warn(f"{where}: {note.message}")
             return
         seen = self._topics.setdefault(note.topic, [0, -np.inf, "", ""])
-        seen[0] += 1
-        if seen[0] <= self.SHOWN:
+        seen[0] += note.count
+        if note.count == 1 and seen[0] <= self.SHOWN:
             self.warn(f"{where}: {note.message}")
         elif note.figure > seen[1]:
             seen[1:] = [note.figure, note.shown, where]

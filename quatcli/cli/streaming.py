@@ -502,8 +502,9 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
     keep = np.ones(len(good), dtype=bool)
     for note in sorted(warnings, key=lambda n: n.row):
         if strict:
-            bad.setdefault(int(good[note.row]), note.message + " (--strict makes warnings errors)")
-            keep[note.row] = False
+            for row in (note.row,) + (note.rows or ()):  # an aggregate fails every row it stands for
+                bad.setdefault(int(good[row]), note.message + " (--strict makes warnings errors)")
+                keep[row] = False
         else:
             warned.setdefault(int(good[note.row]), []).append(note)
     # Everything up to the first bad row is written before that row is
