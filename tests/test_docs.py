@@ -53,6 +53,13 @@ def run_example(command: str) -> str:
 EXAMPLES = console_examples(README.read_text(encoding="utf-8"))
 
 
+def test_readme_python_example_runs():
+    block = re.search(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), flags=re.S).group(1)
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)
+    assert namespace["unique"] and namespace["rmsd"] < 1e-12
+
+
 def test_readme_has_examples():
     assert len(EXAMPLES) >= 10
 
