@@ -6,9 +6,9 @@ import numpy as np
 from ..measures import AlignSum
 from ..quaternion import InvalidRotationError
 from ..table import Block
-from .mean import Spool
 from .options import QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, wants_stream
+from .streaming import Spool
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b

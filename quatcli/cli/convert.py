@@ -1,7 +1,8 @@
 import click
 
-from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, inverse_option, inverted, read_rotations, wants_stream
+from .options import (ROTATION, QuatcliCommand, continuous_option, inverse_option, shared_options, stream_options,
+                      to_option)
+from .runtime import Hemisphere, Reporter, emit_rotations, inverted, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b

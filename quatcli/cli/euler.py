@@ -7,13 +7,12 @@ from ..euler import SEQUENCES
 from ..kinds import euler_with_notes, gimbal_notes
 from ..literal import parse_rotation
 from ..table import Block
-from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
+from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
 from .runtime import (
     Reporter,
     argument_label,
     emit,
     emit_rotations,
-    inverse_option,
     inverted,
     read_rotations,
     representation_blocks,

@@ -8,6 +8,7 @@ from ..quaternion import InvalidRotationError, unit_distance
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, read_rotations, wants_stream
+from .streaming import Spool
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -58,32 +59,6 @@ def mean(rotations, weights, targets, stream, settings):
     stats = Block("stats", ["n", f"rms{unit}", f"max{unit}"],
                   np.array([[acc.count, np.sqrt(squares / acc.count), largest]]))
     emit_rotations(centre[None], targets, settings, reporter, trailing=[stats], label=lambda row: "the mean")
-
-
-class Spool:
-    """Rows of floats kept in a temporary file, not in memory, to be read
-    again after a first pass (the mean, then the angles to it)."""
-
-    BLOCK = 65536
-
-    def __init__(self, width: int):
-        import tempfile
-
-        self.width = width
-        self.file = tempfile.TemporaryFile()
-        self.rows = 0
-
-    def write(self, values: np.ndarray) -> None:
-        self.file.write(np.ascontiguousarray(values, dtype=np.float64).tobytes())
-        self.rows += len(values)
-
-    def read(self):
-        self.file.seek(0)
-        while True:
-            data = self.file.read(self.BLOCK * self.width * 8)
-            if not data:
-                return
-            yield np.frombuffer(data, dtype=np.float64).reshape(-1, self.width)
 
 
 def _read_rows(settings, reporter, stream, weighted: bool):

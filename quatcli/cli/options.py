@@ -190,3 +190,7 @@ continuous_option = click.option(
     "--continuous", is_flag=True,
     help="Keep each output quaternion in the hemisphere of the one before it (no sign jumps along a series).",
 )
+
+inverse_option = click.option(
+    "--inverse", is_flag=True,
+    help="Invert each rotation first (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world into world-to-camera.")

@@ -254,11 +254,6 @@ def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[Floa
     return inverse, translation
 
 
-inverse_option = click.option(
-    "--inverse", is_flag=True,
-    help="Invert each rotation first (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world into world-to-camera.")
-
-
 class Hemisphere:
     """--continuous: each output quaternion in the hemisphere of the one
     before it, across arguments and across the chunks of a stream."""

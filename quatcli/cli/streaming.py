@@ -10,7 +10,7 @@ import os
 import sys
 from collections import deque
 from collections.abc import Callable
-from contextlib import closing
+from contextlib import closing, nullcontext
 from dataclasses import dataclass, replace
 
 import click
@@ -267,7 +267,7 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
         for path in options.sources or [None]:
             label = "" if path is None else f"{path}: "
             accounting.prefix = label
-            with (open(path, "rb") if path is not None else _stdin()) as stream:
+            with (open(path, "rb") if path is not None else nullcontext(sys.stdin.buffer)) as stream:
                 reader, layout = open_stream(settings, options, role, stream, accounting.where)
                 if layout is None:
                     if reader.header is not None and header_only is None and writer is None:
@@ -300,14 +300,30 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
             writer.close()
 
 
-class _stdin:
-    """stdin as a context manager that leaves it open."""
+class Spool:
+    """Rows of floats kept in a temporary file, not in memory, to be read
+    again after a first pass (the mean, then the angles to it)."""
 
-    def __enter__(self):
-        return sys.stdin.buffer
+    BLOCK = 65536
 
-    def __exit__(self, *exc):
-        return False
+    def __init__(self, width: int):
+        import tempfile
+
+        self.width = width
+        self.file = tempfile.TemporaryFile()
+        self.rows = 0
+
+    def write(self, values: np.ndarray) -> None:
+        self.file.write(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+        self.rows += len(values)
+
+    def read(self):
+        self.file.seek(0)
+        while True:
+            data = self.file.read(self.BLOCK * self.width * 8)
+            if not data:
+                return
+            yield np.frombuffer(data, dtype=np.float64).reshape(-1, self.width)
 
 
 def run_rows(
@@ -540,7 +556,7 @@ def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, write
     apply_result(result, writer, accounting)
 
 
-def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, list[tuple[int, str]]]:
+def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, kinds.Warnings]:
     """The rotation columns of good rows as unit quaternions, through the
     same conversion the argument path uses."""
     first = 1 if layout.has_time else 0
