@@ -260,7 +260,10 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
     if degenerate is not None:
         near |= degenerate
     unit = "°" if conv.degrees else " rad"
-    lock = ("0° or 180°" if is_proper(seq) else "±90°") if conv.degrees else ("0 or π" if is_proper(seq) else "±π/2")
+    if conv.degrees:
+        lock = "0° or 180°" if is_proper(seq) else "±90°"
+    else:
+        lock = "0 or π" if is_proper(seq) else "±π/2"
     notes = []
     for i in np.flatnonzero(near):
         middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"

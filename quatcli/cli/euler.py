@@ -99,7 +99,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
             reporter.note(argument_label(note.row), note)
     rows = [[seq] for _ in range(len(q)) for seq in SEQUENCES]
     stacked = np.array([results[seq][i] for i in range(len(q)) for seq in SEQUENCES])
-    blocks = [Block("text", ["seq"], rows), Block("angles", [f"angle{k}{'' if conv.degrees else '[rad]'}" for k in (1, 2, 3)], stacked)]
+    unit = "" if conv.degrees else "[rad]"
+    blocks = [Block("text", ["seq"], rows), Block("angles", [f"angle{k}{unit}" for k in (1, 2, 3)], stacked)]
     if len(q) > 1:  # which input each row belongs to
         numbers = np.repeat(np.arange(1.0, len(q) + 1), len(SEQUENCES))[:, None]
         blocks.insert(0, Block("input", ["input"], numbers))
