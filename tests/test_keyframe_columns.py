@@ -91,3 +91,29 @@ def test_held_beyond_the_keys(extrapolate):
     data = "t,qw,qx,qy,qz,x\n0,1,0,0,0,1\n1,1,0,0,0,3\n"
     out = ok("slerp", "--at", "-1,0.5,5", "--extrapolate", extrapolate, input=data).stdout.splitlines()[1:]
     assert [line.split(",")[-1] for line in out] == ["1", "2", "3"]
+
+
+KEYS2 = "t,qw,qx,qy,qz,x\n0,1,0,0,0,0\n1,0.7071067811865476,0,0,0.7071067811865476,10\n"
+
+
+def test_start_and_end_bound_the_grid():
+    out = ok("slerp", "--step", "0.25", "--start", "0.5", "--to", "rotvec", input=KEYS2).stdout.splitlines()
+    np.testing.assert_allclose(numbers("\n".join(out[1:])), [[0.5, 0, 0, 45, 5], [0.75, 0, 0, 67.5, 7.5],
+                                                             [1, 0, 0, 90, 10]], atol=1e-9)
+    out = ok("slerp", "--step", "0.3", "--end", "0.7", input=KEYS2).stdout.splitlines()
+    assert [line.split(",")[0] for line in out[1:]] == ["0", "0.3", "0.6"]
+
+
+def test_beyond_the_keys_only_with_hold():
+    held = ok("slerp", "--step", "0.5", "--start", "-1", "--end", "2", "--extrapolate", "hold", "--to", "rotvec",
+              input=KEYS2).stdout.splitlines()
+    got = numbers("\n".join(held[1:]))
+    np.testing.assert_array_equal(got[:, 0], [-1, -0.5, 0, 0.5, 1, 1.5, 2])
+    np.testing.assert_allclose(got[:, 3], [0, 0, 0, 45, 90, 90, 90], atol=1e-9)
+    np.testing.assert_allclose(got[:, 4], [0, 0, 0, 5, 10, 10, 10], atol=1e-12)
+    early = run("slerp", "--step", "0.5", "--start", "-1", input=KEYS2)
+    assert early.exit_code == 1 and "--start -1 is before the first keyframe" in early.stderr
+    late = run("slerp", "--step", "0.5", "--end", "2", input=KEYS2)
+    assert late.exit_code == 1 and "--end 2 is after the last keyframe" in late.stderr
+    assert [line.split(",")[0] for line in late.stdout.splitlines()[1:]] == ["0", "0.5", "1"]  # good samples first
+    assert run("slerp", "--at", "0.5", "--start", "0", input=KEYS2).exit_code == 2

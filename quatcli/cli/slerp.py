@@ -35,6 +35,10 @@ Examples:
 @click.option("--fps", type=click.FloatRange(min=0, min_open=True), help="Keyframes on stdin: sample F times a second.")
 @click.option("--extrapolate", type=click.Choice(("error", "hold")), default="error", show_default=True,
               help="Query times outside the keyframes: an error, or hold the first and last keyframe.")
+@click.option("--start", "grid_start", type=float, metavar="T",
+              help="With --step/--fps: the grid's first time [default: the first key's].")
+@click.option("--end", "grid_end", type=float, metavar="T",
+              help="With --step/--fps: the grid's last time, if it falls on the grid [default: the last key's].")
 @click.option("--time-column", metavar="NAME|INDEX",
               help="Keyframes on stdin: the time column [default: t, time, timestamp, stamp or %time, "
                    "else the first column not used by the rotation].")
@@ -42,8 +46,8 @@ Examples:
 @continuous_option
 @stream_options
 @shared_options
-def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, targets, continuous, stream,
-          settings):
+def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, grid_start, grid_end, targets,
+          continuous, stream, settings):
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
     Constant angular speed along the shortest path (at most 180°) unless
@@ -61,8 +65,16 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
         if len(sampling) != 1:
             raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --step DT or "
                                    "--fps F" + (f": given {' and '.join(sampling)}" if sampling else ""))
+        bounds = [name for name, given in (("--start", grid_start), ("--end", grid_end)) if given is not None]
+        if bounds and at_times:
+            raise click.UsageError(f"{' and '.join(bounds)} bound the --step/--fps grid; --at names its own times")
+        if any(not np.isfinite(v) for v in (grid_start, grid_end) if v is not None):
+            raise click.UsageError("--start and --end take finite times")
+        if grid_start is not None and grid_end is not None and grid_end < grid_start:
+            raise click.UsageError(f"--end {grid_end:g} is before --start {grid_start:g}")
         resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
-                        at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate)
+                        at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
+                        bounds=(grid_start, grid_end))
         return
     if sampling:
         raise click.UsageError(f"{' and '.join(sampling)} {'sample' if len(sampling) > 1 else 'samples'} keyframes "
@@ -92,7 +104,8 @@ def _parse_at(at_text) -> np.ndarray:
         raise click.UsageError(f"--at: {exc}") from None
 
 
-def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate):
+def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
+                    bounds=(None, None)):
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
@@ -112,7 +125,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     with closing(open_sources(settings, reporter, stream, "keyframes", names_for)) as sources:
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
-                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate)
+                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds)
     if accounting is not None:
         accounting.finish()
 
@@ -153,7 +166,7 @@ class Keys:
 
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
-                     step, fps, extrapolate):
+                     step, fps, extrapolate, bounds=(None, None)):
     from .streaming import evaluated
 
     conv = settings.conv
@@ -182,11 +195,17 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             out = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
         writer.write(out)
 
+    grid_start, grid_end = bounds
+    end_count = None  # the grid's size when --end bounds it
+
     def emit_grid(seg: Keys, stop):
         nonlocal next_sample
+        if end_count is not None:
+            stop = min(stop, end_count)
         for first in range(next_sample, stop, SAMPLE_BLOCK):
-            times = np.minimum(grid.times(first, min(first + SAMPLE_BLOCK, stop)), seg.t[-1])
-            # A sample within rounding of the key is the key, at the key's own time.
+            times = grid.times(first, min(first + SAMPLE_BLOCK, stop))
+            # A sample within rounding of the key is the key, at the key's own time
+            # (samples further past it are --extrapolate hold's, and keep theirs).
             times = np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
             # Grid times lie in the segment up to rounding (the last key's own
             # sample may sit an ulp before it): hold, never refuse, those.
@@ -201,7 +220,17 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if text_names else [[] for _ in range(result.rows)]
             keys = Keys(by_kind["time"][:, 0], by_kind["quat"], by_kind["extras"], text, result.lines)
             if grid is None and at is None:
-                grid = Grid(keys.t[0], step=step, fps=fps)
+                origin = keys.t[0] if grid_start is None else grid_start
+                if origin < keys.t[0] and extrapolate != "hold":
+                    raise DataError(f"--start {time_text(origin)} is before the first keyframe's time "
+                                    f"{time_text(keys.t[0])} (--extrapolate hold holds it)")
+                grid = Grid(origin, step=step, fps=fps)
+                if grid_end is not None:
+                    end_count = grid.count_until(grid_end)
+                # Samples before the first key hold it (--extrapolate hold).
+                emit_grid(keys.last() if len(keys) == 1 else Keys(keys.t[:1], keys.q[:1], keys.extra[:1],
+                                                                  keys.text[:1], keys.lines[:1]),
+                          grid.count_until(keys.t[0], inclusive=False))
             seg = keys if last is None else Keys.join([last, keys])
             warn_pairs(reporter, seg.q, seg.lines, long_path, accounting.prefix)
             if at is not None:
@@ -227,6 +256,11 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         emit(at, q, every)
     else:
         emit_grid(last, grid.count_until(last.t[0]))
+        if grid_end is not None and grid.count_until(grid_end) > grid.count_until(last.t[0]):
+            if extrapolate != "hold":
+                raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
+                                f"{time_text(last.t[0])} (--extrapolate hold holds it)")
+            emit_grid(last, grid.count_until(grid_end))  # beyond the last key: held
 
 
 def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
