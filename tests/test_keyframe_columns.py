@@ -117,3 +117,37 @@ def test_beyond_the_keys_only_with_hold():
     assert late.exit_code == 1 and "--end 2 is after the last keyframe" in late.stderr
     assert [line.split(",")[0] for line in late.stdout.splitlines()[1:]] == ["0", "0.5", "1"]  # good samples first
     assert run("slerp", "--at", "0.5", "--start", "0", input=KEYS2).exit_code == 2
+
+
+@given(st.integers(0, 10_000), st.sampled_from(["body", "world"]))
+def test_rates_are_the_derivative_of_the_interpolant(seed, frame):
+    # Against finite differences of scipy's Slerp: body = log(q(t)⁻¹·q(t+h))/h, world = log(q(t+h)·q(t)⁻¹)/h.
+    text, t, q, *_ = keyframes(6, seed)
+    rng = np.random.default_rng(seed)
+    inside = np.array([rng.uniform(t[i] + 0.01, t[i + 1] - 0.01) for i in range(5)])
+    out = ok("slerp", "--at", ",".join(map(repr, inside.tolist())), "--rates", frame, "--radians",
+             "--precision", "exact", input=text).stdout
+    head = out.splitlines()[0].split(",")
+    assert head[6:9] == ["wx[rad]", "wy[rad]", "wz[rad]"]
+    rates = numbers("\n".join(line.split(",", 1)[1] for line in out.splitlines()[1:]))[:, 5:8]
+    ref = Slerp(t, Rotation.from_quat(q, scalar_first=True))
+    h = 1e-6
+    a, b = ref(inside), ref(inside + h)
+    fd = ((a.inv() * b) if frame == "body" else (b * a.inv())).as_rotvec() / h
+    np.testing.assert_allclose(rates, fd, atol=1e-5 * (1 + np.abs(fd).max()))
+
+
+def test_rates_at_the_keys_and_beyond():
+    data = "t,qw,qx,qy,qz\n0,1,0,0,0\n2,0.7071067811865476,0,0,0.7071067811865476\n"
+    out = ok("slerp", "--step", "1", "--end", "3", "--extrapolate", "hold", "--rates", "body", input=data).stdout
+    rows = numbers("\n".join(line for line in out.splitlines()[1:]))
+    np.testing.assert_allclose(rows[:, -3:], [[0, 0, 45], [0, 0, 45], [0, 0, 45], [0, 0, 0]], atol=1e-9)
+    assert run("slerp", "identity", "aa:0,0,1,90", "--t", "0.5", "--rates", "body").exit_code == 2
+
+
+def test_long_path_rates_turn_the_long_way():
+    data = "t,qw,qx,qy,qz\n0,1,0,0,0\n1,-0.7071067811865476,0,0,0.7071067811865476\n"  # 270° about z
+    short = numbers(ok("slerp", "--at", "0.5", "--rates", "world", input=data).stdout.splitlines()[1])
+    long = numbers(ok("slerp", "--at", "0.5", "--rates", "world", "--long", input=data).stdout.splitlines()[1])
+    np.testing.assert_allclose(short[0, -3:], [0, 0, -90], atol=1e-9)
+    np.testing.assert_allclose(long[0, -3:], [0, 0, 270], atol=1e-9)

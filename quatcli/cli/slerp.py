@@ -4,7 +4,7 @@ import numpy as np
 from ..interpolate import Grid, ambiguous, opposite, resample, slerp as slerp_core
 from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
-from ..quaternion import InvalidRotationError
+from ..quaternion import InvalidRotationError, hamilton
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
@@ -35,6 +35,9 @@ Examples:
 @click.option("--fps", type=click.FloatRange(min=0, min_open=True), help="Keyframes on stdin: sample F times a second.")
 @click.option("--extrapolate", type=click.Choice(("error", "hold")), default="error", show_default=True,
               help="Query times outside the keyframes: an error, or hold the first and last keyframe.")
+@click.option("--rates", type=click.Choice(("body", "world")),
+              help="Keyframes: add the angular velocity wx,wy,wz (degrees per time unit, radians with --radians) "
+                   "in the rotating (body, what a gyroscope measures) or the fixed (world) axes.")
 @click.option("--start", "grid_start", type=float, metavar="T",
               help="With --step/--fps: the grid's first time [default: the first key's].")
 @click.option("--end", "grid_end", type=float, metavar="T",
@@ -46,8 +49,8 @@ Examples:
 @continuous_option
 @stream_options
 @shared_options
-def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, grid_start, grid_end, targets,
-          continuous, stream, settings):
+def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, rates, grid_start, grid_end,
+          targets, continuous, stream, settings):
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
     Constant angular speed along the shortest path (at most 180°) unless
@@ -74,8 +77,10 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
             raise click.UsageError(f"--end {grid_end:g} is before --start {grid_start:g}")
         resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
                         at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
-                        bounds=(grid_start, grid_end))
+                        bounds=(grid_start, grid_end), rates=rates)
         return
+    if rates:
+        raise click.UsageError("--rates gives the angular velocity through keyframes on stdin or in a FILE")
     if sampling:
         raise click.UsageError(f"{' and '.join(sampling)} {'sample' if len(sampling) > 1 else 'samples'} keyframes "
                                "on stdin; between START and END rotations, give fractions with --t T or --steps N")
@@ -105,7 +110,7 @@ def _parse_at(at_text) -> np.ndarray:
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
-                    bounds=(None, None)):
+                    bounds=(None, None), rates=None):
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
@@ -118,16 +123,23 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     if at is not None and not np.isfinite(at).all():
         raise click.UsageError("--at: expected finite times")
     def names_for(layout):
-        return ["time", *representation_names(targets, conv), *(layout.header[c] if layout.header else
-                                                                  f"column{c + 1}" for c in layout.extras)]
+        return ["time", *representation_names(targets, conv), *rate_names(rates, conv),
+                *(layout.header[c] if layout.header else f"column{c + 1}" for c in layout.extras)]
 
     accounting = None
     with closing(open_sources(settings, reporter, stream, "keyframes", names_for)) as sources:
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
-                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds)
+                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
+                             rates=rates)
     if accounting is not None:
         accounting.finish()
+
+
+def rate_names(rates: str | None, conv) -> list[str]:
+    if not rates:
+        return []
+    return ["wx", "wy", "wz"] if conv.degrees else ["wx[rad]", "wy[rad]", "wz[rad]"]
 
 
 class Keys:
@@ -146,8 +158,29 @@ class Keys:
                    np.concatenate([p.extra for p in parts]), [r for p in parts for r in p.text],
                    np.concatenate([p.lines for p in parts]))
 
-    def last(self) -> "Keys":
-        return Keys(self.t[-1:], self.q[-1:], self.extra[-1:], self.text[-1:], self.lines[-1:])
+    def last(self, n: int = 1) -> "Keys":
+        return Keys(self.t[-n:], self.q[-n:], self.extra[-n:], self.text[-n:], self.lines[-n:])
+
+    def rates_at(self, times: np.ndarray, *, body: bool, shortest: bool) -> np.ndarray:
+        """Slerp's angular velocity (radians per time unit) at sample times:
+        constant on each segment, the segment that starts at a key (the one
+        that ends there at the last key); 0 where a key is held beyond the keys."""
+        out = np.zeros((len(times), 3))
+        if len(self.t) < 2:
+            return out
+        i = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 2)
+        a, b = self.q[i], self.q[i + 1]
+        inverse_a = a * np.array([1.0, -1.0, -1.0, -1.0])
+        d = hamilton(inverse_a, b) if body else hamilton(b, inverse_a)
+        if shortest:
+            d = np.where(d[:, :1] < 0, -d, d)
+        vnorm = np.hypot(np.hypot(d[:, 1], d[:, 2]), d[:, 3])
+        angle = 2.0 * np.arctan2(vnorm, d[:, 0])  # up to 2π: the long way when the signs say so
+        scale = np.where(vnorm > 0, angle / np.where(vnorm > 0, vnorm, 1.0), 2.0)
+        out = scale[:, None] * d[:, 1:] / (self.t[i + 1] - self.t[i])[:, None]
+        held = (times < self.t[0]) | (times > self.t[-1])
+        out[held] = 0.0
+        return out + 0.0
 
     def others_at(self, times: np.ndarray) -> tuple[np.ndarray, list[list[str]]]:
         """The other columns at sample times: numbers by linear interpolation
@@ -166,13 +199,14 @@ class Keys:
 
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
-                     step, fps, extrapolate, bounds=(None, None)):
+                     step, fps, extrapolate, bounds=(None, None), rates=None):
     from .streaming import evaluated
 
     conv = settings.conv
     steps = KeyframeSteps(conv)
     kept: list[Keys] = []
     last: Keys | None = None  # the newest good keyframe
+    recent: Keys | None = None
     grid = None
     next_sample = 0  # index on the grid of the next sample to write
     extra_names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.extras]
@@ -187,6 +221,9 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             reporter.note(f"time {time_text(times[note.row])}", note)
         numbers, text = keys.others_at(times)
         out = [Block("time", ["time"], times[:, None]), *blocks]
+        if rates:
+            omega = keys.rates_at(times, body=rates == "body", shortest=not long_path)
+            out.append(Block("rates", rate_names(rates, conv), np.rad2deg(omega) if conv.degrees else omega))
         if extra_names:
             out.append(Block("extras", extra_names, numbers))
         if text_names:
@@ -243,6 +280,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if len(seg) > 1 or final:
                     emit_grid(seg, grid.count_until(seg.t[-1], inclusive=final))
             last = keys.last()
+            recent = seg.last(2)  # the final segment, for the samples at and past the last key
             steps.last_time = last.t[0]
         accounting.report_bad(result)  # after the good samples before them are out
     if last is None:
@@ -255,12 +293,12 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             raise DataError(f"--at: {exc}") from None
         emit(at, q, every)
     else:
-        emit_grid(last, grid.count_until(last.t[0]))
+        emit_grid(recent, grid.count_until(last.t[0]))
         if grid_end is not None and grid.count_until(grid_end) > grid.count_until(last.t[0]):
             if extrapolate != "hold":
                 raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
                                 f"{time_text(last.t[0])} (--extrapolate hold holds it)")
-            emit_grid(last, grid.count_until(grid_end))  # beyond the last key: held
+            emit_grid(recent, grid.count_until(grid_end))  # beyond the last key: held
 
 
 def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
