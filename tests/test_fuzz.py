@@ -148,7 +148,9 @@ COMMANDS = [["convert"], ["convert", "--to", "euler"], ["compose", "--before", "
             ["convert", "--columns", "2,3,4,5"], ["convert", "--format", "json"],
             ["compose", "--cumulative"], ["compose", "--delta", "--body"], ["convert", "--inverse"],
             ["convert", "--to", "pose"], ["convert", "--delimiter", ";"], ["rotate"], ["distance", "identity"],
-            ["distance", "identity", "--summary"], ["mean"], ["align"], ["euler", "--no-header"]]
+            ["distance", "identity", "--summary"], ["mean"], ["align"], ["euler", "--no-header"],
+            ["slerp", "--fps", "3", "--rates", "body"], ["slerp", "--step", "0.5", "--start", "-1", "--end", "9",
+                                                         "--extrapolate", "hold", "--rates", "world"]]
 #: Commands that write one row for all rows (no per-row accounting to check).
 SUMMARIES = ("mean", "align")
 
