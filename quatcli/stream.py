@@ -592,9 +592,10 @@ def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> Non
         ends[back] -= 1
 
 
-def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int):
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int, *, bounds: bool = True):
     """(starts, ends) of every field of a blob of n lines, n·k each, or None
-    unless every line holds exactly k fields."""
+    unless every line holds exactly k fields. ``bounds=False`` only checks
+    (True when every line is right): the common case, with no passthrough."""
     newline = codes == 10
     if delimiter is None:
         space = newline | (codes == 32) | (codes == 9) | (codes == 13)
@@ -610,6 +611,8 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
     # Well-formed rows put a newline at every k-th separator, and only there.
     if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
         return None
+    if not bounds:
+        return True
     starts = np.concatenate(([0], separators[:-1] + 1))
     ends = separators.copy()
     _trim(codes, starts, ends)
@@ -634,7 +637,7 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     if b'"' in blob:
         return None
     codes = np.frombuffer(blob, dtype=np.uint8)
-    bounds = _field_bounds(codes, layout.delimiter, n, k)
+    bounds = _field_bounds(codes, layout.delimiter, n, k, bounds=bool(layout.passthrough))
     if bounds is None:
         return None
     if layout.delimiter is None or layout.delimiter == "\t":
