@@ -337,12 +337,16 @@ def _time_column(header: list[str] | None, n: int, rotation: list[int], time_col
     return rest[0]
 
 
-def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
+def make_layout(*args, wants_translation: bool = False, extra: str | None = None, trailer: str | None = None,
+                **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags; see :func:`_make_layout`. Names that tie are bad usage. Role
     ``"posed-points"``: rows that carry a rotation and a point x, y, z (the
     point's values first, then the rotation's; only the point is written,
-    the rotation passes through)."""
+    the rotation passes through). ``extra``: one more value read last,
+    ``"time"`` (the rows' time, which still passes through) or a column
+    (a name or 1-based index: a weight, consumed). ``trailer``: the name of
+    a reader's last column that goes on its own line (COLMAP's POINTS2D)."""
     if kwargs.get("role") == "posed-points":
         return _posed_points(*args, **kwargs)
     try:
@@ -350,6 +354,8 @@ def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
     except _names.AmbiguousColumns as exc:
         raise StreamError(str(exc), usage=True) from None
     header = layout.header
+    if trailer and header and header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
+        layout.trailer = True
     first_rotation = 1 if layout.has_time else 0
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
     if layout.kind == "pose":
@@ -366,7 +372,23 @@ def make_layout(*args, wants_translation: bool = False, **kwargs) -> Layout:
                 "read the columns " + ", ".join(header[c] for c in _names.quat_columns(header)) +
                 " as MAVLink's q1…q4 = w, x, y, z; for x, y, z, w data, name the columns by position "
                 "(--columns) with --scalar-last")
+    if extra is not None:
+        _read_extra(layout, extra, kwargs.get("time_column"))
     return layout
+
+
+def _read_extra(layout: Layout, extra: str, time_column: str | None) -> None:
+    """One more value column after the rotation's (see :func:`make_layout`)."""
+    if extra == "time":
+        column = _time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
+    else:
+        column = _resolve_columns(extra, layout.header, layout.n_fields, "--weights")[0]
+    if column in layout.value_columns:
+        raise StreamError(f"column {column + 1} is the rotation's, not a time or a weight", usage=True)
+    layout.written = list(layout.value_columns)
+    layout.value_columns = layout.value_columns + [column]
+    if extra != "time":  # a time still passes through in its place; a weight is consumed
+        layout.passthrough = [c for c in layout.passthrough if c != column]
 
 
 VECTOR_NAMES = ("ux", "uy", "uz", "vx", "vy", "vz")

@@ -325,3 +325,9 @@ def test_an_unclosed_quote_spoils_only_its_own_row():
     result = run("convert", "--to", "rotvec", "--on-error", "skip", input=text)
     assert result.stdout == 'name,rx,ry,rz\na,0,0,0\nc,0,0,180\n'
     assert "line 3" in result.stderr and "skipped 1 bad row of 3" in result.stderr
+
+
+def test_a_header_alone_gives_the_pose_header():
+    # A header and no rows answers with the output's header, --to pose included.
+    assert ok("convert", "--to", "pose", input="tx,ty,tz,qw,qx,qy,qz\n").stdout == \
+        "r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n"

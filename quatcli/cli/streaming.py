@@ -47,47 +47,28 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     if first is None:
         return reader, None
     try:
-        layout = make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
-                             source_kind=settings.source_kind, columns=options.columns,
-                             time_column=options.time_column, wants_translation=options.wants_translation)
+        layout = layout_of(first, reader, settings, options, role)
     except StreamError as exc:
         if exc.usage:
             raise click.UsageError(str(exc)) from None
         raise DataError(f"{where(reader.first_line)}: {exc}") from None
-    trailer = getattr(reader, "trailer", None)
-    if trailer and layout.header and layout.header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
-        layout.trailer = True
-    if options.extra_time or options.extra_column:
-        from ..stream import _resolve_columns
-
-        try:
-            extra = (time_column_of(layout, options.time_column) if options.extra_time
-                     else _resolve_columns(options.extra_column, layout.header, layout.n_fields, "--weights")[0])
-        except StreamError as exc:
-            raise click.UsageError(str(exc)) from None
-        if extra in layout.value_columns:
-            raise click.UsageError(f"column {extra + 1} is the rotation's, not a time or a weight")
-        layout.written = list(layout.value_columns)
-        layout.value_columns = layout.value_columns + [extra]
-        layout.passthrough = [c for c in layout.passthrough if c != extra or options.extra_time]
     return reader, layout
 
 
-def time_column_of(layout: Layout, time_column: str | None) -> int:
-    """The rows' time column beside the rotation (names, --time-column, or
-    the first numeric column the rotation does not use)."""
-    from ..stream import _time_column
-
-    return _time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
+def layout_of(first: list[str], reader: RowReader, settings: Settings, options: StreamOptions, role: str) -> Layout:
+    """The layout of a reader's rows under this invocation's flags."""
+    return make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
+                       source_kind=settings.source_kind, columns=options.columns, time_column=options.time_column,
+                       wants_translation=options.wants_translation,
+                       extra="time" if options.extra_time else options.extra_column,
+                       trailer=getattr(reader, "trailer", None))
 
 
 def header_only_names(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
                       names_for: Callable[[Layout], list[str]]) -> list[str]:
     """A header and no rows: the header the output would have had."""
     try:
-        layout = make_layout(reader.header, reader.header, reader.delimiter, role=role, conv=settings.conv,
-                             source_kind=settings.source_kind, columns=options.columns,
-                             time_column=options.time_column)
+        layout = layout_of(reader.header, reader, settings, options, role)
         return output_names(layout, names_for(layout))
     except StreamError:
         return reader.header
