@@ -14,7 +14,7 @@ import re
 from collections.abc import Iterator
 
 
-from .stream import RawRows, row_blocks
+from .stream import RawRows, is_data_line, row_blocks
 
 HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
 TRAILER = "POINTS2D[]"
@@ -62,7 +62,7 @@ class ColmapRowReader:
     def _read(self) -> Iterator[tuple[int, str]]:
         lines = self._lines()
         for number, line in lines:
-            if not line.strip() or line.lstrip().startswith("#"):
+            if not is_data_line(line):
                 continue  # the comments (and any blank line) before the first image
             image = (number, line)
             break

@@ -17,7 +17,7 @@ import json
 from collections.abc import Iterator
 
 
-from .stream import ROW_ERROR, RawRows, row_blocks
+from .stream import ROW_ERROR, RawRows, is_data_line, row_blocks
 from .table import quote
 
 
@@ -146,7 +146,7 @@ class JsonRowReader:
     @staticmethod
     def _line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
         text = raw.decode("utf-8", errors="replace").strip()
-        if not text or text.startswith("#"):  # blank and comment lines, as in every stream
+        if not is_data_line(text):  # blank and comment lines, as in every stream
             return
         try:
             value, end = decoder.raw_decode(text)

@@ -101,6 +101,12 @@ class Layout:
         return self.column_name(self.value_columns[0]) if self.has_time else ""
 
 
+def is_data_line(line: str) -> bool:
+    """A line that holds a row: neither blank nor a ``#`` comment (SPEC §4)."""
+    stripped = line.lstrip()
+    return bool(stripped) and not stripped.startswith("#")
+
+
 def detect_delimiter(line: str) -> str | None:
     if '"' in line:
         line = re.sub(r'"[^"]*"', "", line)  # a comma inside quotes delimits nothing
@@ -551,7 +557,7 @@ class RawRows:
         if self.rows is None:
             text = self.blob.decode("utf-8", errors="replace").split("\n")[:-1]
             kept = [(self.start + i, line.rstrip("\r")) for i, line in enumerate(text)
-                    if line.strip() and not line.lstrip().startswith("#")]
+                    if is_data_line(line)]
             self.lines = np.array([n for n, _ in kept], dtype=np.int64)
             self.rows = [line for _, line in kept]
         return self
@@ -727,7 +733,7 @@ def _first_row(raw: RawRows) -> tuple[int, str] | None:
         end = raw.blob.find(b"\n", pos)
         line = raw.blob[pos:end].decode("utf-8", errors="replace").rstrip("\r")
         pos = end + 1
-        if line.strip() and not line.lstrip().startswith("#"):
+        if is_data_line(line):
             return raw.start + offset, line
     return None
 
