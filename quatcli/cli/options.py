@@ -118,11 +118,9 @@ def shared_options(func=None, *, writes_rotations: bool = True):
     if func is None:
         return functools.partial(shared_options, writes_rotations=writes_rotations)
 
-    canonical_option = click.option("--no-canonical", is_flag=True,
-                                    help="Keep each quaternion's sign (default: w ≥ 0).")
-    if not writes_rotations:
-        def canonical_option(f):
-            return f
+    canonical_option = (click.option("--no-canonical", is_flag=True,
+                                     help="Keep each quaternion's sign (default: w ≥ 0).")
+                        if writes_rotations else (lambda f: f))
 
     @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False),
                   help="Kind of bare numbers (default: 4 are a quat, 9 or 16 a matrix).")

@@ -272,6 +272,13 @@ def representation_names(targets: Sequence[str], conv: kinds.Conventions) -> lis
     return [name for kind in targets for name in (kinds.POSE_NAMES if kind == "pose" else kinds.columns(kind, conv))]
 
 
+def check_pose_target(targets: Sequence[str], has_translation: bool) -> None:
+    """--to pose writes [R|t]: bad usage where the rows carry no translation."""
+    if "pose" in targets and not has_translation:
+        raise click.UsageError("--to pose needs a translation: rows of a pose (12 or 16 numbers, [R|t]) or "
+                               "tx,ty,tz columns beside the rotation")
+
+
 def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
                           hemisphere: Hemisphere | None = None,
                           translation: FloatArray | None = None) -> tuple[list[Block], kinds.Warnings]:
@@ -284,9 +291,7 @@ def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Con
         blocks.append(Block("translation", kinds.TRANSLATION_NAMES, translation))
     for kind in targets:
         if kind == "pose":
-            if translation is None:
-                raise click.UsageError("--to pose needs a translation: rows of a pose (12 or 16 numbers, "
-                                       "[R|t]) or tx,ty,tz columns beside the rotation")
+            check_pose_target(targets, translation is not None)
             blocks.append(Block("pose", kinds.POSE_NAMES, kinds.pose_values(q, translation)))
             continue
         if kind == "quat" and hemisphere is not None:

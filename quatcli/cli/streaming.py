@@ -22,8 +22,8 @@ from ..stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimite
                       parse)
 from ..table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
                      slot_lines)
-from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, representation_blocks,
-                      representation_names)
+from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, check_pose_target,
+                      representation_blocks, representation_names)
 
 #: What a row-wise step returns for the n good rows it was given: the output
 #: blocks, and warnings (:class:`~quatcli.kinds.Note`, by row index).
@@ -396,17 +396,11 @@ def translation_of(layout: Layout, values: FloatArray) -> FloatArray | None:
 
 def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str]:
     """The output's own column names for rows read with ``layout``."""
-    check_pose_target(targets, layout)
+    check_pose_target(targets, layout.translation_at is not None)
     names = representation_names(targets, conv)
     if layout.translation_at is not None and "pose" not in targets:
         names = kinds.TRANSLATION_NAMES + names
     return names
-
-
-def check_pose_target(targets, layout: Layout | None) -> None:
-    if "pose" in targets and (layout is None or layout.translation_at is None):
-        raise click.UsageError("--to pose needs a translation: rows of a pose (12 or 16 numbers, [R|t]) or "
-                               "tx,ty,tz columns beside the rotation")
 
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
