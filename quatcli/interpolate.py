@@ -98,6 +98,34 @@ def unit_slerp(q1: FloatArray, q2: FloatArray, t: FloatArray, *, shortest: bool 
     return blockwise(partial(_slerp_kernel, shortest=shortest), tuple(flat), 4).reshape(shape)
 
 
+def nlerp(q1: ArrayLike, q2: ArrayLike, t: ArrayLike, *, canonical: bool = True,
+          scalar_last: bool = False) -> FloatArray:
+    """The normalised linear blend ((1−t)·q1 + t·q2)/|…| on the shortest path
+    (q2 flipped when q1·q2 < 0): the same ends and path as :func:`slerp`,
+    cheaper, but not constant speed (fastest at the middle).
+
+    >>> import numpy as np
+    >>> z90 = [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
+    >>> np.allclose(nlerp([1.0, 0, 0, 0], z90, 0.5), [np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)])
+    True
+    """
+    q1 = as_quat(q1, scalar_last=scalar_last, name="q1")
+    q2 = as_quat(q2, scalar_last=scalar_last, name="q2")
+    t = _times(t)
+    broadcast_shape(q1=(q1.shape, 1), q2=(q2.shape, 1), t=(t.shape, 0))
+    return finish(unit_nlerp(q1, q2, t), canonical=canonical, scalar_last=scalar_last)
+
+
+def unit_nlerp(q1: FloatArray, q2: FloatArray, t: FloatArray) -> FloatArray:
+    """:func:`nlerp` of unit quaternions and finite t, unchecked, signs kept
+    (q1's hemisphere). The blend is 0 only for q2 = −q1 at t = ½ after the
+    flip, which cannot happen: the flip makes q1·q2 ≥ 0."""
+    t = np.asarray(t, dtype=np.float64)[..., None]
+    q2 = np.where(np.sum(q1 * q2, axis=-1, keepdims=True) < 0, -q2, q2)
+    mix = (1.0 - t) * q1 + t * q2
+    return mix / np.sqrt(np.sum(mix * mix, axis=-1, keepdims=True))
+
+
 def ambiguous(q1: ArrayLike, q2: ArrayLike) -> NDArray[np.bool_]:
     """Where the rotations q1 and q2 (..., 4) are 180° apart, so that the
     shortest slerp between them has no unique path.

@@ -1,7 +1,8 @@
 import click
 import numpy as np
 
-from ..interpolate import Grid, ambiguous, opposite, resample, slerp as slerp_core
+from ..interpolate import Grid, ambiguous, nlerp as nlerp_core, opposite, slerp as slerp_core
+from ..keyframes import METHODS, Keyframes
 from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
 from ..quaternion import InvalidRotationError, hamilton
@@ -22,12 +23,18 @@ Examples:
   quatcli slerp q:1,0,0,0 aa:0,0,1,270 --steps 3 --long
   quatcli slerp --fps 60 < keys.csv
   quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < keys.csv
+  quatcli slerp --fps 30 --method spline --rates body < camera.csv
 """)
 @click.argument("start", required=False, type=ROTATION, metavar="[START|FILE]")
 @click.argument("end", required=False, type=ROTATION)
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
-@click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path.")
+@click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path (slerp).")
+@click.option("--method", type=click.Choice(METHODS), default="slerp", show_default=True,
+              help="slerp: constant speed on each segment; nlerp: normalised blend, fast, not constant speed; "
+                   "squad: Shoemake's quadrangle, smooth rate (C1); spline: continuous rate and acceleration (C2), "
+                   "as scipy's RotationSpline. Numeric columns follow: linear, linear, cubic Hermite, "
+                   "natural cubic spline.")
 @click.option("--at", "at_times", metavar="T,T,…", multiple=True,
               help="Keyframes on stdin: sample at these times (repeatable; the lists add up).")
 @click.option("--step", "time_step", type=click.FloatRange(min=0, min_open=True),
@@ -49,7 +56,7 @@ Examples:
 @continuous_option
 @stream_options
 @shared_options
-def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolate, rates, grid_start, grid_end,
+def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, extrapolate, rates, grid_start, grid_end,
           targets, continuous, stream, settings):
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
@@ -62,6 +69,8 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
+    if long_path and method != "slerp":
+        raise click.UsageError(f"--long keeps the signs for slerp; --method {method} always takes the shortest path")
     sampling = [name for name, given in (("--at", at_times), ("--step", time_step), ("--fps", fps))
                 if given not in (None, ())]
     if start is None or start == "-" or (end is None and wants_stream([start], stream)):
@@ -77,7 +86,7 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
             raise click.UsageError(f"--end {grid_end:g} is before --start {grid_start:g}")
         resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
                         at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
-                        bounds=(grid_start, grid_end), rates=rates)
+                        bounds=(grid_start, grid_end), rates=rates, method=method)
         return
     if rates:
         raise click.UsageError("--rates gives the angular velocity through keyframes on stdin or in a FILE")
@@ -97,7 +106,12 @@ def slerp(start, end, ts, steps, long_path, at_times, time_step, fps, extrapolat
                       "particular axis, took one about the start's own x axis")
     elif not long_path and ambiguous(q[0], q[1]):
         reporter.warn("the two rotations are 180° apart: no unique shortest path, took the one their signs give")
-    out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
+    # Between two rotations squad and spline have no neighbours to bend
+    # towards: both are slerp (SPEC §8).
+    if method == "nlerp":
+        out = nlerp_core(q[0], q[1], t, canonical=False)
+    else:
+        out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
     emit_rotations(out, targets, settings, reporter, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere,
                    label=lambda row: f"t = {time_text(t[row])}")
 
@@ -110,7 +124,7 @@ def _parse_at(at_text) -> np.ndarray:
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
-                    bounds=(None, None), rates=None):
+                    bounds=(None, None), rates=None, method="slerp"):
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
@@ -131,7 +145,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
                              long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
-                             rates=rates)
+                             rates=rates, method=method)
     if accounting is not None:
         accounting.finish()
 
@@ -161,49 +175,30 @@ class Keys:
     def last(self, n: int = 1) -> "Keys":
         return Keys(self.t[-n:], self.q[-n:], self.extra[-n:], self.text[-n:], self.lines[-n:])
 
-    def rates_at(self, times: np.ndarray, *, body: bool, shortest: bool) -> np.ndarray:
-        """Slerp's angular velocity (radians per time unit) at sample times:
-        constant on each segment, the segment that starts at a key (the one
-        that ends there at the last key); 0 where a key is held beyond the keys."""
-        out = np.zeros((len(times), 3))
-        if len(self.t) < 2:
-            return out
-        i = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 2)
-        a, b = self.q[i], self.q[i + 1]
-        inverse_a = a * np.array([1.0, -1.0, -1.0, -1.0])
-        d = hamilton(inverse_a, b) if body else hamilton(b, inverse_a)
-        if shortest:
-            d = np.where(d[:, :1] < 0, -d, d)
-        vnorm = np.hypot(np.hypot(d[:, 1], d[:, 2]), d[:, 3])
-        angle = 2.0 * np.arctan2(vnorm, d[:, 0])  # up to 2π: the long way when the signs say so
-        scale = np.where(vnorm > 0, angle / np.where(vnorm > 0, vnorm, 1.0), 2.0)
-        out = scale[:, None] * d[:, 1:] / (self.t[i + 1] - self.t[i])[:, None]
-        held = (times < self.t[0]) | (times > self.t[-1])
-        out[held] = 0.0
-        return out + 0.0
+    def first(self) -> "Keys":
+        return Keys(self.t[:1], self.q[:1], self.extra[:1], self.text[:1], self.lines[:1])
 
-    def others_at(self, times: np.ndarray) -> tuple[np.ndarray, list[list[str]]]:
-        """The other columns at sample times: numbers by linear interpolation
-        (the slerp's own time weights; exact at the keys, held beyond them),
-        text from the latest key at or before each time (SPEC §8)."""
-        index = np.searchsorted(self.t, times, side="right") - 1
-        held = np.clip(index, 0, len(self.t) - 1)
-        if len(self.t) == 1 or not self.extra.shape[1]:
-            numbers = self.extra[held]
-        else:
-            i = np.clip(index, 0, len(self.t) - 2)
-            frac = np.clip((times - self.t[i]) / (self.t[i + 1] - self.t[i]), 0.0, 1.0)[:, None]
-            numbers = (1.0 - frac) * self.extra[i] + frac * self.extra[i + 1]  # a at 0, b at 1, exactly
-        text = [self.text[j] for j in held] if self.text and self.text[0] else [[] for _ in held]
-        return numbers, text
+    def path(self, method: str, long_path: bool) -> Keyframes:
+        """The core interpolant through these keys: rotation, numbers and rates."""
+        return Keyframes(self.t, self.q, self.extra, method=method, shortest=not long_path)
+
+    def text_at(self, times: np.ndarray) -> list[list[str]]:
+        """Text columns from the latest key at or before each time (SPEC §8)."""
+        held = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 1)
+        return [self.text[j] for j in held] if self.text and self.text[0] else [[] for _ in held]
 
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
-                     step, fps, extrapolate, bounds=(None, None), rates=None):
+                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
     from .streaming import evaluated
 
     conv = settings.conv
     steps = KeyframeSteps(conv)
+    # slerp and nlerp need only the segment's two keys: the grid streams
+    # through a chunk of keys at a time. squad's tangents and the spline's
+    # solve need the neighbours (all of them, for the spline): those keep
+    # the keys, as --at does, and stream only the samples.
+    keeps_keys = at is not None or method in ("squad", "spline")
     kept: list[Keys] = []
     last: Keys | None = None  # the newest good keyframe
     recent: Keys | None = None
@@ -213,20 +208,21 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     text_names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     at_text = layout.insert_at
 
-    def emit(times, q, keys: Keys):
+    def emit(times, path: Keyframes, keys: Keys):
         if not len(times):
             return
+        q, numbers = path.sample(times)
         blocks, notes = representation_blocks(q, targets, conv, hemisphere)
         for note in notes:
             reporter.note(f"time {time_text(times[note.row])}", note)
-        numbers, text = keys.others_at(times)
         out = [Block("time", ["time"], times[:, None]), *blocks]
         if rates:
-            omega = keys.rates_at(times, body=rates == "body", shortest=not long_path)
+            omega = path.rates(times, frame=rates)
             out.append(Block("rates", rate_names(rates, conv), np.rad2deg(omega) if conv.degrees else omega))
         if extra_names:
             out.append(Block("extras", extra_names, numbers))
         if text_names:
+            text = keys.text_at(times)
             before = Block("text", text_names[:at_text], [r[:at_text] for r in text])
             after = Block("text", text_names[at_text:], [r[at_text:] for r in text])
             out = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
@@ -235,19 +231,21 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     grid_start, grid_end = bounds
     end_count = None  # the grid's size when --end bounds it
 
-    def emit_grid(seg: Keys, stop):
+    def emit_grid(seg: Keys, stop, path: Keyframes | None = None):
         nonlocal next_sample
         if end_count is not None:
             stop = min(stop, end_count)
+        if next_sample >= stop:
+            return
+        path = path or seg.path(method, long_path)
         for first in range(next_sample, stop, SAMPLE_BLOCK):
             times = grid.times(first, min(first + SAMPLE_BLOCK, stop))
             # A sample within rounding of the key is the key, at the key's own time
             # (samples further past it are --extrapolate hold's, and keep theirs).
-            times = np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
             # Grid times lie in the segment up to rounding (the last key's own
-            # sample may sit an ulp before it): hold, never refuse, those.
-            q = resample(seg.t, seg.q, times, shortest=not long_path, canonical=False, extrapolate="hold")
-            emit(times, q, seg)
+            # sample may sit an ulp before it): the path holds, never refuses, those.
+            times = np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
+            emit(times, path, seg)
         next_sample = max(next_sample, stop)
 
     for result in evaluated(reader, layout, accounting, steps, settings):
@@ -265,12 +263,10 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if grid_end is not None:
                     end_count = grid.count_until(grid_end)
                 # Samples before the first key hold it (--extrapolate hold).
-                emit_grid(keys.last() if len(keys) == 1 else Keys(keys.t[:1], keys.q[:1], keys.extra[:1],
-                                                                  keys.text[:1], keys.lines[:1]),
-                          grid.count_until(keys.t[0], inclusive=False))
+                emit_grid(keys.first(), grid.count_until(keys.t[0], inclusive=False))
             seg = keys if last is None else Keys.join([last, keys])
             warn_pairs(reporter, seg.q, seg.lines, long_path, accounting.prefix)
-            if at is not None:
+            if keeps_keys:
                 kept.append(keys)
             else:
                 # A sample at the newest key belongs to the next chunk's
@@ -282,23 +278,35 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             last = keys.last()
             recent = seg.last(2)  # the final segment, for the samples at and past the last key
             steps.last_time = last.t[0]
+        if result.bad and keeps_keys and at is None and accounting.on_error == "fail" and kept:
+            # The stream stops here: the samples up to the last good key go out first.
+            every = Keys.join(kept)
+            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path))
+            kept = []
         accounting.report_bad(result)  # after the good samples before them are out
     if last is None:
         return
     if at is not None:
         every = Keys.join(kept)
-        try:
-            q = resample(every.t, every.q, at, extrapolate=extrapolate, shortest=not long_path, canonical=False)
-        except ValueError as exc:
-            raise DataError(f"--at: {exc}") from None
-        emit(at, q, every)
-    else:
-        emit_grid(recent, grid.count_until(last.t[0]))
-        if grid_end is not None and grid.count_until(grid_end) > grid.count_until(last.t[0]):
-            if extrapolate != "hold":
-                raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
-                                f"{time_text(last.t[0])} (--extrapolate hold holds it)")
-            emit_grid(recent, grid.count_until(grid_end))  # beyond the last key: held
+        path = every.path(method, long_path)
+        outside = (at < every.t[0]) | (at > every.t[-1])
+        if extrapolate == "error" and outside.any():
+            first = at[np.flatnonzero(outside)[0]]
+            raise DataError(f"--at: query time {first:g} is outside the keyframes' "
+                            f"[{every.t[0]:g}, {every.t[-1]:g}]")
+        emit(at, path, every)
+        return
+    if keeps_keys:
+        if not kept:
+            return
+        recent = Keys.join(kept)
+    path = recent.path(method, long_path)
+    emit_grid(recent, grid.count_until(last.t[0]), path)
+    if grid_end is not None and grid.count_until(grid_end) > grid.count_until(last.t[0]):
+        if extrapolate != "hold":
+            raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
+                            f"{time_text(last.t[0])} (--extrapolate hold holds it)")
+        emit_grid(recent, grid.count_until(grid_end), path)  # beyond the last key: held
 
 
 def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:

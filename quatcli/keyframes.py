@@ -1,0 +1,474 @@
+"""Interpolants through keyframes: rotations (K, 4) at strictly increasing
+times (K,), with any numeric columns (K, C) that go with them (a position,
+a field of view), sampled at any times.
+
+Quaternions are (w, x, y, z), Hamilton, active. Angular rates are radians
+per time unit: ``body`` in the rotating axes (what a gyroscope measures, ω
+with q̇ = ½·q·(0, ω)), ``world`` in the fixed axes (q̇ = ½·(0, ω)·q).
+
+Methods (SPEC §8):
+
+- ``slerp``: piecewise slerp, constant angular rate on each segment; numeric
+  columns linear.
+- ``nlerp``: the normalised linear blend on the shortest path (not constant
+  speed); numeric columns linear.
+- ``squad``: Shoemake's spherical quadrangle with time-aware tangents, C1 in
+  time, as numpy-quaternion's ``quaternion.squad`` computes it on keys made
+  hemisphere-continuous first; numeric columns by the cubic Hermite curve
+  with finite-difference slopes m_i = (p_{i+1} − p_{i−1}) / (t_{i+1} − t_{i−1}),
+  one-sided at the ends.
+- ``spline``: the rotation vectors of each segment cubic in time with
+  continuous angular rate and acceleration (C2), scipy's ``RotationSpline``
+  (same equations, same fixed-point iteration, solved here by block cyclic
+  reduction instead of a banded LU); numeric columns by the natural cubic
+  spline.
+
+With two keys every method is slerp, and the numeric columns linear.
+Outside the keys' times, samples hold the first or last key (rates 0).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .interpolate import check_times, unit_nlerp, unit_slerp
+from .quaternion import FloatArray, as_quat, continuous, finish, hamilton
+
+METHODS = ("slerp", "nlerp", "squad", "spline")
+
+_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
+_SMALL = 1e-4  # below this angle (radians) the closed forms lose digits: use their series
+
+
+def _conj(q: FloatArray) -> FloatArray:
+    return q * _CONJ
+
+
+def _log(q: FloatArray) -> FloatArray:
+    """Half-angle vectors (N, 3) of unit quaternions, their sign kept: the
+    quaternion logarithm, up to π for w < 0."""
+    v = q[:, 1:]
+    n = np.sqrt(np.sum(v * v, axis=1))
+    f = np.where(n > 0, np.arctan2(n, q[:, 0]) / np.where(n > 0, n, 1.0), 1.0)
+    return f[:, None] * v
+
+
+def _exp(u: FloatArray) -> FloatArray:
+    """Unit quaternions (N, 4) from half-angle vectors: the exponential."""
+    n = np.sqrt(np.sum(u * u, axis=1))
+    sinc = np.where(n > 0, np.sin(n) / np.where(n > 0, n, 1.0), 1.0)
+    return np.concatenate((np.cos(n)[:, None], sinc[:, None] * u), axis=1)
+
+
+def _shortest(q: FloatArray) -> FloatArray:
+    return np.where(q[:, :1] < 0, -q, q)
+
+
+def _dlog(r: FloatArray, dr: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """log r and its derivative along dr, for unit r with w ≥ 0."""
+    c, v = r[:, 0], r[:, 1:]
+    dc, dv = dr[:, 0], dr[:, 1:]
+    n = np.sqrt(np.sum(v * v, axis=1))
+    safe = np.where(n > 0, n, 1.0)
+    f = np.where(n > 0, np.arctan2(n, c) / safe, 1.0)
+    dn = np.sum(v * dv, axis=1) / safe
+    # d(θ/n) = ((c − θ/n)·ṅ)/n − ċ for unit r; (c − θ/n)/n → −2n/3 as n → 0.
+    lead = np.where(n > _SMALL, (c - f) / safe, -2.0 * n / 3.0)
+    df = lead * dn - dc
+    return f[:, None] * v, f[:, None] * dv + df[:, None] * v
+
+
+def _dexp(w: FloatArray, dw: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """exp w and its derivative along dw, for half-angle vectors w."""
+    n = np.sqrt(np.sum(w * w, axis=1))
+    safe = np.where(n > 0, n, 1.0)
+    sinc = np.where(n > 0, np.sin(n) / safe, 1.0)
+    dot = np.sum(w * dw, axis=1)
+    # (cos θ − sinc θ)/θ², the derivative of sinc θ over θ; −1/3 + θ²/30 near 0.
+    bend = np.where(n > _SMALL, (np.cos(n) - sinc) / safe**2, -1.0 / 3.0 + n**2 / 30.0)
+    e = np.concatenate((np.cos(n)[:, None], sinc[:, None] * w), axis=1)
+    de = np.concatenate(((-sinc * dot)[:, None], sinc[:, None] * dw + (bend * dot)[:, None] * w), axis=1)
+    return e, de
+
+
+def _dslerp(x, dx, y, dy, h, dh):
+    """q = x·(x⁻¹·y)^h on the shortest path, and q̇ when x, y and h move."""
+    r = hamilton(_conj(x), y)
+    flip = np.where(r[:, :1] < 0, -1.0, 1.0)
+    r = r * flip
+    dr = (hamilton(_conj(dx), y) + hamilton(_conj(x), dy)) * flip
+    u, du = _dlog(r, dr)
+    e, de = _dexp(h[:, None] * u, dh[:, None] * u + h[:, None] * du)
+    return hamilton(x, e), hamilton(dx, e) + hamilton(x, de)
+
+
+def _skew(x: FloatArray) -> FloatArray:
+    out = np.zeros((len(x), 3, 3))
+    out[:, 0, 1], out[:, 0, 2] = -x[:, 2], x[:, 1]
+    out[:, 1, 0], out[:, 1, 2] = x[:, 2], -x[:, 0]
+    out[:, 2, 0], out[:, 2, 1] = -x[:, 1], x[:, 0]
+    return out
+
+
+def _rate_to_rotvec_dot(rotvecs: FloatArray) -> FloatArray:
+    """Matrices taking body angular rate to the rotation vector's derivative."""
+    n = np.linalg.norm(rotvecs, axis=1)
+    big = n > _SMALL
+    safe = np.where(big, n, 1.0)
+    k = np.where(big, (1 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2, 1 / 12 + n**2 / 720)
+    s = _skew(rotvecs)
+    return np.identity(3) + 0.5 * s + k[:, None, None] * (s @ s)
+
+
+def _rotvec_dot_to_rate(rotvecs: FloatArray) -> FloatArray:
+    """Matrices taking the rotation vector's derivative to body angular rate."""
+    n = np.linalg.norm(rotvecs, axis=1)
+    big = n > _SMALL
+    safe = np.where(big, n, 1.0)
+    k1 = np.where(big, (1 - np.cos(safe)) / safe**2, 0.5 - n**2 / 24)
+    k2 = np.where(big, (safe - np.sin(safe)) / safe**3, 1 / 6 - n**2 / 120)
+    s = _skew(rotvecs)
+    return np.identity(3) - k1[:, None, None] * s + k2[:, None, None] * (s @ s)
+
+
+def _acceleration_nonlinear_term(rotvecs: FloatArray, rotvecs_dot: FloatArray) -> FloatArray:
+    """The part of the angular acceleration quadratic in the rotation
+    vector's derivative (the constants are scipy's, series included)."""
+    n = np.linalg.norm(rotvecs, axis=1)
+    big = n > _SMALL
+    s = np.where(big, n, 1.0)
+    dp = np.sum(rotvecs * rotvecs_dot, axis=1)[:, None]
+    cp = np.cross(rotvecs, rotvecs_dot)
+    ccp = np.cross(rotvecs, cp)
+    dccp = np.cross(rotvecs_dot, cp)
+    k1 = np.where(big, (-s * np.sin(s) - 2 * (np.cos(s) - 1)) / s**4, 1 / 12 - n**2 / 180)
+    k2 = np.where(big, (-2 * s + 3 * np.sin(s) - s * np.cos(s)) / s**5, -1 / 60 + n**2 / 12604)
+    k3 = np.where(big, (s - np.sin(s)) / s**3, 1 / 6 - n**2 / 120)
+    return dp * (k1[:, None] * cp + k2[:, None] * ccp) + k3[:, None] * dccp
+
+
+def solve_block_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, rhs: FloatArray) -> FloatArray:
+    """Solve L_i·x_{i−1} + D_i·x_i + U_i·x_{i+1} = b_i for i = 0 … n−1 by block
+    cyclic reduction: blocks (n, b, b), right-hand sides (n, b, m). ``lower[0]``
+    and ``upper[-1]`` are ignored. Each level eliminates the odd rows at once,
+    so the Python loop runs log₂ n times, never once per row. Stable for the
+    block diagonally dominant systems of splines."""
+    lower, upper = lower.copy(), upper.copy()
+    lower[0] = 0.0
+    upper[-1] = 0.0
+    return _reduce(lower, diag, upper, rhs)
+
+
+def _reduce(lower, diag, upper, rhs):
+    n = len(diag)
+    if n == 1:
+        return np.linalg.solve(diag, rhs)
+    ne, no = (n + 1) // 2, n // 2
+    le, de, ue, be = lower[0::2], diag[0::2].copy(), upper[0::2], rhs[0::2].copy()
+    lo, do, uo, bo = lower[1::2], diag[1::2], upper[1::2], rhs[1::2]
+    inv_odd = np.linalg.inv(do)
+    new_lower, new_upper = np.zeros_like(le), np.zeros_like(ue)
+    # Even row 2j takes odd row 2j−1 (j ≥ 1) and odd row 2j+1 (j < no) into itself.
+    alpha = -le[1:] @ inv_odd[: ne - 1]
+    de[1:] += alpha @ uo[: ne - 1]
+    be[1:] += alpha @ bo[: ne - 1]
+    new_lower[1:] = alpha @ lo[: ne - 1]
+    beta = -ue[:no] @ inv_odd
+    de[:no] += beta @ lo
+    be[:no] += beta @ bo
+    new_upper[:no] = beta @ uo
+    xe = _reduce(new_lower, de, new_upper, be)
+    r = bo - lo @ xe[:no]
+    after = min(no, ne - 1)
+    r[:after] -= uo[:after] @ xe[1 : after + 1]
+    x = np.empty_like(rhs)
+    x[0::2], x[1::2] = xe, inv_odd @ r
+    return x
+
+
+def _tridiagonal(sub: FloatArray, main: FloatArray, sup: FloatArray, rhs: FloatArray) -> FloatArray:
+    """A scalar tridiagonal system with several right-hand sides (n, m)."""
+    x = solve_block_tridiagonal(sub[:, None, None], main[:, None, None], sup[:, None, None], rhs[:, None, :])
+    return x[:, 0, :]
+
+
+class Keyframes:
+    """An interpolant through keyframes, evaluated at any sample times.
+
+    ``times`` (K,) strictly increasing, ``keys`` (K, 4) rotations, ``values``
+    (K, C) numeric columns (optional), ``method`` one of :data:`METHODS`.
+    ``shortest=False`` (slerp only) keeps the keys' own signs, the long way
+    where they say so. Building solves over the keys (a few passes, or
+    log₂ K levels for the spline); sampling is vectorised over the samples.
+
+    >>> import numpy as np
+    >>> z90 = [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
+    >>> path = Keyframes([0.0, 2.0], [[1.0, 0, 0, 0], z90], values=[[0.0], [10.0]], method="spline")
+    >>> q, p = path.sample([1.0])
+    >>> np.allclose(q, [[np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)]]), p.tolist()
+    (True, [[5.0]])
+    >>> np.allclose(np.rad2deg(path.rates([1.0])), [[0, 0, 45]])     # 90° in 2 time units
+    True
+    """
+
+    def __init__(self, times: ArrayLike, keys: ArrayLike, values: ArrayLike | None = None, *,
+                 method: str = "slerp", shortest: bool = True):
+        if method not in METHODS:
+            raise ValueError(f"Expected method one of {', '.join(METHODS)}, got {method!r}")
+        if not shortest and method != "slerp":
+            raise ValueError(f"shortest=False is slerp's long path; {method} always takes the shortest")
+        self.t = check_times(times)
+        q = as_quat(keys, name="keys")
+        if q.shape != (len(self.t), 4):
+            raise ValueError(f"Expected keys with shape ({len(self.t)}, 4), got {q.shape}")
+        if len(self.t) == 0:
+            raise ValueError("Expected at least one keyframe, got none")
+        v = np.zeros((len(self.t), 0)) if values is None else np.asarray(values, dtype=np.float64)
+        if v.ndim == 1:
+            v = v[:, None]
+        if v.shape[0] != len(self.t) or v.ndim != 2:
+            raise ValueError(f"Expected values with shape ({len(self.t)}, C), got {v.shape}")
+        if not np.isfinite(v).all():
+            raise ValueError("Expected finite values, got NaN or infinity")
+        self.method, self.shortest = method, shortest
+        self.given = q  # the keys as given: what a sample at a key's time returns (its sign as the path has it)
+        # squad's tangents take logs of neighbours' quotients with their signs,
+        # as numpy-quaternion does on hemisphere-continuous keys; so do its keys.
+        self.q = continuous(q) if method in ("squad", "nlerp") else q
+        self.values = v
+        self.dt = np.diff(self.t)
+        if len(self.t) > 2:
+            if method == "squad":
+                self._squad_tangents()
+            elif method == "spline":
+                self._spline_coefficients()
+        self._value_slopes()
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    # Building ----------------------------------------------------------------
+
+    def _squad_tangents(self) -> None:
+        q, t = self.q, self.t
+        log_next = _log(hamilton(_conj(q[:-1]), q[1:]))  # L_i = log(q_i⁻¹ q_{i+1}), i < K−1
+        ratio = self.dt[1:] / self.dt[:-1]  # (t_{i+1} − t_i)/(t_i − t_{i−1}) at interior keys i
+        a = q.copy()
+        a[1:-1] = hamilton(q[1:-1], _exp(0.25 * (-log_next[1:] + log_next[:-1] * ratio[:, None])))
+        b = np.empty((len(t) - 1, 4))  # b_i goes with q_{i+1}, the end of segment i
+        b[:-1] = hamilton(q[1:-1], _exp(-0.25 * (log_next[1:] / ratio[:, None] - log_next[:-1])))
+        b[-1] = q[-1]
+        self.a, self.b = a, b
+
+    def _spline_coefficients(self) -> None:
+        """scipy's RotationSpline: rotation vectors r_i(τ) = c0·τ³ + c1·τ² + c2·τ
+        from q_i on each segment, with the body rates at the inner keys
+        solved for continuous angular acceleration (a fixed-point iteration
+        on the nonlinear term, at most 10 passes, to 1e-9 relative)."""
+        dt = self.dt
+        rotvecs = 2.0 * _log(_shortest(hamilton(_conj(self.q[:-1]), self.q[1:])))
+        rates = rotvecs / dt[:, None]
+        first = rates[0].copy()
+        A = _rate_to_rotvec_dot(rotvecs)
+        A_inv = _rotvec_dot_to_rate(rotvecs)
+        n = len(dt) - 1
+        diag = (4 * (1 / dt[:-1] + 1 / dt[1:]))[:, None, None] * np.identity(3)
+        lower = np.zeros((n, 3, 3))
+        upper = np.zeros((n, 3, 3))
+        lower[1:] = 2 * A_inv[1:-1] / dt[1:-1, None, None]
+        upper[:-1] = 2 * A[1:-1] / dt[1:-1, None, None]
+        b0 = 6 * (rotvecs[:-1] * dt[:-1, None] ** -2 + rotvecs[1:] * dt[1:, None] ** -2)
+        b0[0] -= 2 / dt[0] * A_inv[0] @ first
+        b0[-1] -= 2 / dt[-1] * A[-1] @ rates[-1]
+        for _ in range(10):
+            rotvecs_dot = np.einsum("ijk,ik->ij", A, rates)
+            b = b0 - _acceleration_nonlinear_term(rotvecs[:-1], rotvecs_dot[:-1])
+            new = solve_block_tridiagonal(lower, diag, upper, b[:, :, None])[:, :, 0]
+            delta = np.abs(new - rates[:-1])
+            rates[:-1] = new
+            if np.all(delta < 1e-9 * (1 + np.abs(new))):
+                break
+        rotvecs_dot = np.einsum("ijk,ik->ij", A, rates)
+        rates = np.vstack((first, rates[:-1]))
+        h = dt[:, None]
+        self.coefficients = np.stack((
+            (-2 * rotvecs + h * rates + h * rotvecs_dot) / h**3,
+            (3 * rotvecs - 2 * h * rates - h * rotvecs_dot) / h**2,
+            rates,
+        ))
+
+    def _value_slopes(self) -> None:
+        v, t, dt = self.values, self.t, self.dt
+        self.slopes = None
+        if len(t) < 3 or not v.shape[1]:
+            return
+        if self.method == "squad":
+            m = np.empty_like(v)
+            m[1:-1] = (v[2:] - v[:-2]) / (t[2:] - t[:-2])[:, None]
+            m[0] = (v[1] - v[0]) / dt[0]
+            m[-1] = (v[-1] - v[-2]) / dt[-1]
+            self.slopes = m
+        elif self.method == "spline":
+            # Natural cubic spline: second derivatives M, zero at both ends.
+            secant = np.diff(v, axis=0) / dt[:, None]
+            inner = _tridiagonal(dt[:-1], 2 * (dt[:-1] + dt[1:]), dt[1:], 6 * np.diff(secant, axis=0))
+            self.second = np.vstack((np.zeros((1, v.shape[1])), inner, np.zeros((1, v.shape[1]))))
+            self.slopes = True
+
+    # Sampling ----------------------------------------------------------------
+
+    def _segments(self, s: FloatArray) -> tuple[FloatArray, np.ndarray, FloatArray]:
+        s = np.clip(np.asarray(s, dtype=np.float64).reshape(-1), self.t[0], self.t[-1])
+        i = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, max(len(self.t) - 2, 0))
+        if len(self.t) == 1:
+            return s, i, np.zeros_like(s)
+        return s, i, (s - self.t[i]) / self.dt[i]
+
+    def sample(self, query: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Rotations (M, 4), signs as the path has them (continuous along a
+        segment), and numeric columns (M, C) at ``query`` (M,)."""
+        s, i, tau = self._segments(query)
+        return self._rotations(s, i, tau), self._values(s, i, tau)
+
+    def rotations(self, query: ArrayLike) -> FloatArray:
+        s, i, tau = self._segments(query)
+        return self._rotations(s, i, tau)
+
+    def values_at(self, query: ArrayLike) -> FloatArray:
+        s, i, tau = self._segments(query)
+        return self._values(s, i, tau)
+
+    def _rotations(self, s, i, tau) -> FloatArray:
+        q, K = self.q, len(self.t)
+        if K == 1:
+            return np.repeat(self.given, len(s), axis=0)
+        method = self.method if K > 2 or self.method == "nlerp" else "slerp"
+        if method == "slerp":
+            out = unit_slerp(q[i], q[i + 1], tau, shortest=self.shortest)
+        elif method == "nlerp":
+            out = unit_nlerp(q[i], q[i + 1], tau)
+        elif method == "squad":
+            tau2 = tau[:, None]
+            inner = unit_slerp(q[i], q[i + 1], tau2[:, 0])
+            outer = unit_slerp(self.a[i], self.b[i], tau2[:, 0])
+            out = unit_slerp(inner, outer, 2 * tau * (1 - tau))
+        else:
+            c = self.coefficients[:, i]
+            h = s - self.t[i]
+            rotvec = ((c[0] * h[:, None] + c[1]) * h[:, None] + c[2]) * h[:, None]
+            out = hamilton(q[i], _exp(0.5 * rotvec))
+        # At a key's own time, the key itself (not the path's rounding of it).
+        at_start, at_end = s == self.t[i], s == self.t[np.minimum(i + 1, K - 1)]
+        if at_start.any() or at_end.any():
+            ref = np.where(at_start[:, None], self.given[i], self.given[np.minimum(i + 1, K - 1)])
+            # ...with the sign the path has there, so a segment stays continuous.
+            ref = ref * np.where(np.sum(ref * out, axis=1) < 0, -1.0, 1.0)[:, None]
+            out = np.where((at_start | at_end)[:, None], ref, out)
+        return out
+
+    def _values(self, s, i, tau) -> FloatArray:
+        v = self.values
+        if len(self.t) == 1 or not v.shape[1]:
+            return v[np.zeros(len(s), dtype=int) if len(self.t) == 1 else i]
+        a, b = v[i], v[i + 1]
+        w = tau[:, None]
+        if self.slopes is None:
+            out = (1.0 - w) * a + w * b
+        elif self.method == "squad":
+            h = self.dt[i][:, None]
+            h00, h10 = (1 + 2 * w) * (1 - w) ** 2, w * (1 - w) ** 2
+            h01, h11 = w * w * (3 - 2 * w), w * w * (w - 1)
+            out = h00 * a + h10 * h * self.slopes[i] + h01 * b + h11 * h * self.slopes[i + 1]
+        else:
+            h = self.dt[i][:, None]
+            ma, mb = self.second[i], self.second[i + 1]
+            left, right = 1.0 - w, w
+            out = left * a + right * b + h * h / 6.0 * ((left**3 - left) * ma + (right**3 - right) * mb)
+        # Exact at the keys (the blends above are within an ulp there).
+        out = np.where((s == self.t[i])[:, None], a, out)
+        return np.where((s == self.t[i + 1])[:, None], b, out)
+
+    # Rates -------------------------------------------------------------------
+
+    def rates(self, query: ArrayLike, *, frame: str = "body") -> FloatArray:
+        """Angular velocity (M, 3) of the interpolant at ``query``, radians per
+        time unit, in the ``body`` or ``world`` axes. At a key, the segment
+        that starts there (the one that ends there at the last key); 0 where
+        a sample holds a key beyond the keys' times."""
+        if frame not in ("body", "world"):
+            raise ValueError(f"Expected frame 'body' or 'world', got {frame!r}")
+        raw = np.asarray(query, dtype=np.float64).reshape(-1)
+        s, i, tau = self._segments(raw)
+        K = len(self.t)
+        if K == 1:
+            return np.zeros((len(s), 3))
+        q = self.q
+        method = self.method if K > 2 or self.method == "nlerp" else "slerp"
+        h = self.dt[i]
+        if method == "spline":
+            c = self.coefficients[:, i]
+            x = (s - self.t[i])[:, None]
+            rotvec = ((c[0] * x + c[1]) * x + c[2]) * x
+            rotvec_dot = (3 * c[0] * x + 2 * c[1]) * x + c[2]
+            body = np.einsum("ijk,ik->ij", _rotvec_dot_to_rate(rotvec), rotvec_dot)
+            omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
+        elif method == "slerp":
+            rel = hamilton(_conj(q[i]), q[i + 1])
+            if self.shortest:
+                rel = _shortest(rel)
+            body = 2.0 * _log(rel) / h[:, None]
+            omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
+        else:
+            if method == "nlerp":
+                b = q[i + 1] * np.where(np.sum(q[i] * q[i + 1], axis=1) < 0, -1.0, 1.0)[:, None]
+                mix = (1.0 - tau)[:, None] * q[i] + tau[:, None] * b
+                norm = np.sqrt(np.sum(mix * mix, axis=1))[:, None]
+                path = mix / norm
+                dmix = b - q[i]
+                dq = (dmix - path * np.sum(path * dmix, axis=1)[:, None]) / norm
+            else:
+                zero, one = np.zeros((len(s), 4)), np.ones(len(s))
+                inner, d_inner = _dslerp(q[i], zero, q[i + 1], zero, tau, one)
+                outer, d_outer = _dslerp(self.a[i], zero, self.b[i], zero, tau, one)
+                path, dq = _dslerp(inner, d_inner, outer, d_outer, 2 * tau * (1 - tau), 2 - 4 * tau)
+            dq = dq / h[:, None]  # per time unit, not per segment
+            product = hamilton(_conj(path), dq) if frame == "body" else hamilton(dq, _conj(path))
+            omega = 2.0 * product[:, 1:]
+        held = (raw < self.t[0]) | (raw > self.t[-1])
+        return np.where(held[:, None], 0.0, omega) + 0.0
+
+
+def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
+    """v (N, 3) rotated by q (N, 4): body axes to world axes."""
+    p = np.concatenate((np.zeros((len(v), 1)), v), axis=1)
+    return hamilton(hamilton(q, p), _conj(q))[:, 1:]
+
+
+def interpolate(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",
+                values: ArrayLike | None = None, extrapolate: str = "error",
+                canonical: bool = True) -> FloatArray | tuple[FloatArray, FloatArray]:
+    """Sample keyframes with any method: rotations (M, 4) at ``query`` (M,),
+    and the numeric ``values`` (M, C) too when they are given. Outside the
+    keys' times ``extrapolate="error"`` raises ValueError and ``"hold"`` holds
+    the first or last key. See :class:`Keyframes` for the methods.
+
+    >>> import numpy as np
+    >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], [0.0, 0, 0, 1]]
+    >>> q = interpolate([0, 1, 2], keys, [0, 1, 2], method="squad")
+    >>> np.allclose(q, keys)
+    True
+    """
+    path = Keyframes(times, keys, values, method=method)
+    s = np.asarray(query, dtype=np.float64).reshape(-1)
+    if not np.isfinite(s).all():
+        raise ValueError("Expected finite query times, got NaN or infinity")
+    if extrapolate not in ("error", "hold"):
+        raise ValueError(f"Expected extrapolate 'error' or 'hold', got {extrapolate!r}")
+    outside = (s < path.t[0]) | (s > path.t[-1])
+    if extrapolate == "error" and outside.any():
+        first = s[np.flatnonzero(outside)[0]]
+        raise ValueError(f"query time {first:g} is outside the keyframes' [{path.t[0]:g}, {path.t[-1]:g}]")
+    q, v = path.sample(s)
+    q = finish(q, canonical=canonical)
+    return (q, v + 0.0) if values is not None else q
