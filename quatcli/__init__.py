@@ -14,7 +14,8 @@ __version__ = "0.1.0"
 
 from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
 from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
-from .interpolate import ambiguous, opposite, resample, slerp
+from .interpolate import ambiguous, nlerp, opposite, resample, slerp
+from .keyframes import Keyframes, interpolate_keyframes
 from .measures import align, cumulative, delta, mean, random, spread
 from .matrix import (
     check_matrix,
@@ -44,6 +45,7 @@ from .quaternion import (
 
 __all__ = [
     "InvalidRotationError",
+    "Keyframes",
     "SEQUENCES",
     "align",
     "ambiguous",
@@ -62,6 +64,7 @@ __all__ = [
     "from_scalar_last",
     "gimbal_margin",
     "identity",
+    "interpolate_keyframes",
     "inverse",
     "matrix_defects",
     "matrix_from_euler",
@@ -69,6 +72,7 @@ __all__ = [
     "mean",
     "multiply",
     "nearest_rotation",
+    "nlerp",
     "normalize",
     "opposite",
     "quat_from_axis_angle",

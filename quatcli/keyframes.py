@@ -400,6 +400,11 @@ class Keyframes:
             raise ValueError(f"Expected frame 'body' or 'world', got {frame!r}")
         raw = np.asarray(query, dtype=np.float64).reshape(-1)
         s, i, tau = self._segments(raw)
+        omega = self._rates(s, i, tau, frame)
+        held = (raw < self.t[0]) | (raw > self.t[-1])
+        return np.where(held[:, None], 0.0, omega) + 0.0
+
+    def _rates(self, s, i, tau, frame) -> FloatArray:
         K = len(self.t)
         if K == 1:
             return np.zeros((len(s), 3))
@@ -435,8 +440,25 @@ class Keyframes:
             dq = dq / h[:, None]  # per time unit, not per segment
             product = hamilton(_conj(path), dq) if frame == "body" else hamilton(dq, _conj(path))
             omega = 2.0 * product[:, 1:]
-        held = (raw < self.t[0]) | (raw > self.t[-1])
-        return np.where(held[:, None], 0.0, omega) + 0.0
+        return omega
+
+    def corners(self) -> np.ndarray:
+        """Indices of the inner keys where the angular rate jumps: the rate
+        at the end of the segment before differs from that at the start of
+        the one after by more than 1e-6 of its size. Every key of a path
+        that turns for slerp and nlerp; none for the spline; for squad, the
+        keys where very uneven times with large turns push the tangents'
+        control points so far that one of squad's blends goes the other way
+        round (numpy-quaternion's squad has the same corners)."""
+        K = len(self.t)
+        if K < 3:
+            return np.zeros(0, dtype=int)
+        before = np.arange(K - 2)
+        after = before + 1
+        left = self._rates(self.t[after], before, np.ones(K - 2), "body")
+        right = self._rates(self.t[after], after, np.zeros(K - 2), "body")
+        size = np.maximum(np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1))
+        return after[np.linalg.norm(left - right, axis=1) > 1e-6 * np.maximum(size, 1e-300)]
 
 
 def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
@@ -445,7 +467,7 @@ def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
     return hamilton(hamilton(q, p), _conj(q))[:, 1:]
 
 
-def interpolate(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",
+def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",
                 values: ArrayLike | None = None, extrapolate: str = "error",
                 canonical: bool = True) -> FloatArray | tuple[FloatArray, FloatArray]:
     """Sample keyframes with any method: rotations (M, 4) at ``query`` (M,),
@@ -455,7 +477,7 @@ def interpolate(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: 
 
     >>> import numpy as np
     >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], [0.0, 0, 0, 1]]
-    >>> q = interpolate([0, 1, 2], keys, [0, 1, 2], method="squad")
+    >>> q = interpolate_keyframes([0, 1, 2], keys, [0, 1, 2], method="squad")
     >>> np.allclose(q, keys)
     True
     """

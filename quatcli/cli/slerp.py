@@ -178,9 +178,16 @@ class Keys:
     def first(self) -> "Keys":
         return Keys(self.t[:1], self.q[:1], self.extra[:1], self.text[:1], self.lines[:1])
 
-    def path(self, method: str, long_path: bool) -> Keyframes:
-        """The core interpolant through these keys: rotation, numbers and rates."""
-        return Keyframes(self.t, self.q, self.extra, method=method, shortest=not long_path)
+    def path(self, method: str, long_path: bool, reporter: Reporter | None = None, prefix: str = "") -> Keyframes:
+        """The core interpolant through these keys: rotation, numbers and
+        rates. squad's corners (SPEC §8 promises C1) are reported."""
+        path = Keyframes(self.t, self.q, self.extra, method=method, shortest=not long_path)
+        if method == "squad" and reporter is not None:
+            for i in path.corners():
+                reporter.note(f"{prefix}line {self.lines[i]}", Note(
+                    int(i), "squad's angular rate jumps at this keyframe: the times around it are too uneven for "
+                            "the turns (--method spline stays smooth)", "squad keyframes had a corner"))
+        return path
 
     def text_at(self, times: np.ndarray) -> list[list[str]]:
         """Text columns from the latest key at or before each time (SPEC §8)."""
@@ -281,14 +288,14 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if result.bad and keeps_keys and at is None and accounting.on_error == "fail" and kept:
             # The stream stops here: the samples up to the last good key go out first.
             every = Keys.join(kept)
-            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path))
+            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path, reporter, accounting.prefix))
             kept = []
         accounting.report_bad(result)  # after the good samples before them are out
     if last is None:
         return
     if at is not None:
         every = Keys.join(kept)
-        path = every.path(method, long_path)
+        path = every.path(method, long_path, reporter, accounting.prefix)
         outside = (at < every.t[0]) | (at > every.t[-1])
         if extrapolate == "error" and outside.any():
             first = at[np.flatnonzero(outside)[0]]
@@ -300,7 +307,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if not kept:
             return
         recent = Keys.join(kept)
-    path = recent.path(method, long_path)
+    path = recent.path(method, long_path, reporter if keeps_keys else None, accounting.prefix)
     emit_grid(recent, grid.count_until(last.t[0]), path)
     if grid_end is not None and grid.count_until(grid_end) > grid.count_until(last.t[0]):
         if extrapolate != "hold":
