@@ -136,6 +136,23 @@ def format_numbers(values: FloatArray, precision: int | None) -> list[list[str]]
     return [texts[i * k:(i + 1) * k] for i in range(n)]
 
 
+def _spelled_slots(values: FloatArray, precision, *, spare: int = 0) -> NDArray[np.uint8]:
+    """Byte slots like :func:`_slots`, always: the vectorised spelling where
+    it can, else each number spelled by Python (shortest round-trip times,
+    exponent-form magnitudes) and packed into slots, so that one such
+    column costs a call per number of its own and not of the whole row."""
+    slots = _slots(values, precision, spare=spare)
+    if slots is not None:
+        return slots
+    if precision is not None and np.ndim(precision):
+        precision = None  # as in format_numbers: the shortest form
+    texts = [_one_number(x, precision).encode("ascii")
+             for x in np.asarray(values, dtype=np.float64).reshape(-1).tolist()]
+    width = max((len(t) for t in texts), default=1) + spare
+    packed = b"".join(t.ljust(width, b"\0") for t in texts)
+    return np.frombuffer(packed, dtype=np.uint8).reshape(-1, width).copy()
+
+
 def time_decimals(values: FloatArray) -> NDArray[np.int64] | None:
     """For each value, the fewest decimals (at most 9) with which it is
     written in its shortest round-trip form, or None when some value needs
@@ -217,24 +234,15 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str,
     groups = list(groups or [(k, precision)])
     parts, start = [], 0
     for width, decimals in groups:
-        slots = _slots(values[:, start:start + width], decimals, spare=1)
-        if slots is None:
-            break
+        slots = _spelled_slots(values[:, start:start + width], decimals, spare=1)
         cells = slots.reshape(n, width, -1)
         cells[:, :, -1] = ord(delimiter)
         parts.append(slots.reshape(n, -1))
         start += width
-    else:
-        rows = np.concatenate(parts, axis=1) if len(parts) > 1 else parts[0]
-        rows[:, -1] = ord("\n")  # the last delimiter of each row ends it
-        flat = rows.reshape(-1)
-        return flat[flat != _ZERO].tobytes()
-    columns, start = [], 0
-    for width, decimals in groups:
-        columns.append(format_numbers(values[:, start:start + width], decimals))
-        start += width
-    lines = [delimiter.join(sum((c[i] for c in columns), [])) for i in range(n)]
-    return ("\n".join(lines) + "\n").encode()
+    rows = np.concatenate(parts, axis=1) if len(parts) > 1 else parts[0]
+    rows[:, -1] = ord("\n")  # the last delimiter of each row ends it
+    flat = rows.reshape(-1)
+    return flat[flat != _ZERO].tobytes()
 
 
 def _strip_point_zero(text: str) -> str:
@@ -351,9 +359,7 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
             return None
         else:
             width = b.values.shape[1]
-            slots = _slots(b.values, block_precision(b, precision), spare=1)
-            if slots is None:
-                return None
+            slots = _spelled_slots(b.values, block_precision(b, precision), spare=1)
             cells = slots.reshape(n, width, -1)
             cells[:, :, -1] = sep
             parts.append(cells.reshape(n, -1))
