@@ -146,8 +146,20 @@ def _spelled_slots(values: FloatArray, precision, *, spare: int = 0) -> NDArray[
         return slots
     if precision is not None and np.ndim(precision):
         precision = None  # as in format_numbers: the shortest form
-    texts = [_one_number(x, precision).encode("ascii")
-             for x in np.asarray(values, dtype=np.float64).reshape(-1).tolist()]
+    flat = np.asarray(values, dtype=np.float64).reshape(-1)
+    if precision is None and len(flat):
+        # repr is the shortest round-trip form, in exponent form from 1e16 as
+        # _one_number writes it; numpy packs the strings into NUL-padded slots.
+        packed = np.array(list(map(repr, (flat + 0.0).tolist())), dtype="S")
+        slots = packed.view(np.uint8).reshape(len(flat), -1)
+        length = np.count_nonzero(slots, axis=1)
+        rows = np.arange(len(flat))
+        point_zero = (length >= 2) & (slots[rows, length - 1] == ord("0")) & (slots[rows, length - 2] == ord("."))
+        slots = slots.copy()
+        slots[point_zero, length[point_zero] - 1] = 0
+        slots[point_zero, length[point_zero] - 2] = 0
+        return np.concatenate((slots, np.zeros((len(flat), spare), dtype=np.uint8)), axis=1) if spare else slots
+    texts = [_one_number(x, precision).encode("ascii") for x in flat.tolist()]
     width = max((len(t) for t in texts), default=1) + spare
     packed = b"".join(t.ljust(width, b"\0") for t in texts)
     return np.frombuffer(packed, dtype=np.uint8).reshape(-1, width).copy()

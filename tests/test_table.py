@@ -69,3 +69,18 @@ def test_json_shapes():
     out = io.StringIO()
     write(out, blocks, "json", 9, with_header=False)
     assert json.loads(out.getvalue()) == [{"time": 0.5, "name": "a\"b", "euler": {"seq": "ZYX", "angles": [1, 2, 3]}}]
+
+
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=1, max_size=40),
+       st.integers(0, 12))
+def test_a_column_spelled_in_python_leaves_the_rest_vectorised_and_the_text_unchanged(values, precision):
+    """A shortest-form column (times with all their digits) beside fixed
+    decimals: every cell as Python's repr or format would write it."""
+    v = np.array(values)
+    rows = np.column_stack((v, v[::-1], v * 0.5))
+    text = format_lines(rows, precision, ",", groups=[(1, None), (2, precision)]).decode()
+    expected = [",".join([format_numbers(r[:1, None], None)[0][0], *format_numbers(r[None, 1:], precision)[0]])
+                for r in rows]
+    assert text.splitlines() == expected
+    for line, r in zip(text.splitlines(), rows):
+        assert float(line.split(",")[0]) == r[0]  # the shortest form round-trips
