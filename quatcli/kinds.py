@@ -9,7 +9,7 @@ report.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -91,10 +91,48 @@ class Conventions:
     orthonormalize: bool = False
     norm_tol: float = 1e-6
     gimbal_tol: float = 1.0
+    #: Matrices are passive (transform coordinates: the aerospace DCM, Rᵀ).
+    passive: bool = False
+    #: The order in which Euler angles of ``seq`` are written, when it is not
+    #: the sequence's own: Unity writes x,y,z of its z-x-y sequence.
+    angle_order: str | None = None
+    #: Input-side conventions where they differ (``--in-convention``).
+    reading: "Conventions | None" = None
+    #: Re-expresses input rotations in the output axes (a frames.FrameChange).
+    frame: object | None = None
 
     @property
     def input_seq(self) -> str:
-        return self.in_seq or self.seq
+        return self.in_seq or (self.reading.seq if self.reading is not None else self.seq)
+
+    @property
+    def inp(self) -> "Conventions":
+        """The conventions rotations are read in."""
+        return self.reading if self.reading is not None else self
+
+
+def reframe_points(p: FloatArray | None, conv: Conventions) -> FloatArray | None:
+    """Points or translations (N, 3) read in the input's axes, in the
+    output's (SPEC §9: C_w·p); as they are when no axes change."""
+    if p is None or conv.frame is None:
+        return p
+    return conv.frame.points(p)
+
+
+def written_order(seq: str, order: str | None) -> list[int] | None:
+    """Column positions of a sequence's angles as written in ``order``
+    (letters of the sequence's axes), or None when they are the sequence's own.
+
+    >>> written_order("zxy", "xyz")       # Unity: Euler(x, y, z), applied z, x, y
+    [1, 2, 0]
+    """
+    if not order:
+        return None
+    letters = seq.lower()
+    if len(set(letters)) != 3 or sorted(order.lower()) != sorted(letters):
+        return None
+    perm = [letters.index(c) for c in order.lower()]
+    return None if perm == [0, 1, 2] else perm
 
 
 #: Where R and t sit in a pose row: 3×4 [R|t] row-major (KITTI), or the
@@ -157,14 +195,24 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
         return [f"rx{unit}", f"ry{unit}", f"rz{unit}"]
     if kind == "euler":
         s = seq or conv.seq
-        return [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
+        names = [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
+        perm = written_order(s, conv.angle_order) if s == conv.seq else None
+        return [names[i] for i in perm] if perm else names
     raise ValueError(f"unknown kind {kind!r}")
 
 
 def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
-    """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers,
-    with the signs the numbers give (``--long`` slerps by them); output
-    decides canonical signs."""
+    """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers
+    read in ``conv.inp``'s conventions and re-expressed in the output axes
+    (``conv.frame``), with the signs the numbers give (``--long`` slerps by
+    them); output decides canonical signs."""
+    q, warnings = _to_quat(kind, np.asarray(values, dtype=np.float64), conv.inp, seq=seq)
+    if conv.frame is not None:
+        q = conv.frame.unit_rotations(q)
+    return q, warnings
+
+
+def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
     values = np.asarray(values, dtype=np.float64)
     warnings: Warnings = []
     if kind == "identity":
@@ -175,7 +223,7 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
             if not ok.all():
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}")
-        return to_quat("matrix", values[:, list(POSE_ROTATION)], conv)
+        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False))
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
@@ -198,6 +246,8 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
                               "4×4 rows had their translation ignored") for i in moved]
         else:
             R = values.reshape(-1, 3, 3)
+        if conv.passive:  # the DCM transforms coordinates: the rotation is its transpose
+            R = np.swapaxes(R, -1, -2)
         if conv.orthonormalize:
             repaired = nearest_rotation(R)
             moved_by = np.sqrt(np.sum((repaired - R) ** 2, axis=(-2, -1)))
@@ -219,8 +269,11 @@ def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None
     if kind == "rotvec":
         return quat_from_rotvec(values, degrees=conv.degrees, canonical=False), warnings
     if kind == "euler":
-        return quat_from_euler(values, seq=check_seq(seq or conv.input_seq), degrees=conv.degrees,
-                               canonical=False), warnings
+        seq = check_seq(seq or conv.input_seq)
+        perm = written_order(seq, conv.angle_order) if seq == conv.input_seq else None
+        if perm:
+            values = values[:, np.argsort(perm)]
+        return quat_from_euler(values, seq=seq, degrees=conv.degrees, canonical=False), warnings
     raise ValueError(f"unknown kind {kind!r}")
 
 
@@ -231,15 +284,21 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
         out = out + 0.0
         return to_scalar_last(out) if conv.scalar_last else out
     if kind == "matrix":
-        return unit_matrix(q).reshape(-1, 9) + 0.0
+        m = unit_matrix(q)
+        return (np.swapaxes(m, -1, -2) if conv.passive else m).reshape(-1, 9) + 0.0
     if kind == "axis-angle":
         axis, angle = axis_angle_from_quat(q, degrees=conv.degrees)
         return np.concatenate((axis, angle[:, None]), axis=1)
     if kind == "rotvec":
         return rotvec_from_quat(q, degrees=conv.degrees)
     if kind == "euler":
-        return euler_from_quat(q, seq=seq or conv.seq, degrees=conv.degrees)
+        return _in_written_order(euler_from_quat(q, seq=seq or conv.seq, degrees=conv.degrees), seq or conv.seq, conv)
     raise ValueError(f"unknown kind {kind!r}")
+
+
+def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
+    perm = written_order(seq, conv.angle_order) if seq == conv.seq else None
+    return angles[:, perm] if perm else angles
 
 
 def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -> tuple[FloatArray, Warnings]:
@@ -247,7 +306,7 @@ def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -
     and the gimbal-lock warnings that writing them deserves."""
     seq = seq or conv.seq
     angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
-    return angles, gimbal_notes(angles, seq, conv, degenerate)
+    return _in_written_order(angles, seq, conv), gimbal_notes(angles, seq, conv, degenerate)
 
 
 def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=None, what: str = "") -> Warnings:

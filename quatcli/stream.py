@@ -235,7 +235,7 @@ def _rotation_from_header(names: list[str], kind: str | None, conv: Conventions)
             if cols:
                 # Reading follows the output's order switch, so hand the
                 # columns over in the order --scalar-last expects.
-                return "quat", cols[1:] + cols[:1] if conv.scalar_last else cols, None
+                return "quat", cols[1:] + cols[:1] if conv.inp.scalar_last else cols, None
         elif candidate == "euler":
             found = _find_euler(names)
             if found:
@@ -316,7 +316,7 @@ def _header_unit(header: list[str] | None, kind: str | None, columns: list[int],
     if len(units) > 1:
         raise StreamError("the header names both degrees and radians for one rotation's angles", usage=True)
     degrees = units == {"deg"}
-    if not conv.degrees and degrees:
+    if not conv.inp.degrees and degrees:
         raise StreamError("the header says the angles are in degrees ([deg]) but --radians says radians: "
                           "drop --radians, or fix the header", usage=True)
     return degrees

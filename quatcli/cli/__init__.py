@@ -17,7 +17,8 @@ from .runtime import DataError, ExitStatus
 #: Each command lives in its own module, imported only when it runs (or when
 #: help and completion list them): a one-liner pays for one command's imports.
 COMMANDS = {name: f"quatcli.cli.{name}" for name in
-            ("convert", "compose", "slerp", "rotate", "euler", "distance", "mean", "align", "random", "completion")}
+            ("convert", "compose", "slerp", "rotate", "euler", "distance", "mean", "align", "random", "conventions",
+              "identify", "completion")}
 
 
 class QuatcliGroup(click.Group):

@@ -8,7 +8,10 @@ import re
 import click
 from click.shell_completion import CompletionItem
 
+from dataclasses import dataclass
+
 from ..euler import SEQUENCES
+from ..frames import PRESET_NAMES, Axes, FrameChange, preset
 from ..kinds import Conventions
 from ..literal import ALIASES, INPUT_KINDS, KINDS
 from ..table import FORMATS
@@ -100,6 +103,71 @@ class Precision(click.ParamType):
 
 
 SEQ_CHOICE = click.Choice(SEQUENCES, case_sensitive=True)
+PRESET_CHOICE = click.Choice(PRESET_NAMES, case_sensitive=False)
+
+
+class AxesType(click.ParamType):
+    """Axes letters (FLU) or WORLD/BODY (RFU/FLU), checked and upper-cased."""
+
+    name = "AXES"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, Axes):
+            return value
+        try:
+            return Axes.parse(value)
+        except ValueError as exc:
+            self.fail(str(exc).replace("Expected", "expected"), param, ctx)
+
+    def shell_complete(self, ctx, param, incomplete):
+        common = ("FLU", "RUF", "FRD", "RDF", "FRU", "LUF", "LBU", "RFU/FLU", "FRD/FRD")
+        return [CompletionItem(a) for a in common if a.startswith(incomplete.upper())]
+
+
+AXES = AxesType()
+
+
+@dataclass(frozen=True)
+class Flags:
+    """The convention switches as given on the command line (None: not given)."""
+
+    seq: str | None = None
+    in_seq: str | None = None
+    scalar_last: bool | None = None
+    degrees: bool | None = None
+    passive: bool | None = None
+
+
+def build_conventions(flags: Flags, in_name: str | None, out_name: str | None, in_axes: Axes | None,
+                      out_axes: Axes | None, **common) -> Conventions:
+    """The Conventions of one invocation: each side from its preset (SPEC §9),
+    flags given beside it winning, quatcli's defaults where neither says.
+    Rotations are re-expressed when both sides have axes and they differ."""
+
+    def side(name: str | None, seq_flag: str | None) -> dict:
+        p = preset(name) if name else None
+        pick = lambda flag, own, default: flag if flag is not None else (own if own is not None else default)  # noqa: E731
+        own_seq = p.euler if p else None
+        return dict(
+            seq=seq_flag or own_seq or "ZYX",
+            # A written angle order belongs to the preset's own sequence.
+            angle_order=p.angle_order if p and not seq_flag and own_seq else None,
+            scalar_last=pick(flags.scalar_last, p.scalar_last if p else None, False),
+            degrees=pick(flags.degrees, p.degrees if p else None, True),
+            passive=pick(flags.passive, p.passive if p else None, False),
+        ), (Axes.parse(p.axes) if p and p.axes else None)
+
+    out, out_own_axes = side(out_name, flags.seq)
+    inp, in_own_axes = side(in_name, flags.in_seq or flags.seq)
+    source, target = in_axes or in_own_axes, out_axes or out_own_axes
+    frame = None
+    if source is not None and target is not None and source != target:
+        try:
+            frame = FrameChange(source, target)
+        except ValueError as exc:
+            raise click.UsageError(str(exc)) from None
+    reading = Conventions(**inp, **common) if inp != out else None
+    return Conventions(**out, **common, in_seq=flags.in_seq, reading=reading, frame=frame)
 
 
 def to_option(default: str):
@@ -124,12 +192,29 @@ def shared_options(func=None, *, writes_rotations: bool = True):
 
     @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False),
                   help="Kind of bare numbers (default: 4 are a quat, 9 or 16 a matrix).")
-    @click.option("--seq", default="ZYX", show_default=True, type=SEQ_CHOICE, metavar="SEQ",
+    @click.option("--seq", type=SEQ_CHOICE, metavar="SEQ",
                   help="Euler sequence of output, and of input that names none: XYZ … ZYZ (12), "
-                       "UPPER = intrinsic (rotating axes), lower = extrinsic (fixed axes).")
+                       "UPPER = intrinsic (rotating axes), lower = extrinsic (fixed axes) [default: ZYX, "
+                       "or the convention's].")
     @click.option("--in-seq", type=SEQ_CHOICE, metavar="SEQ", help="Euler sequence of the input only.")
-    @click.option("--scalar-last", is_flag=True, help="Quaternions are x,y,z,w (ROS, scipy, Unity, Eigen), in and out.")
-    @click.option("--radians", is_flag=True, help="Angles in radians instead of degrees, in and out.")
+    @click.option("--scalar-last/--scalar-first", default=None,
+                  help="Quaternions are x,y,z,w (ROS, scipy, Unity, Eigen) or w,x,y,z, in and out "
+                       "[default: w,x,y,z, or the convention's].")
+    @click.option("--radians/--degrees", default=None,
+                  help="Angles in radians or degrees, in and out [default: degrees, or the convention's].")
+    @click.option("--passive/--active", default=None,
+                  help="Matrices transform coordinates (passive, the aerospace DCM: Rᵀ) or rotate points "
+                       "(active), in and out [default: active, or the convention's].")
+    @click.option("--convention", type=PRESET_CHOICE, metavar="NAME",
+                  help="Read and write as an ecosystem does: " + ", ".join(PRESET_NAMES) +
+                       " (quatcli conventions NAME shows one). Flags beside it win.")
+    @click.option("--in-convention", type=PRESET_CHOICE, metavar="NAME", help="The convention of the input only.")
+    @click.option("--out-convention", type=PRESET_CHOICE, metavar="NAME", help="The convention of the output only.")
+    @click.option("--in-axes", type=AXES, metavar="AXES",
+                  help="The input's axes, three of F/B L/R U/D (FLU, RUF, FRD), or WORLD/BODY (RFU/FLU).")
+    @click.option("--out-axes", type=AXES, metavar="AXES",
+                  help="The output's axes: rotations, points and tx,ty,tz are re-expressed in them when the input "
+                       "has axes too.")
     @canonical_option
     @click.option("--orthonormalize", is_flag=True, help="Project input matrices to the nearest rotation (SVD).")
     @click.option("--format", "fmt", type=click.Choice(FORMATS),
@@ -142,11 +227,15 @@ def shared_options(func=None, *, writes_rotations: bool = True):
     @click.option("--norm-tol", type=click.FloatRange(min=0), default=1e-6, show_default=True,
                   help="Warn when a quaternion's norm is off 1 by more than this (it is normalised either way).")
     @functools.wraps(func)
-    def wrapper(*args, source_kind, seq, in_seq, scalar_last, radians, orthonormalize, fmt,
-                precision, header, quiet, strict, norm_tol, no_canonical=False, **kwargs):
+    def wrapper(*args, source_kind, seq, in_seq, scalar_last, radians, passive, convention, in_convention,
+                out_convention, in_axes, out_axes, orthonormalize, fmt, precision, header, quiet, strict, norm_tol,
+                no_canonical=False, **kwargs):
+        flags = Flags(seq=seq, in_seq=in_seq, scalar_last=scalar_last, degrees=None if radians is None else not radians,
+                      passive=passive)
         settings = Settings(
-            conv=Conventions(seq=seq, in_seq=in_seq, degrees=not radians, scalar_last=scalar_last,
-                             canonical=not no_canonical, orthonormalize=orthonormalize, norm_tol=norm_tol),
+            conv=build_conventions(flags, in_convention or convention, out_convention or convention, in_axes,
+                                   out_axes, canonical=not no_canonical, orthonormalize=orthonormalize,
+                                   norm_tol=norm_tol),
             source_kind=source_kind.lower() if source_kind else None,
             fmt=fmt,
             precision=None if precision == "exact" else precision,

@@ -1,6 +1,7 @@
 import click
 import numpy as np
 
+from ..kinds import reframe_points
 from ..literal import LiteralError, parse_numbers
 from ..matrix import rotate_points
 from ..quaternion import InvalidRotationError, conjugate
@@ -32,7 +33,7 @@ def rotate(rotation, points, inverse, about, stream, settings):
     passed through) and a point x,y,z, which is turned by it.
     """
     reporter = Reporter(settings)
-    pivot = _pivot(about)
+    pivot = reframe_points(_pivot(about)[None], settings.conv)[0]
     if rotation is None or rotation == "-" or (not points and wants_stream([rotation], stream)):
         if points:
             raise click.UsageError("rows that carry their own rotation take no POINTS arguments")
@@ -43,6 +44,7 @@ def rotate(rotation, points, inverse, about, stream, settings):
         q = conjugate(q)
 
     def moved(p):
+        p = reframe_points(p, settings.conv)
         return [Block("points", ["x", "y", "z"], rotate_points(q, p - pivot) + pivot)]
 
     if wants_stream(points, stream, literal=parse_numbers, what="a point x,y,z"):
@@ -85,7 +87,7 @@ def _rotate_each_row(settings, reporter, stream, inverse: bool, pivot: np.ndarra
     from .streaming import quats_of, run_rows
 
     def step(layout, values):
-        p = finite_points(values[:, :3])
+        p = reframe_points(finite_points(values[:, :3]), settings.conv)
         q, warnings = quats_of(layout, values[:, 3:], settings.conv)
         if inverse:
             q = q * np.array([1.0, -1.0, -1.0, -1.0])

@@ -40,7 +40,7 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
         raise click.UsageError(str(exc)) from None
     try:
         reader = open_reader(stream or sys.stdin.buffer, line_buffered=options.line_buffered,
-                             no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.scalar_last)
+                             no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.inp.scalar_last)
         first = reader.start()
     except ValueError as exc:  # JSON that is no array or lines of objects
         raise DataError(f"{where(1).rsplit('line', 1)[0]}{exc}") from None
@@ -378,7 +378,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
 
     def step(layout, values):
         q, warnings = quats_of(layout, values, settings.conv)
-        translation = translation_of(layout, values)
+        translation = kinds.reframe_points(translation_of(layout, values), settings.conv)
         if transform is not None:
             q, translation = transform(q, translation)
         blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation)
@@ -536,6 +536,7 @@ def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tup
     same conversion the argument path uses."""
     first = 1 if layout.has_time else 0
     rotation = values[:, first:first + layout.rotation_width]
-    if layout.degrees is not None and layout.degrees != conv.degrees:
-        conv = replace(conv, degrees=layout.degrees)  # the header names the unit (Z1[rad])
+    if layout.degrees is not None and layout.degrees != conv.inp.degrees:
+        # The header names the unit (Z1[rad]).
+        conv = replace(conv, reading=replace(conv.inp, degrees=layout.degrees, reading=None, frame=None))
     return kinds.to_quat(layout.kind, rotation, conv, seq=layout.seq)

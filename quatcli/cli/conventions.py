@@ -1,0 +1,88 @@
+import click
+
+from ..frames import PRESET_NAMES, PRESETS, Preset, is_right_handed, preset as find_preset
+from ..table import FORMATS, Block
+from .options import PRESET_CHOICE, QuatcliCommand
+from .runtime import Settings, _no_color
+from ..kinds import Conventions
+
+
+@click.command(cls=QuatcliCommand, epilog="""\b
+Examples:
+  quatcli conventions
+  quatcli conventions unity
+  quatcli convert --in-convention unity --out-convention ros < unity_log.csv
+""")
+@click.argument("name", required=False, type=PRESET_CHOICE, metavar="[NAME]")
+@click.option("--format", "fmt", type=click.Choice(FORMATS),
+              help="Output format of the list [default: table on a terminal, csv otherwise].")
+def conventions(name, fmt):
+    """The conventions of the ecosystems rotations come from: each preset's
+    quaternion order, Euler sequence, unit, matrices and axes, and with
+    NAME, that preset's settings, the flags they stand for, and sources.
+
+    Use one with --convention NAME (both sides), --in-convention or
+    --out-convention; flags beside it win.
+    """
+    if name:
+        click.echo(describe(find_preset(name)), nl=False)
+        return
+    names = ["name", "quaternion", "euler", "unit", "matrices", "axes", "what"]
+    rows = [[p.name, p.quat_order or "-", p.euler_text() or "-", p.unit or "-",
+             "passive" if p.passive else "active", _axes_text(p.axes), p.summary] for p in PRESETS]
+    settings = Settings(conv=Conventions(), source_kind=None, fmt=fmt, precision=9, header=True, quiet=False,
+                        strict=False)
+    if settings.output_format == "table":
+        # Words, not numbers: a table whose cells wrap, never one record per preset.
+        from rich.console import Console
+        from rich.markup import escape
+        from rich.table import Table
+
+        table = Table(box=None, header_style="bold", pad_edge=False)
+        for column in names[:-1]:  # "what" is in `quatcli conventions NAME`
+            table.add_column(column, overflow="fold")
+        for row in rows:
+            table.add_row(*(escape(cell) for cell in row[:-1]))
+        Console(no_color=_no_color(), highlight=False).print(table)
+        return
+    from .runtime import emit
+
+    emit([Block("text", names, rows)], settings)
+
+
+def _axes_text(axes: str | None) -> str:
+    if axes is None:
+        return "-"
+    return axes + ("" if is_right_handed(axes.split("/")[0]) else " (left-handed)")
+
+
+def flags_of(p: Preset) -> list[str]:
+    """The flags a preset stands for (what it sets, written as flags)."""
+    flags = []
+    if p.scalar_last is not None:
+        flags.append("--scalar-last" if p.scalar_last else "--scalar-first")
+    if p.euler:
+        flags.append(f"--seq {p.euler}" + (f" (angles written {','.join(p.angle_order)})" if p.angle_order else ""))
+    if p.degrees is not None:
+        flags.append("--degrees" if p.degrees else "--radians")
+    flags.append("--passive" if p.passive else "--active")
+    if p.axes:
+        flags.append(f"--in-axes/--out-axes {p.axes}")
+    return flags
+
+
+def describe(p: Preset) -> str:
+    lines = [f"{p.name}: {p.summary}", ""]
+    fields = [("quaternion", p.quat_order or "not fixed (quatcli's w,x,y,z)"),
+              ("euler", p.euler_text() or "not fixed (quatcli's ZYX, or --seq)"),
+              ("unit", p.unit or "not fixed (degrees)"),
+              ("matrices", "passive (transform coordinates: Rᵀ)" if p.passive else "active (rotate points)"),
+              ("axes", _axes_text(p.axes) if p.axes else "none: nothing is re-expressed")]
+    width = max(len(k) for k, _ in fields)
+    lines += [f"  {k.ljust(width)}  {v}" for k, v in fields]
+    lines += ["", "  as flags: " + " ".join(flags_of(p)), "", "sources:"]
+    lines += [f"  {topic}: {text}" for topic, text in p.sources]
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["conventions", "PRESET_NAMES"]

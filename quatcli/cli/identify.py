@@ -1,0 +1,114 @@
+import re
+
+import click
+import numpy as np
+
+from ..kinds import Conventions
+from ..literal import LiteralError, parse_numbers
+from ..table import FORMATS, Block
+from .options import QuatcliCommand
+from .runtime import DataError, ExitStatus, Settings, emit
+
+_BRACKETS = str.maketrans({c: " " for c in "[](){}"})
+
+
+#: Numbers written without decimals ("90", scipy's "1.") are taken as this
+#: precise: a person who types 90 means 90, and a program that prints floats
+#: prints decimals where it has them.
+WHOLE_NUMBER_DECIMALS = 6
+
+
+def printed_decimals(text: str) -> int:
+    """The most decimals any number of ``text`` is written with
+    (``1.5e-3`` has 4): the precision the writer printed at;
+    :data:`WHOLE_NUMBER_DECIMALS` when all are whole numbers."""
+    most = 0
+    for field in re.split(r"[\s,]+", text.translate(_BRACKETS).strip(" ,")):
+        mantissa, _, exponent = field.lower().partition("e")
+        decimals = len(mantissa.partition(".")[2])
+        try:
+            decimals -= int(exponent) if exponent else 0
+        except ValueError:
+            pass
+        most = max(most, decimals)
+    return most if most > 0 else WHOLE_NUMBER_DECIMALS
+
+
+@click.command(cls=QuatcliCommand, epilog="""\b
+Examples:
+  quatcli identify "0 0 0.7071068 0.7071068" "0,0,90"
+  quatcli identify "[0.3536, 0.1464, 0.3536, 0.8536]" "45, 0, 45" "0.7854 0 0.7854"
+  quatcli identify 1,0,0,0,0,-1,0,1,0 "90 0 0" --tol 0.01
+""")
+@click.argument("texts", nargs=-1, required=True, metavar="TEXT TEXT…")
+@click.option("--tol", type=click.FloatRange(min=0), metavar="ANGLE",
+              help="Readings agree within this angle (degrees, radians with --radians) [default: what the "
+                   "printed digits allow].")
+@click.option("--radians", is_flag=True, help="--tol and the residuals in radians.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS),
+              help="Output format [default: table on a terminal, csv otherwise].")
+def identify(texts, tol, radians, fmt):
+    """Which conventions make TEXTs the same rotation.
+
+    Each TEXT is bare numbers as some program printed them: 4 a quaternion
+    (w,x,y,z or x,y,z,w), 3 Euler angles (any of the 24 conventions, degrees
+    or radians, or a preset's written order such as Unity's) or a rotation
+    vector, 9 a matrix (active or passive). Prints every reading under which
+    they all agree, best first, with the largest angle between them and the
+    presets that read each text that way. Exit 1 when none does.
+    """
+    from ..identify import identify as find
+
+    if len(texts) < 2:
+        raise click.UsageError("identify compares two or more TEXTs: the same rotation written different ways")
+    parsed = []
+    for n, text in enumerate(texts, start=1):
+        try:
+            numbers = parse_numbers(text)
+        except LiteralError as exc:
+            raise click.BadParameter(str(exc), param_hint=f"TEXT {n}") from None
+        if len(numbers) not in (3, 4, 9):
+            raise click.BadParameter(f"expected 3, 4 or 9 numbers, found {len(numbers)} in {text.strip()!r}",
+                                     param_hint=f"TEXT {n}")
+        if not np.isfinite(numbers).all():
+            raise click.BadParameter(f"expected finite numbers, found {text.strip()!r}", param_hint=f"TEXT {n}")
+        parsed.append((numbers, printed_decimals(text)))
+    limit = None if tol is None else (tol if radians else np.radians(tol))
+    matches = find(parsed, tol=limit)
+    if not matches:
+        raise DataError("no reading makes these the same rotation"
+                        + ("" if tol is not None else " within what their digits allow (--tol widens it)"))
+    residual = np.array([[m.residual] for m in matches])
+    names = ["rank", "residual" if not radians else "residual[rad]"]
+    for n in range(1, len(texts) + 1):
+        names += [f"reading {n}", f"presets {n}"]
+    rows = [[str(i)] for i in range(1, len(matches) + 1)]
+    readings = [sum(([r.label, " ".join(r.presets()) or "-"] for r in m.readings), []) for m in matches]
+    settings = Settings(conv=Conventions(), source_kind=None, fmt=fmt, precision=6, header=True, quiet=False,
+                        strict=False)
+    if settings.output_format == "table":
+        # Words more than numbers: one wrapped line a match, never a record each.
+        from rich.console import Console
+        from rich.markup import escape
+        from rich.table import Table
+
+        from .runtime import _no_color
+
+        unit = " rad" if radians else "°"
+        table = Table(box=None, header_style="bold", pad_edge=False)
+        table.add_column("#", justify="right")
+        table.add_column("residual", justify="right")
+        for n in range(1, len(texts) + 1):
+            table.add_column(f"text {n} read as", overflow="fold")
+        for i, m in enumerate(matches, start=1):
+            value = m.residual if radians else np.degrees(m.residual)
+            table.add_row(str(i), f"{value:.3g}{unit}",
+                          *(escape(r.label + (f" [{' '.join(r.presets())}]" if r.presets() else ""))
+                            for r in m.readings))
+        Console(no_color=_no_color(), highlight=False).print(table)
+        return
+    emit([Block("text", names[:1], rows), Block("residual", names[1:2], residual if radians else np.degrees(residual)),
+          Block("text", names[2:], readings)], settings)
+
+
+__all__ = ["identify", "ExitStatus"]

@@ -1,0 +1,161 @@
+"""Which conventions make several texts of numbers the same rotation.
+
+"scipy gives me different numbers than Unity": given the same rotation
+written two (or more) ways, list every reading of each (quaternion in either
+order; Euler angles in each of the 24 conventions, degrees or radians, or in
+a preset's own written order; a rotation vector; a matrix, active or
+passive) under which they all agree, best first (SPEC §9).
+
+Each reading carries the error its printed digits allow: numbers written
+with d decimals are off by at most e = ½·10⁻ᵈ each, which moves the
+rotation by at most 4e radians for a quaternion, 3e for a matrix, 3e (in the
+angles' unit) for Euler angles and 2e for a rotation vector. Two readings
+agree when their rotations are within the sum of their errors (or within
+``tol`` when it is given).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .axisangle import quat_from_rotvec
+from .euler import SEQUENCES, quat_from_euler
+from .frames import PRESETS, Preset
+from .kinds import written_order
+from .matrix import quat_from_matrix
+from .quaternion import FloatArray, from_scalar_last, unit_distance
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One way of reading a text's numbers: the rotation it gives and the
+    error (radians) the printed digits allow."""
+
+    kind: str  # quat, euler, rotvec, matrix
+    q: FloatArray
+    error: float
+    scalar_last: bool = False
+    seq: str = ""
+    order: str = ""
+    degrees: bool = True
+    passive: bool = False
+
+    @property
+    def label(self) -> str:
+        unit = "degrees" if self.degrees else "radians"
+        if self.kind == "quat":
+            return "quaternion " + ("x,y,z,w" if self.scalar_last else "w,x,y,z")
+        if self.kind == "euler":
+            kind = "intrinsic" if self.seq.isupper() else "extrinsic"
+            written = f" written {','.join(self.order)}" if self.order else ""
+            return f"euler {self.seq} ({kind}){written}, {unit}"
+        if self.kind == "rotvec":
+            return f"rotation vector, {unit}"
+        return "matrix, " + ("passive" if self.passive else "active")
+
+    def presets(self) -> list[str]:
+        """The presets that read these numbers this way."""
+        return [p.name for p in PRESETS if _reads(p, self)]
+
+
+def _reads(p: Preset, r: Reading) -> bool:
+    if r.kind == "quat":
+        return p.scalar_last is not None and p.scalar_last == r.scalar_last
+    if r.kind == "euler":
+        own_order = written_order(p.euler, p.angle_order) if p.euler else None
+        return (p.euler == r.seq and p.degrees == r.degrees
+                and (own_order is not None) == bool(r.order) and (not r.order or p.angle_order == r.order))
+    if r.kind == "rotvec":
+        return p.degrees == r.degrees and p.name in ("quatcli", "scipy", "opencv")
+    return p.passive == r.passive
+
+
+def printed_error(decimals: int) -> float:
+    """How far a number written with this many decimals may be from its value."""
+    return 0.5 * 10.0 ** (-decimals)
+
+
+def readings(numbers: ArrayLike, decimals: int) -> list[Reading]:
+    """Every reading of 3, 4 or 9 numbers written with ``decimals`` decimals
+    (the most any of them shows). Quaternions must be unit and matrices
+    rotations to within what the digits allow; others are dropped."""
+    v = np.asarray(numbers, dtype=np.float64).reshape(-1)
+    e = printed_error(decimals)
+    out: list[Reading] = []
+    if len(v) == 4:
+        if abs(np.linalg.norm(v) - 1.0) <= 2 * e + 1e-12:
+            for scalar_last in (False, True):
+                q = from_scalar_last(v) if scalar_last else v
+                out.append(Reading("quat", q / np.linalg.norm(q), 4 * e, scalar_last=scalar_last))
+    elif len(v) == 3:
+        for degrees in (True, False):
+            unit_error = np.radians(e) if degrees else e
+            for seq in SEQUENCES:
+                out.append(Reading("euler", quat_from_euler(v, seq=seq, degrees=degrees), 3 * unit_error,
+                                   seq=seq, degrees=degrees))
+            for p in PRESETS:  # a preset's own written order (Unity's x,y,z of z-x-y)
+                perm = written_order(p.euler, p.angle_order) if p.euler else None
+                if perm and not any(r.seq == p.euler and r.order == p.angle_order and r.degrees == degrees
+                                    for r in out):
+                    angles = v[np.argsort(perm)]
+                    out.append(Reading("euler", quat_from_euler(angles, seq=p.euler, degrees=degrees),
+                                       3 * unit_error, seq=p.euler, order=p.angle_order, degrees=degrees))
+            out.append(Reading("rotvec", quat_from_rotvec(v, degrees=degrees), 2 * unit_error, degrees=degrees))
+    elif len(v) == 9:
+        m = v.reshape(3, 3)
+        if np.max(np.abs(m @ m.T - np.eye(3))) <= 6 * e + 1e-12 and np.linalg.det(m) > 0:
+            for passive in (False, True):
+                from .matrix import nearest_rotation
+
+                r = nearest_rotation(m.T if passive else m)
+                out.append(Reading("matrix", quat_from_matrix(r), 3 * e, passive=passive))
+    else:
+        raise ValueError(f"Expected 3 numbers (Euler angles, a rotation vector), 4 (a quaternion) or 9 "
+                         f"(a matrix), got {len(v)}")
+    return out
+
+
+@dataclass(frozen=True)
+class Match:
+    """Readings, one a text, under which the texts are one rotation; the
+    residual is the largest angle (radians) between any two of them."""
+
+    readings: tuple[Reading, ...]
+    residual: float
+
+
+def identify(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None) -> list[Match]:
+    """Every combination of readings (one for each ``(numbers, decimals)``)
+    that gives one rotation, best first: smallest residual, then the most
+    presets that read the texts so. ``tol`` (radians) replaces the
+    printed digits' errors.
+
+    >>> import numpy as np
+    >>> s = np.sqrt(0.5)
+    >>> best = identify([([0, 0, s, s], 9), ([0, 0, 90], 0)])[0]
+    >>> [r.label for r in best.readings][:1], best.residual < 1e-9
+    (['quaternion x,y,z,w'], True)
+    """
+    if len(texts) < 2:
+        raise ValueError(f"Expected at least two texts to compare, got {len(texts)}")
+    options = [readings(numbers, decimals) for numbers, decimals in texts]
+    combos: list[tuple[Reading, ...]] = [(r,) for r in options[0]]
+    for later in options[1:]:
+        grown = []
+        for combo in combos:
+            for r in later:
+                if all(_agree(a, r, tol) for a in combo):
+                    grown.append(combo + (r,))
+        combos = grown
+    matches = [Match(c, max(float(unit_distance(a.q, b.q)) for a, b in itertools.combinations(c, 2)))
+               for c in combos]
+    return sorted(matches, key=lambda m: (round(m.residual, 12), -sum(bool(r.presets()) for r in m.readings)))
+
+
+def _agree(a: Reading, b: Reading, tol: float | None) -> bool:
+    limit = tol if tol is not None else a.error + b.error + 1e-12
+    return float(unit_distance(a.q, b.q)) <= limit
