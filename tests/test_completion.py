@@ -43,6 +43,11 @@ def completed_line(typed: str) -> str:
     ("quatcli convert --to mat", "quatcli convert --to matrix"),
     ("quatcli convert --to quat,rot", "quatcli convert --to quat,rotvec"),
     (f"quatcli euler {ROOT}/examples/fli", f"quatcli euler {ROOT}/examples/flight.csv"),
+    ("quatcli convert --in-convention un", "quatcli convert --in-convention un"),   # unity, unreal
+    ("quatcli convert --out-convention ro", "quatcli convert --out-convention ros"),
+    ("quatcli conventions aero", "quatcli conventions aerospace"),
+    ("quatcli iden", "quatcli identify"),
+    ("quatcli slerp --method spl", "quatcli slerp --method spline"),
 ])
 def test_bash_completes_kinds_and_sequences(typed, expected):
     assert completed_line(typed) == expected
@@ -56,3 +61,12 @@ def test_completer_offers_kinds_then_sequences():
     assert values(["euler"], "e:ZY") == {"e:ZYX:", "e:ZYZ:"}
     assert values(["compose", "--before"], "m") == {"m:", "matrix:"}
     assert values(["convert"], "q:1,0") == set()
+
+
+def test_completer_offers_presets_axes_and_methods():
+    complete = ShellComplete(cli, {}, "quatcli", "_QUATCLI_COMPLETE")
+    values = lambda args, word: {c.value for c in complete.get_completions(args, word)}  # noqa: E731
+    assert values(["convert", "--convention"], "u") == {"unity", "unreal"}
+    assert values(["convert", "--in-axes"], "F") == {"FLU", "FRD", "FRU", "FRD/FRD"}
+    assert values(["slerp", "--method"], "s") == {"slerp", "squad", "spline"}
+    assert values([], "con") == {"convert", "conventions"}

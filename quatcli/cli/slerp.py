@@ -363,4 +363,11 @@ class KeyframeSteps:
             raise InvalidRotationError.where(bad, describe)
         q, warnings = self.quats_of(layout, values, self.conv)
         extras = values[:, 1 + layout.rotation_width:]
+        if self.conv.frame is not None and layout.header:
+            # A keyframe's tx,ty,tz live in the world axes: they turn with them (SPEC §9).
+            names = [layout.header[c].strip().lower() for c in layout.extras]
+            if all(n in names for n in ("tx", "ty", "tz")):
+                at = [names.index(n) for n in ("tx", "ty", "tz")]
+                extras = extras.copy()
+                extras[:, at] = self.conv.frame.points(extras[:, at])
         return [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)], warnings

@@ -374,7 +374,9 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     asked representations: the stream form of convert and compose.
     ``transform(q, translation)`` returns both (translation None when the
     rows carry none)."""
-    options.wants_translation = "pose" in targets
+    # A translation is read (not passed through) for a pose, and whenever axes
+    # change: tx,ty,tz then turn with the rotation (SPEC §9).
+    options.wants_translation = "pose" in targets or settings.conv.frame is not None
 
     def step(layout, values):
         q, warnings = quats_of(layout, values, settings.conv)
