@@ -57,7 +57,9 @@ OPTIONS = [
     ["--no-canonical"], ["--format", "json"], ["--format", "jsonl"], ["--format", "plain"], ["--format", "tsv"],
     ["--format", "yaml"], ["--precision", "exact"], ["--precision", "3"], ["--precision", "-1"], ["--strict"],
     ["--quiet"], ["--seq", "zxz"], ["--seq", "QQQ"], ["--from", "euler"], ["--from", "rotvec"], ["--from", "nope"],
-    ["--orthonormalize"], ["--header"], ["--bogus-option"],
+    ["--orthonormalize"], ["--header"], ["--bogus-option"], ["--convention", "unity"],
+    ["--in-convention", "aerospace", "--out-convention", "ros"], ["--in-axes", "RUF", "--out-axes", "FLU"],
+    ["--in-axes", "FRD/FRD", "--out-axes", "RFU/FLU"], ["--in-axes", "XYZ"], ["--passive"], ["--degrees"],
 ]
 
 
@@ -86,6 +88,13 @@ def test_distance_and_mean_arguments(literals, options):
     check(CliRunner().invoke(cli, ["distance", *literals, *options]))
     mean_options = [] if options == ["--summary"] else options
     check(CliRunner().invoke(cli, ["mean", *literals, *mean_options]))
+
+
+@FUZZ
+@given(st.lists(st.lists(NUMBERS.map(number_text), min_size=0, max_size=10).map(",".join), min_size=0, max_size=4),
+       st.sampled_from([[], ["--tol", "1"], ["--tol", "-1"], ["--radians"], ["--format", "json"]]))
+def test_identify_arguments(texts, options):
+    check(CliRunner().invoke(cli, ["identify", *texts, *options]))
 
 
 @FUZZ
@@ -150,7 +159,12 @@ COMMANDS = [["convert"], ["convert", "--to", "euler"], ["compose", "--before", "
             ["convert", "--to", "pose"], ["convert", "--delimiter", ";"], ["rotate"], ["distance", "identity"],
             ["distance", "identity", "--summary"], ["mean"], ["align"], ["euler", "--no-header"],
             ["slerp", "--fps", "3", "--rates", "body"], ["slerp", "--step", "0.5", "--start", "-1", "--end", "9",
-                                                         "--extrapolate", "hold", "--rates", "world"]]
+                                                         "--extrapolate", "hold", "--rates", "world"],
+            ["slerp", "--fps", "2", "--method", "squad", "--rates", "body"],
+            ["slerp", "--fps", "2", "--method", "spline", "--rates", "world"],
+            ["slerp", "--at", "0.5,1", "--method", "nlerp"],
+            ["convert", "--in-convention", "unity", "--out-convention", "ros"],
+            ["rotate", "aa:0,0,1,90", "--in-axes", "RDF", "--out-axes", "FLU"]]
 #: Commands that write one row for all rows (no per-row accounting to check).
 SUMMARIES = ("mean", "align")
 
