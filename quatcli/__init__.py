@@ -16,6 +16,7 @@ from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rot
 from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
 from .interpolate import ambiguous, nlerp, opposite, resample, slerp
 from .keyframes import Keyframes, interpolate_keyframes
+from . import frames  # noqa: E402  presets and axes: quatcli.frames.PRESETS, FrameChange
 from .measures import align, cumulative, delta, mean, random, spread
 from .matrix import (
     check_matrix,

@@ -349,3 +349,13 @@ def test_identify_tolerance_comes_from_the_digits():
     assert not [m for m in identify([(np.array(fine.split(","), dtype=float), 8), (np.array([10.0, 20, 30.5]), 6)])
                 if m.readings[1].seq == "ZYX" and m.readings[1].degrees]
     assert readings([1, 0, 0], 6)  # 3 numbers read many ways
+
+
+def test_blender_to_gltf_is_the_exporters_axis_matrix_and_unreal_to_ros_flips_y():
+    """glTF exporter: [[1,0,0],[0,0,1],[0,−1,0]] (atteneder's gist of Blender's
+    io_scene_gltf2); carla ros-bridge transforms.py: Unreal to ROS is y ↦ −y."""
+    np.testing.assert_array_equal(change_matrix(preset("blender").axes, preset("gltf").axes),
+                                  [[1, 0, 0], [0, 0, 1], [0, -1, 0]])
+    out = values("rotate", "--in-convention", "unreal", "--out-convention", "ros", "--scalar-first", "identity",
+                 "1,2,3")
+    np.testing.assert_array_equal(out, [[1, -2, 3]])
