@@ -2,7 +2,8 @@
 the script a user would write, paired whole-process runs (medians of the
 rounds), and peak RSS as the grid grows (issue 10).
 
-1. 1e4 keys (uneven times, t,x,y,z,qw,qx,qy,qz) → 1e6 samples at --fps 100.
+1. 1e4 keys (uneven times stamped to the millisecond, t,x,y,z,qw,qx,qy,qz) →
+   1e6 samples at --fps 100.
    The script for each method: loadtxt, the rotation interpolant
    (scipy's Slerp, RotationSpline; numpy-quaternion's squad; nlerp has none,
    so Slerp stands in), the positions (np.interp, CubicHermiteSpline,
@@ -65,9 +66,11 @@ def run(argv: list[str]) -> tuple[float, float]:
         return wall, int(open(report.name).read().split()[-1]) / 1024
 
 
-def write_keys(path: Path, n: int) -> None:
+def write_keys(path: Path, n: int, *, stamps: bool = True) -> None:
     rng = np.random.default_rng(0)
     t = np.cumsum(rng.uniform(0.5, 1.5, n))
+    if stamps:
+        t = np.round(t, 3)  # uneven, stamped to the millisecond as recorders do
     q = rng.normal(size=(n, 4)) * 0.3 + np.array([1.0, 0, 0, 0])
     q = np.cumsum(q, axis=0)  # a wandering path, not random jumps
     q /= np.linalg.norm(q, axis=1, keepdims=True)
@@ -97,6 +100,17 @@ def main() -> None:
             label = f"`--method {method}`" + (" `--rates body`" if rates else "")
             print(f"| {label} | {a:.2f} s | {b:.2f} s | {a / b:.2f}× | {max(m for _, m in ours):.0f} MiB "
                   f"| {max(m for _, m in theirs):.0f} MiB |")
+        # Key times with all 17 digits: the grid's times have no short decimal form,
+        # and each is spelled by repr (the one column quatcli formats per value).
+        raw = tmp / "raw.csv"
+        write_keys(raw, 10_000, stamps=False)
+        ours, theirs = [], []
+        for _ in range(rounds):
+            ours.append(run([quatcli, "slerp", "--fps", "100", "--method", "spline", "--rates", "body", str(raw)]))
+            theirs.append(run([sys.executable, str(tmp / "script.py"), str(raw), "spline"]))
+        a, b = statistics.median(w for w, _ in ours), statistics.median(w for w, _ in theirs)
+        print(f"| `--method spline` `--rates body`, 17-digit key times | {a:.2f} s | {b:.2f} s | {a / b:.2f}× "
+              f"| {max(m for _, m in ours):.0f} MiB | {max(m for _, m in theirs):.0f} MiB |")
         print("\n| samples over 1e4 keys | `--method slerp` RSS | `--method spline` RSS | spline wall |")
         print("|---:|---:|---:|---:|")
         for fps in (10, 100, 1000):

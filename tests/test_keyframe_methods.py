@@ -353,3 +353,27 @@ def test_cli_names_the_keyframe_where_squad_has_a_corner():
     assert squad.exit_code == 0
     assert "line 4: squad's angular rate jumps" in squad.stderr and squad.stderr.count("warning") == 1
     assert run("slerp", "--fps", "10", "--method", "spline", input=text).stderr == ""
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_workers_write_what_one_process_writes(method, tmp_path):
+    """Long grids are computed and rendered by worker processes: the same
+    bytes on stdout and the same warnings, in the same order (keys that pass
+    near gimbal lock make warnings in many blocks)."""
+    import os
+    import subprocess
+    import sys
+
+    t = np.arange(6.0) * 10
+    q = quatcli.quat_from_euler([[0, 0, 0], [40, 89.9, 0], [80, 0, 10], [120, -89.95, 0], [160, 10, 0], [0, 0, 0]])
+    path = tmp_path / "keys.csv"
+    path.write_text(keyframe_csv(t, q, np.arange(18.0).reshape(6, 3)))
+    outs = []
+    for workers in ("1", "2"):
+        outs.append(subprocess.run([sys.executable, "-m", "quatcli", "slerp", "--fps", "2000", "--method", method,
+                                    "--to", "euler", "--rates", "world", str(path)], capture_output=True,
+                                   env={**os.environ, "QUATCLI_WORKERS": workers}, timeout=120))
+    assert outs[0].returncode == outs[1].returncode == 0
+    assert outs[0].stdout.count(b"\n") == 50 * 2000 + 2
+    assert outs[0].stdout == outs[1].stdout
+    assert outs[0].stderr == outs[1].stderr and b"gimbal" in outs[0].stderr

@@ -1,3 +1,6 @@
+import sys
+from collections import deque
+
 import click
 import numpy as np
 
@@ -14,6 +17,44 @@ from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rota
 #: The most samples computed and written at once: the grid streams in
 #: blocks this size, so memory is flat however many samples lie between keys.
 SAMPLE_BLOCK = 16384
+
+#: Grids of at least this many blocks are computed and rendered by worker
+#: processes (rendering text is most of the cost), written in order.
+PARALLEL_FROM = 4
+
+
+def in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
+    """``work(task)`` → (rendered bytes, [(where, note)]) for each task, on
+    forked workers, written and reported in task order: the output is what
+    one process would write."""
+    from .parallel import WorkerPool
+
+    writer.out.flush()
+    sys.stderr.flush()
+    pool = WorkerPool(workers, work)
+    finished = False
+    try:
+        tasks = iter(tasks)
+        pending: deque[int] = deque()
+        for worker in range(workers):
+            task = next(tasks, None)
+            if task is None:
+                break
+            pool.submit(worker, task)
+            pending.append(worker)
+        while pending:
+            worker = pending.popleft()
+            rendered, notes = pool.result(worker)
+            task = next(tasks, None)
+            if task is not None:  # keep the worker busy while this result is written
+                pool.submit(worker, task)
+                pending.append(worker)
+            for where, note in notes:
+                reporter.note(where, note)
+            writer.write_rendered(rendered)
+        finished = True
+    finally:
+        pool.close(kill=not finished)
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -197,7 +238,8 @@ class Keys:
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
                      step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
-    from .streaming import evaluated
+    from .parallel import workers_wanted
+    from .streaming import STATELESS_FORMATS, evaluated, render_rows
 
     conv = settings.conv
     steps = KeyframeSteps(conv)
@@ -215,13 +257,11 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     text_names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     at_text = layout.insert_at
 
-    def emit(times, path: Keyframes, keys: Keys):
-        if not len(times):
-            return
+    def sample_blocks(times, path: Keyframes, keys: Keys):
+        """The output blocks of samples at ``times``, and their warnings: pure,
+        so a worker process can make them."""
         q, numbers = path.sample(times)
         blocks, notes = representation_blocks(q, targets, conv, hemisphere)
-        for note in notes:
-            reporter.note(f"time {time_text(times[note.row])}", note)
         out = [Block("time", ["time"], times[:, None]), *blocks]
         if rates:
             omega = path.rates(times, frame=rates)
@@ -233,6 +273,14 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             before = Block("text", text_names[:at_text], [r[:at_text] for r in text])
             after = Block("text", text_names[at_text:], [r[at_text:] for r in text])
             out = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+        return out, [(f"time {time_text(times[n.row])}", n) for n in notes]
+
+    def emit(times, path: Keyframes, keys: Keys):
+        if not len(times):
+            return
+        out, notes = sample_blocks(times, path, keys)
+        for where, note in notes:
+            reporter.note(where, note)
         writer.write(out)
 
     grid_start, grid_end = bounds
@@ -245,14 +293,27 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if next_sample >= stop:
             return
         path = path or seg.path(method, long_path)
-        for first in range(next_sample, stop, SAMPLE_BLOCK):
-            times = grid.times(first, min(first + SAMPLE_BLOCK, stop))
+
+        def grid_times(first, last):
+            times = grid.times(first, last)
             # A sample within rounding of the key is the key, at the key's own time
             # (samples further past it are --extrapolate hold's, and keep theirs).
             # Grid times lie in the segment up to rounding (the last key's own
             # sample may sit an ulp before it): the path holds, never refuses, those.
-            times = np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
-            emit(times, path, seg)
+            return np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
+
+        ranges = [(first, min(first + SAMPLE_BLOCK, stop)) for first in range(next_sample, stop, SAMPLE_BLOCK)]
+        if len(ranges) >= PARALLEL_FROM and hemisphere is None and writer.fmt in STATELESS_FORMATS \
+                and workers_wanted() > 1:
+            def work(span):
+                times = grid_times(*span)
+                out, notes = sample_blocks(times, path, seg)
+                return render_rows(out, writer.fmt, writer.precision, writer.delimiter), notes
+
+            in_order(ranges, work, workers_wanted(), writer, reporter)
+        else:
+            for first, last in ranges:
+                emit(grid_times(first, last), path, seg)
         next_sample = max(next_sample, stop)
 
     for result in evaluated(reader, layout, accounting, steps, settings):
