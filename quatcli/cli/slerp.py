@@ -302,9 +302,10 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             # sample may sit an ulp before it): the path holds, never refuses, those.
             return np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
 
-        ranges = [(first, min(first + SAMPLE_BLOCK, stop)) for first in range(next_sample, stop, SAMPLE_BLOCK)]
-        if len(ranges) >= PARALLEL_FROM and hemisphere is None and writer.fmt in STATELESS_FORMATS \
-                and workers_wanted() > 1:
+        # Lazily: a grid may hold a trillion samples, and stream until the pipe closes.
+        ranges = ((first, min(first + SAMPLE_BLOCK, stop)) for first in range(next_sample, stop, SAMPLE_BLOCK))
+        if stop - next_sample >= PARALLEL_FROM * SAMPLE_BLOCK and hemisphere is None \
+                and writer.fmt in STATELESS_FORMATS and workers_wanted() > 1:
             def work(span):
                 times = grid_times(*span)
                 out, notes = sample_blocks(times, path, seg)
