@@ -18,13 +18,13 @@ from __future__ import annotations
 
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+
+from common import run  # noqa: E402  (benchmarks run as scripts from this folder)
 
 SCRIPT = """
 import sys
@@ -55,15 +55,6 @@ else:
 np.savetxt(sys.stdout, np.column_stack((s, q, rates, p)), fmt="%.9f", delimiter=",")
 """
 
-
-def run(argv: list[str]) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process, as GNU time reports it."""
-    with tempfile.NamedTemporaryFile() as report:
-        start = time.perf_counter()
-        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report.name, *argv], check=True,
-                       stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
-        wall = time.perf_counter() - start
-        return wall, int(open(report.name).read().split()[-1]) / 1024
 
 
 def write_keys(path: Path, n: int, *, stamps: bool = True) -> None:

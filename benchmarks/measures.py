@@ -16,20 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-
-
-def run(argv: list[str], stdin=None) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process, as GNU time reports
-    it for the process itself (a fork of this one would count our pages)."""
-    import subprocess
-    import time
-
-    with tempfile.NamedTemporaryFile() as report:
-        start = time.perf_counter()
-        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report.name, *argv], check=True,
-                       stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
-        wall = time.perf_counter() - start
-        return wall, int(open(report.name).read().split()[-1]) / 1024
+from common import run  # noqa: E402  (benchmarks run as scripts from this folder)
 
 DISTANCE = """
 import sys
@@ -87,8 +74,8 @@ def main() -> None:
         for task, (ours_cmd, theirs_cmd) in cases.items():
             ours, theirs = [], []
             for _ in range(rounds):
-                ours.append(run(ours_cmd, None))
-                theirs.append(run(theirs_cmd, None))
+                ours.append(run(ours_cmd))
+                theirs.append(run(theirs_cmd))
             t_ours = statistics.median(t for t, _ in ours)
             t_theirs = statistics.median(t for t, _ in theirs)
             print(f"| {task} | {t_ours:.2f} s | {max(m for _, m in ours):.0f} MiB | {t_theirs:.2f} s | "
@@ -97,8 +84,8 @@ def main() -> None:
         write(small, 100_000, seed=2)
         print("\n| rows | `quatcli mean` peak RSS | `distance --against` peak RSS |\n|---:|---:|---:|")
         for path, n in ((small, 100_000), (est, 1_000_000)):
-            print(f"| {n:,} | {run([quatcli, 'mean', str(path)], None)[1]:.0f} MiB | "
-                  f"{run([quatcli, 'distance', '--against', str(path), str(path)], None)[1]:.0f} MiB |")
+            print(f"| {n:,} | {run([quatcli, 'mean', str(path)])[1]:.0f} MiB | "
+                  f"{run([quatcli, 'distance', '--against', str(path), str(path)])[1]:.0f} MiB |")
     finally:
         shutil.rmtree(tmp)
 

@@ -1,10 +1,11 @@
 import click
 
-from ..frames import PRESET_NAMES, PRESETS, Preset, is_right_handed, preset as find_preset
+from ..frames import PRESETS, Preset, is_right_handed
+from ..frames import preset as find_preset
+from ..kinds import Conventions
 from ..table import FORMATS, Block
 from .options import PRESET_CHOICE, QuatcliCommand
 from .runtime import Settings, _no_color
-from ..kinds import Conventions
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -83,6 +84,3 @@ def describe(p: Preset) -> str:
     lines += ["", "  as flags: " + " ".join(flags_of(p)), "", "sources:"]
     lines += [f"  {topic}: {text}" for topic, text in p.sources]
     return "\n".join(lines) + "\n"
-
-
-__all__ = ["conventions", "PRESET_NAMES"]

@@ -7,7 +7,7 @@ from ..kinds import Conventions
 from ..literal import LiteralError, parse_numbers
 from ..table import FORMATS, Block
 from .options import QuatcliCommand
-from .runtime import DataError, ExitStatus, Settings, emit
+from .runtime import DataError, Settings, emit
 
 _BRACKETS = str.maketrans({c: " " for c in "[](){}"})
 
@@ -109,6 +109,3 @@ def identify(texts, tol, radians, fmt):
         return
     emit([Block("text", names[:1], rows), Block("residual", names[1:2], residual if radians else np.degrees(residual)),
           Block("text", names[2:], readings)], settings)
-
-
-__all__ = ["identify", "ExitStatus"]

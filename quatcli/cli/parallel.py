@@ -19,7 +19,8 @@ import os
 import pickle
 import signal
 import struct
-from collections.abc import Callable
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator
 
 _HEADER = struct.Struct("<Q")
 
@@ -121,6 +122,35 @@ class WorkerPool:
             except ChildProcessError:
                 pass
         self.workers = []
+
+
+def in_order(tasks: Iterable, work: Callable, workers: int) -> Iterator:
+    """``work(task)`` for each task, computed on ``workers`` forked processes
+    and yielded in task order, each worker kept busy while the caller uses
+    the result before. Close the generator (``contextlib.closing``) so that
+    the workers are stopped when the caller leaves early."""
+    pool = WorkerPool(workers, work)
+    finished = False
+    try:
+        tasks = iter(tasks)
+        pending: deque[int] = deque()
+        for worker in range(workers):
+            task = next(tasks, None)
+            if task is None:
+                break
+            pool.submit(worker, task)
+            pending.append(worker)
+        while pending:
+            worker = pending.popleft()
+            value = pool.result(worker)
+            task = next(tasks, None)
+            if task is not None:
+                pool.submit(worker, task)
+                pending.append(worker)
+            yield value
+        finished = True
+    finally:
+        pool.close(kill=not finished)
 
 
 def _serve(task_fd: int, result_fd: int, work: Callable) -> None:

@@ -1,5 +1,4 @@
 import sys
-from collections import deque
 
 import click
 import numpy as np
@@ -8,7 +7,7 @@ from ..interpolate import Grid, ambiguous, nlerp as nlerp_core, opposite, slerp 
 from ..keyframes import METHODS, Keyframes
 from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
-from ..quaternion import InvalidRotationError, hamilton
+from ..quaternion import InvalidRotationError
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
@@ -23,38 +22,21 @@ SAMPLE_BLOCK = 16384
 PARALLEL_FROM = 4
 
 
-def in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
+def write_in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
     """``work(task)`` → (rendered bytes, [(where, note)]) for each task, on
     forked workers, written and reported in task order: the output is what
     one process would write."""
-    from .parallel import WorkerPool
+    from contextlib import closing
+
+    from .parallel import in_order
 
     writer.out.flush()
     sys.stderr.flush()
-    pool = WorkerPool(workers, work)
-    finished = False
-    try:
-        tasks = iter(tasks)
-        pending: deque[int] = deque()
-        for worker in range(workers):
-            task = next(tasks, None)
-            if task is None:
-                break
-            pool.submit(worker, task)
-            pending.append(worker)
-        while pending:
-            worker = pending.popleft()
-            rendered, notes = pool.result(worker)
-            task = next(tasks, None)
-            if task is not None:  # keep the worker busy while this result is written
-                pool.submit(worker, task)
-                pending.append(worker)
+    with closing(in_order(tasks, work, workers)) as results:
+        for rendered, notes in results:
             for where, note in notes:
                 reporter.note(where, note)
             writer.write_rendered(rendered)
-        finished = True
-    finally:
-        pool.close(kill=not finished)
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -311,7 +293,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 out, notes = sample_blocks(times, path, seg)
                 return render_rows(out, writer.fmt, writer.precision, writer.delimiter), notes
 
-            in_order(ranges, work, workers_wanted(), writer, reporter)
+            write_in_order(ranges, work, workers_wanted(), writer, reporter)
         else:
             for first, last in ranges:
                 emit(grid_times(first, last), path, seg)

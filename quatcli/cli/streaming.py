@@ -8,7 +8,6 @@ from __future__ import annotations
 import itertools
 import os
 import sys
-from collections import deque
 from collections.abc import Callable
 from contextlib import closing, nullcontext
 from dataclasses import dataclass, replace
@@ -407,7 +406,7 @@ def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
                   accounting: RowAccounting) -> None:
-    from .parallel import WorkerPool
+    from .parallel import in_order
 
     fmt, precision, strict, on_error = writer.fmt, writer.precision, settings.strict, accounting.on_error
     delimiter = writer.delimiter
@@ -421,28 +420,10 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
 
     writer.out.flush()
     sys.stderr.flush()
-    pool = WorkerPool(workers, work)
-    finished = False
-    try:
-        pending: deque[int] = deque()
-        for worker in range(workers):
-            raw = next(chunks, None)
-            if raw is None:
-                break
-            pool.submit(worker, raw)
-            pending.append(worker)
-        while pending:
-            worker = pending.popleft()
-            seen, result, rendered = pool.result(worker)
-            raw = next(chunks, None)
-            if raw is not None:  # keep the worker busy while this result is written
-                pool.submit(worker, raw)
-                pending.append(worker)
+    with closing(in_order(chunks, work, workers)) as results:
+        for seen, result, rendered in results:
             accounting.seen += seen
             apply_result(result, writer, accounting, rendered)
-        finished = True
-    finally:
-        pool.close(kill=not finished)
 
 
 @dataclass
