@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import quatcli
-from quatcli.frames import PRESET_NAMES, PRESETS, Axes, FrameChange, axes_matrix, change_matrix, preset
+from quatcli.frames import PRESET_NAMES, PRESETS, Axes, FrameChange, Preset, axes_matrix, change_matrix, preset
 from quatcli.identify import identify, readings
 from tests.cli_helpers import numbers, run
 from tests.rotations import assert_same_rotation, random_quats
@@ -303,27 +303,49 @@ def truth(p, kind):
         if kind == "euler":
             return r.kind == "euler" and r.seq == p.euler and r.degrees == p.degrees and \
                 (r.order or None) == p.angle_order
+        if kind == "rotvec":
+            return r.kind == "rotvec" and r.degrees == p.degrees
         return r.kind == "matrix" and r.passive == p.passive
     return matches
+
+
+def texts_of(q, p: Preset, decimals):
+    """A rotation as preset p writes it: its quaternion, its Euler angles (or
+    rotation vector, for those that write one), its matrix; with the check
+    that picks out the true reading of each."""
+    kinds = ["quat", "euler" if p.euler else ("rotvec" if p.name in ("scipy", "opencv") else None), "matrix"]
+    return [(written(q, p, k, decimals), truth(p, k)) for k in kinds if k]
+
+
+@pytest.mark.parametrize("decimals", [4, 6, 9])
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_identify_finds_each_presets_own_reading_first_or_tied(name, decimals):
+    p = preset(name)
+    for seed in range(3):
+        q = random_quats(1, seed + 10 * decimals)[0]
+        written_texts = texts_of(q, p, decimals)
+        parsed = [(np.array(t.replace(",", " ").split(), dtype=float), decimals) for t, _ in written_texts]
+        matches = identify(parsed)
+        assert matches, written_texts
+        true = [m for m in matches if all(want(r) for (_, want), r in zip(written_texts, m.readings))]
+        assert true, ([t for t, _ in written_texts], [[r.label for r in m.readings] for m in matches[:5]])
+        assert true[0].residual <= matches[0].residual + 1e-12
+        assert all(p.name in r.presets() for r in true[0].readings)
 
 
 @pytest.mark.parametrize("decimals", [4, 6, 9])
 @pytest.mark.parametrize("pair", [("scipy", "unity"), ("matlab", "ros"), ("aerospace", "threejs"),
                                   ("quatcli", "blender"), ("px4", "unity")])
-def test_identify_finds_the_true_reading_first_or_tied(pair, decimals):
+def test_identify_tells_two_ecosystems_apart(pair, decimals):
+    """One rotation as two ecosystems print it (the question identify answers)."""
     a, b = preset(pair[0]), preset(pair[1])
-    for seed in range(4):
+    for seed in range(3):
         q = random_quats(1, seed + 10 * decimals)[0]
-        texts = [written(q, a, "quat", decimals), written(q, b, "euler" if b.euler else "quat", decimals),
-                 written(q, a, "matrix", decimals)]
-        parsed = [(np.array(t.replace(",", " ").split(), dtype=float), decimals) for t in texts]
+        texts = [texts_of(q, a, decimals)[0], texts_of(q, b, decimals)[1]]
+        parsed = [(np.array(t.replace(",", " ").split(), dtype=float), decimals) for t, _ in texts]
         matches = identify(parsed)
-        assert matches, texts
-        best = matches[0].residual
-        want = [truth(a, "quat"), truth(b, "euler" if b.euler else "quat"), truth(a, "matrix")]
-        true = [m for m in matches if all(w(r) for w, r in zip(want, m.readings))]
-        assert true, (texts, [[r.label for r in m.readings] for m in matches[:5]])
-        assert true[0].residual <= best + 1e-12
+        true = [m for m in matches if all(want(r) for (_, want), r in zip(texts, m.readings))]
+        assert true and true[0].residual <= matches[0].residual + 1e-12
 
 
 def test_identify_cli_best_first_exit_1_when_none():

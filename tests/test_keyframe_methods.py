@@ -258,6 +258,12 @@ def test_api_rule_for_the_new_functions():
 # The command line ---------------------------------------------------------
 
 
+def ok(*args, input=None):
+    result = run(*args, input=input)
+    assert result.exit_code == 0, (result.stdout, result.stderr)
+    return result
+
+
 def rows(text):
     """The numbers of CSV output under its header line."""
     return numbers(text.split("\n", 1)[1])
@@ -377,3 +383,32 @@ def test_workers_write_what_one_process_writes(method, tmp_path):
     assert outs[0].stdout.count(b"\n") == 50 * 2000 + 2
     assert outs[0].stdout == outs[1].stdout
     assert outs[0].stderr == outs[1].stderr and b"gimbal" in outs[0].stderr
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_keys_read_a_few_at_a_time_give_the_same_samples(method, monkeypatch):
+    """slerp and nlerp stream the keys chunk by chunk (a segment spans two
+    chunks at each seam); squad and spline join the chunks first."""
+    import quatcli.stream
+
+    t, q, _ = path_keys(20, 9)
+    text = keyframe_csv(t, q, np.random.default_rng(1).normal(size=(20, 3)))
+    args = ("slerp", "--step", "0.1", "--method", method, "--rates", "world", "--precision", "exact")
+    whole = ok(*args, input=text).stdout
+    monkeypatch.setattr(quatcli.stream.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
+    assert ok(*args, input=text).stdout == whole
+
+
+@pytest.mark.parametrize("method", ["squad", "spline"])
+def test_start_end_and_hold_for_the_smooth_methods(method):
+    t, q, _ = path_keys(6, 3)
+    text = keyframe_csv(t, q, np.zeros((6, 3)), label=False)
+    out = rows(ok("slerp", "--step", "0.5", "--method", method, "--start", repr(float(t[0] - 1)), "--end",
+                  repr(float(t[-1] + 1)), "--extrapolate", "hold", "--rates", "body", "--precision", "exact",
+                  input=text).stdout)
+    before, after = out[:, 0] < t[0], out[:, 0] > t[-1]
+    assert before.sum() == 2 and after.sum() >= 1
+    assert_same_rotation(out[before, 1:5], np.repeat(q[:1], 2, axis=0), atol=0)
+    np.testing.assert_array_equal(out[before | after, 5:8], 0)
+    refused = run("slerp", "--step", "0.5", "--method", method, "--end", repr(float(t[-1] + 1)), input=text)
+    assert refused.exit_code == 1 and "--extrapolate hold" in refused.stderr
