@@ -208,7 +208,8 @@ def _decimals(x: float) -> int | None:
         return None
     whole, _, fraction = text.partition(".")
     fraction = fraction.rstrip("0")
-    return len(fraction) if len(whole.lstrip("-0")) + len(fraction) <= 15 else None
+    # 16 digits: TUM's epoch seconds with microseconds (1305031102.213354).
+    return len(fraction) if len(whole.lstrip("-0")) + len(fraction) <= 16 else None
 
 
 class Grid:
@@ -225,6 +226,8 @@ class Grid:
     >>> g = Grid(1700000000.0, step=0.01)
     >>> g.count_until(1700000000.05), g.times(4, 6).tolist()
     (6, [1700000000.04, 1700000000.05])
+    >>> Grid(1305031102.213354, fps=100).times(170, 171).tolist()    # TUM's stamps
+    [1305031103.913354]
     """
 
     def __init__(self, start: float, *, step: float | None = None, fps: float | None = None):
@@ -241,7 +244,10 @@ class Grid:
         k = np.arange(first, stop, dtype=np.float64)
         t = self.start + (k * self.step if self.step is not None else k / self.fps)
         if self.decimals is not None and self.decimals:
-            t = np.round(t, self.decimals)
+            # Only where t·10^d is an exact integer in float64, so that the
+            # rounding lands on the double nearest the decimal.
+            exact = np.abs(t) * 10.0**self.decimals < 2.0**53
+            t = np.where(exact, np.round(t, self.decimals), t)
         return t
 
     def slack(self, end: float) -> float:

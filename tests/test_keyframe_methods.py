@@ -412,3 +412,15 @@ def test_start_end_and_hold_for_the_smooth_methods(method):
     np.testing.assert_array_equal(out[before | after, 5:8], 0)
     refused = run("slerp", "--step", "0.5", "--method", method, "--end", repr(float(t[-1] + 1)), input=text)
     assert refused.exit_code == 1 and "--extrapolate hold" in refused.stderr
+
+
+def test_a_grid_from_tum_stamps_writes_them_with_their_microseconds():
+    """TUM's epoch seconds have 16 digits (1305031102.213354): the grid's
+    times are the decimals a user means, not 1305031103.9133542."""
+    text = ("# timestamp tx ty tz qx qy qz qw\n1305031102.213354 0 0 0 0 0 0 1\n"
+            "1305031103.913354 1 0 0 0 0 0.7071068 0.7071068\n")
+    lines = ok("slerp", "--fps", "100", "--method", "spline", input=text).stdout.splitlines()[1:]
+    times = [line.split(" ")[0] for line in lines]
+    assert len(times) == 171 and times[0] == "1305031102.213354" and times[-1] == "1305031103.913354"
+    assert all(len(t.partition(".")[2]) <= 6 for t in times)
+    assert len(set(times)) == len(times)
