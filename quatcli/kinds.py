@@ -309,6 +309,15 @@ def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -
     return _in_written_order(angles, seq, conv), gimbal_notes(angles, seq, conv, degenerate)
 
 
+def input_gimbal_notes(values: FloatArray, seq: str, conv: Conventions) -> Warnings:
+    """Gimbal-lock warnings about Euler angles as they were read: in the
+    input's unit, and in sequence order whatever order they were written in."""
+    reading = conv.inp
+    perm = written_order(seq, reading.angle_order) if seq == conv.input_seq else None
+    angles = np.asarray(values, dtype=np.float64)
+    return gimbal_notes(angles[:, np.argsort(perm)] if perm else angles, seq, reading, what="input ")
+
+
 def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=None, what: str = "") -> Warnings:
     """A warning for each row of Euler angles (N, 3) within ``conv.gimbal_tol``
     degrees of gimbal lock, or where the decomposition was degenerate, in

@@ -381,3 +381,12 @@ def test_blender_to_gltf_is_the_exporters_axis_matrix_and_unreal_to_ros_flips_y(
     out = values("rotate", "--in-convention", "unreal", "--out-convention", "ros", "--scalar-first", "identity",
                  "1,2,3")
     np.testing.assert_array_equal(out, [[1, -2, 3]])
+
+
+def test_input_gimbal_warnings_read_the_angles_as_the_input_writes_them():
+    """Unity writes x, y, z of z-x-y: x is the middle angle, in degrees."""
+    clear = run("euler", "--in-convention", "unity", "--out-convention", "ros", "--from", "euler", "0,90,0")
+    assert clear.exit_code == 0 and clear.stderr == ""
+    locked = run("euler", "--in-convention", "unity", "--out-convention", "ros", "--from", "euler", "90,0,0")
+    assert "input near gimbal lock (zxy): middle angle x2 = 90°" in locked.stderr
+    assert "1.5708 rad" in locked.stderr  # the output's own warning, in the output's unit

@@ -4,7 +4,7 @@ import click
 import numpy as np
 
 from ..euler import SEQUENCES
-from ..kinds import euler_with_notes, gimbal_notes
+from ..kinds import euler_with_notes, input_gimbal_notes
 from ..literal import parse_rotation
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
@@ -63,7 +63,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
                 q, translation = inverted(q, translation)
             if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
                 rotation = values[:, 1:] if layout.has_time else values
-                warnings += gimbal_notes(rotation, layout.seq, conv, what="input ")
+                warnings += input_gimbal_notes(rotation, layout.seq, conv)
             blocks, notes = representation_blocks(q, targets, conv, translation=translation)
             if unwrapper is not None:
                 for block in blocks:
@@ -87,7 +87,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
             seq = lit.seq or conv.input_seq
             # In the output's own sequence the result's warning says the same.
             if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
-                for note in gimbal_notes(np.array([lit.numbers]), seq, conv, what="input "):
+                for note in input_gimbal_notes(np.array([lit.numbers]), seq, conv):
                     reporter.note(argument_label(i), note)
     if not all_seqs:
         emit_rotations(q, targets, settings, reporter)
