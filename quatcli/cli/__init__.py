@@ -54,6 +54,8 @@ Examples:
   quatcli slerp identity aa:0,0,1,90 --steps 5
   quatcli rotate aa:0,0,1,90 1,0,0
   quatcli euler q:0.5,0.5,0.5,0.5 --seq xyz
+  quatcli convert --in-convention unity --out-convention ros < unity_log.csv
+  quatcli identify "0 0 0.7071068 0.7071068" "0,0,90"
 """)
 @click.version_option(__version__, prog_name="quatcli")
 def cli():

@@ -87,8 +87,10 @@ def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, ex
     --long. Output starts with a t column. On stdin or in a FILE, rows are
     keyframes with a time column, resampled with --at, --step or --fps;
     output is time, the rotation, then the keyframes' other columns (numbers
-    interpolated, text held from the latest key). Two rotations 180° apart
-    have no unique shortest path: a warning says so.
+    interpolated, text held from the latest key). --method squad or spline
+    give a smooth path through the keys (C1, C2) and --rates its angular
+    velocity. Two rotations 180° apart have no unique shortest path: a
+    warning says so.
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
