@@ -83,6 +83,10 @@ class Layout:
     trailer: bool = False
     #: Keyframes' other numeric columns, read as the last values (interpolated).
     extras: list[int] = field(default_factory=list)
+    #: Euler columns found by their names (Z1, Y2, X3; yaw, pitch, roll) are
+    #: picked in the sequence's own order: a preset's written order (Unity's
+    #: x, y, z) no longer applies to them.
+    in_sequence_order: bool = False
 
     @property
     def insert_at(self) -> int:
@@ -435,7 +439,8 @@ def _posed_points(first, header, delimiter, **kwargs) -> Layout:
     n = len(header)
     return Layout(delimiter, n, header, rotation.kind, rotation.seq, point + rotation.value_columns,
                   passthrough=[i for i in range(n) if i not in point], degrees=rotation.degrees,
-                  warnings=rotation.warnings, rotation_width=len(rotation.value_columns), written=point)
+                  warnings=rotation.warnings, rotation_width=len(rotation.value_columns), written=point,
+                  in_sequence_order=rotation.in_sequence_order)
 
 
 def _make_layout(
@@ -455,6 +460,7 @@ def _make_layout(
     n = len(header) if header else len(first)
     time_col: list[int] = []
     degrees = None
+    by_names = False
     if role == "vectors":
         return _vectors(first, header, delimiter, n, columns)
     if columns:
@@ -465,6 +471,7 @@ def _make_layout(
             kind, seq = None, None
         else:
             named = _named_columns(columns, picked, header, source_kind, conv)
+            by_names = bool(named)
             if named:
                 kind, picked, seq = named
                 if kind == "euler" and conv.in_seq:
@@ -483,6 +490,7 @@ def _make_layout(
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
         named = _rotation_from_header(header, source_kind, conv) if header else None
+        by_names = bool(named)
         if named:
             kind, picked, seq = named
             if kind == "euler" and conv.in_seq:
@@ -525,6 +533,7 @@ def _make_layout(
         passthrough = [i for i in passthrough if i not in extras]
     layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
     layout.extras = extras
+    layout.in_sequence_order = kind == "euler" and by_names
     return layout
 
 

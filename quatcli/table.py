@@ -32,6 +32,9 @@ class Block:
     names: list[str]
     values: FloatArray | list[list[str]]
     seq: str | None = None
+    #: Euler angles written in another order than the sequence's (Unity's
+    #: x, y, z of z-x-y): where each column's angle comes in the sequence.
+    order: list[int] | None = None
 
     def __len__(self) -> int:
         return len(self.values)
@@ -445,7 +448,9 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
     if block.kind == "rotvec":
         return [f'"rotvec": {numbers}']
     if block.kind == "euler":
-        return [f'"euler": {{"seq": {json.dumps(block.seq)}, "angles": {numbers}}}']
+        # JSON names the sequence beside the angles: they go in its order.
+        angles = "[" + ", ".join(row[i] for i in np.argsort(block.order)) + "]" if block.order else numbers
+        return [f'"euler": {{"seq": {json.dumps(block.seq)}, "angles": {angles}}}']
     if block.kind == "points":
         return [f'"point": {numbers}']
     if block.kind == "text":

@@ -390,3 +390,17 @@ def test_input_gimbal_warnings_read_the_angles_as_the_input_writes_them():
     locked = run("euler", "--in-convention", "unity", "--out-convention", "ros", "--from", "euler", "90,0,0")
     assert "input near gimbal lock (zxy): middle angle x2 = 90°" in locked.stderr
     assert "1.5708 rad" in locked.stderr  # the output's own warning, in the output's unit
+
+
+@pytest.mark.parametrize("fmt", ["csv", "jsonl"])
+def test_unity_euler_written_and_read_back_is_the_same_rotation(fmt):
+    """Columns named x2,y3,z1 (or JSON's seq and angles) say the sequence's
+    order themselves: reading them back must not reorder them again."""
+    a = ok("convert", "--convention", "unity", "--from", "euler", "10,20,30", "--to", "euler", "--header",
+           "--format", fmt).stdout
+    back = ok("convert", "--convention", "unity", "--to", "euler", input=a).stdout
+    assert back.splitlines()[-1] == "10,20,30"
+    plain = ok("convert", "--to", "euler", "--seq", "zxy", input=a).stdout
+    assert plain.splitlines()[-1] == "30,10,20"  # z, x, y: the sequence's own order
+    if fmt == "jsonl":
+        assert '"seq": "zxy", "angles": [30, 10, 20]' in a

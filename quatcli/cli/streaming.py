@@ -519,7 +519,11 @@ def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tup
     same conversion the argument path uses."""
     first = 1 if layout.has_time else 0
     rotation = values[:, first:first + layout.rotation_width]
-    if layout.degrees is not None and layout.degrees != conv.inp.degrees:
-        # The header names the unit (Z1[rad]).
-        conv = replace(conv, reading=replace(conv.inp, degrees=layout.degrees, reading=None, frame=None))
+    reading = conv.inp
+    if layout.degrees is not None and layout.degrees != reading.degrees:
+        reading = replace(reading, degrees=layout.degrees)  # the header names the unit (Z1[rad])
+    if layout.in_sequence_order and reading.angle_order:
+        reading = replace(reading, angle_order=None)  # named columns came in the sequence's order
+    if reading is not conv.inp:
+        conv = replace(conv, reading=replace(reading, reading=None, frame=None))
     return kinds.to_quat(layout.kind, rotation, conv, seq=layout.seq)
