@@ -114,11 +114,9 @@ class FrameChange:
     def __init__(self, source: Axes | str, target: Axes | str):
         source = Axes.parse(source) if isinstance(source, str) else source
         target = Axes.parse(target) if isinstance(target, str) else target
-        if is_right_handed(source.world) != is_right_handed(source.body) or \
-                (is_right_handed(source.world) == is_right_handed(target.world)) != \
-                (is_right_handed(source.body) == is_right_handed(target.body)):
-            raise ValueError(f"Expected axes whose handedness changes alike for world and body, "
-                             f"got {source} to {target}")
+        for axes in (source, target):  # C_w·R·C_bᵀ is a rotation only if both change handedness alike
+            if is_right_handed(axes.world) != is_right_handed(axes.body):
+                raise ValueError(f"Expected world and body axes of the same handedness, got {axes}")
         self.source, self.target = source, target
         self.world = change_matrix(source.world, target.world)
         self.body = change_matrix(source.body, target.body)
@@ -178,6 +176,8 @@ class Preset:
     degrees: bool | None = None
     passive: bool = False
     axes: str | None = None
+    #: Writes rotation vectors (cv::Rodrigues, scipy's as_rotvec) in ``degrees``' unit.
+    rotvec: bool = False
     sources: tuple[tuple[str, str], ...] = field(default=())
 
     @property
@@ -197,12 +197,13 @@ class Preset:
 
 
 PRESETS: tuple[Preset, ...] = (
-    Preset("quatcli", "this tool's defaults", scalar_last=False, euler="ZYX", degrees=True, sources=(
+    Preset("quatcli", "this tool's defaults", scalar_last=False, euler="ZYX", degrees=True, rotvec=True, sources=(
         ("all", "quatcli SPEC §1: Hamilton, w,x,y,z, ZYX intrinsic, degrees, active"),)),
-    Preset("scipy", "scipy.spatial.transform.Rotation", scalar_last=True, degrees=False, sources=(
+    Preset("scipy", "scipy.spatial.transform.Rotation", scalar_last=True, degrees=False, rotvec=True, sources=(
         ("quaternion", "Rotation.from_quat: x,y,z,w unless scalar_first=True (docs.scipy.org …Rotation.from_quat)"),
         ("euler", "from_euler takes the sequence every call (UPPER intrinsic, lower extrinsic): none fixed"),
-        ("unit", "radians unless degrees=True (…Rotation.from_euler)"),)),
+        ("unit", "radians unless degrees=True (…Rotation.from_euler)"),
+        ("rotvec", "as_rotvec / from_rotvec: rotation vectors, radians unless degrees=True"),)),
     Preset("ros", "ROS / tf2, geometry_msgs", scalar_last=True, euler="xyz", degrees=False, axes="FLU", sources=(
         ("quaternion", "geometry_msgs/Quaternion fields x,y,z,w (docs.ros.org geometry_msgs/msg/Quaternion)"),
         ("euler", "REP 103: roll, pitch, yaw about fixed X, Y, Z; tf2 setRPY 'fixed axis RPY' "
@@ -269,7 +270,7 @@ PRESETS: tuple[Preset, ...] = (
         ("axes", "right-handed, +Y up, +Z forward, −X right: x left (LUF) "
                  "(registry.khronos.org glTF 2.0 spec, coordinate system and units)"),)),
     Preset("opencv", "OpenCV (cv::Rodrigues, cv::Quat, cameras)", scalar_last=False, degrees=False, axes="RDF",
-           sources=(
+           rotvec=True, sources=(
                ("quaternion", "cv::Quat stores w, x, y, z"),
                ("rotvec", "solvePnP's rvec is a rotation vector in radians, cv::Rodrigues (docs.opencv.org calib3d)"),
                ("unit", "radians"),

@@ -26,7 +26,7 @@ from .axisangle import quat_from_rotvec
 from .euler import SEQUENCES, quat_from_euler
 from .frames import PRESETS, Preset
 from .kinds import written_order
-from .matrix import quat_from_matrix
+from .matrix import nearest_rotation, quat_from_matrix
 from .quaternion import FloatArray, from_scalar_last, unit_distance
 
 
@@ -70,7 +70,7 @@ def _reads(p: Preset, r: Reading) -> bool:
         return (p.euler == r.seq and p.degrees == r.degrees
                 and (own_order is not None) == bool(r.order) and (not r.order or p.angle_order == r.order))
     if r.kind == "rotvec":
-        return p.degrees == r.degrees and p.name in ("quatcli", "scipy", "opencv")
+        return p.rotvec and p.degrees == r.degrees
     return p.passive == r.passive
 
 
@@ -109,8 +109,6 @@ def readings(numbers: ArrayLike, decimals: int) -> list[Reading]:
         m = v.reshape(3, 3)
         if np.max(np.abs(m @ m.T - np.eye(3))) <= 6 * e + 1e-12 and np.linalg.det(m) > 0:
             for passive in (False, True):
-                from .matrix import nearest_rotation
-
                 r = nearest_rotation(m.T if passive else m)
                 out.append(Reading("matrix", quat_from_matrix(r), 3 * e, passive=passive))
     else:

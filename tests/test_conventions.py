@@ -313,7 +313,7 @@ def texts_of(q, p: Preset, decimals):
     """A rotation as preset p writes it: its quaternion, its Euler angles (or
     rotation vector, for those that write one), its matrix; with the check
     that picks out the true reading of each."""
-    kinds = ["quat", "euler" if p.euler else ("rotvec" if p.name in ("scipy", "opencv") else None), "matrix"]
+    kinds = ["quat", "euler" if p.euler else ("rotvec" if p.rotvec else None), "matrix"]
     return [(written(q, p, k, decimals), truth(p, k)) for k in kinds if k]
 
 
