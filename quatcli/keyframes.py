@@ -235,7 +235,7 @@ class Keyframes:
         self.given = q  # the keys as given: what a sample at a key's time returns (its sign as the path has it)
         # squad's tangents take logs of neighbours' quotients with their signs,
         # as numpy-quaternion does on hemisphere-continuous keys; so do its keys.
-        self.q = continuous(q) if method in ("squad", "nlerp") else q
+        self.q = continuous(q) if method == "squad" else q
         self.values = v
         self.dt = np.diff(self.t)
         if len(self.t) > 2:
@@ -349,9 +349,9 @@ class Keyframes:
         elif method == "nlerp":
             out = unit_nlerp(q[i], q[i + 1], tau)
         elif method == "squad":
-            tau2 = tau[:, None]
-            inner = unit_slerp(q[i], q[i + 1], tau2[:, 0])
-            outer = unit_slerp(self.a[i], self.b[i], tau2[:, 0])
+            # Shoemake: slerp(slerp(q_i, q_i+1, τ), slerp(a_i, b_i, τ), 2τ(1 − τ)).
+            inner = unit_slerp(q[i], q[i + 1], tau)
+            outer = unit_slerp(self.a[i], self.b[i], tau)
             out = unit_slerp(inner, outer, 2 * tau * (1 - tau))
         else:
             c = self.coefficients[:, i]
