@@ -75,6 +75,9 @@ class Layout:
     #: values a translation tx, ty, tz is (a pose row, or named columns).
     rotation_width: int = 0
     translation_at: list[int] | None = None
+    #: The translation's own column names when they are not tx, ty, tz (a
+    #: position x, y, z read to be re-expressed in other axes).
+    translation_names: list[str] | None = None
     #: Columns the output's own replace, when not all value columns (rotate
     #: per row reads a rotation it passes through, and writes the point).
     written: list[int] | None = None
@@ -347,7 +350,7 @@ def _time_column(header: list[str] | None, n: int, rotation: list[int], time_col
     return rest[0]
 
 
-def make_layout(*args, wants_translation: bool = False, extra: str | None = None, trailer: str | None = None,
+def make_layout(*args, wants_translation: bool | str = False, extra: str | None = None, trailer: str | None = None,
                 **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags; see :func:`_make_layout`. Names that tie are bad usage. Role
@@ -372,10 +375,18 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
         layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
     elif wants_translation and header and layout.kind is not None:
         found = _names.find(header, ("tx", "ty", "tz"), "translation")
+        if not found and wants_translation == "positions":
+            # Axes change: a position x, y, z beside the rotation turns with them
+            # too, under its own names (a camera path's x,y,z, position.x…).
+            found = _names.find(header, _names.POINT_NAMES, "position")
+            if found:
+                layout.translation_names = [header[c] for c in found]
         if found and not set(found) & set(layout.value_columns):
             layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
             layout.value_columns = layout.value_columns + found
             layout.passthrough = [c for c in layout.passthrough if c not in found]
+        else:
+            layout.translation_names = None
     if header and layout.kind == "quat" and _names.quat_columns(header, with_spelling=True)[1] == "mavlink":
         if set(layout.value_columns) >= set(_names.quat_columns(header)):
             layout.warnings.append(

@@ -404,3 +404,23 @@ def test_unity_euler_written_and_read_back_is_the_same_rotation(fmt):
     assert plain.splitlines()[-1] == "30,10,20"  # z, x, y: the sequence's own order
     if fmt == "jsonl":
         assert '"seq": "zxy", "angles": [30, 10, 20]' in a
+
+
+def test_a_position_x_y_z_beside_the_rotation_turns_with_the_axes_too():
+    """examples/camera.csv is a Unity-style shot list: x,y,z position and
+    qw,qx,qy,qz. Into ROS the position is (z, −x, y), as the bridge has it,
+    under its own names, in convert, euler and slerp alike."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parent.parent / "examples" / "camera.csv").read_text()
+    src = np.array([[0, 0, 2], [4, 0, 2], [4, 4, 1]], dtype=float)
+    expected = np.column_stack((src[:, 2], -src[:, 0], src[:, 1]))
+    for command in (["convert"], ["euler"], ["slerp", "--fps", "1"]):
+        out = ok(*command, "--in-convention", "unity", "--out-convention", "ros", input=text).stdout.splitlines()
+        names = out[0].split(",")
+        assert [n for n in names if n in ("x", "y", "z", "tx", "ty", "tz")] == ["x", "y", "z"], out[0]
+        cols = [names.index(n) for n in ("x", "y", "z")]
+        got = np.array([[float(line.split(",")[c]) for c in cols] for line in out[1:]])
+        np.testing.assert_allclose(got, expected, atol=1e-12, err_msg=" ".join(command))
+    # Without an axes change the columns pass through untouched.
+    assert ok("convert", input=text).stdout.splitlines()[1].startswith("wide,0,0,0,2,")

@@ -280,15 +280,15 @@ def check_pose_target(targets: Sequence[str], has_translation: bool) -> None:
 
 
 def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
-                          hemisphere: Hemisphere | None = None,
-                          translation: FloatArray | None = None) -> tuple[list[Block], kinds.Warnings]:
+                          hemisphere: Hemisphere | None = None, translation: FloatArray | None = None, *,
+                          translation_names: list[str] | None = None) -> tuple[list[Block], kinds.Warnings]:
     """The output blocks of unit quaternions in the asked representations,
     and the warnings writing them deserves (Euler angles near gimbal lock).
     A ``translation`` goes out as tx, ty, tz before the rotation, or inside
     the pose for ``pose``."""
     blocks, notes = [], []
     if translation is not None and "pose" not in targets:
-        blocks.append(Block("translation", kinds.TRANSLATION_NAMES, translation))
+        blocks.append(Block("translation", translation_names or kinds.TRANSLATION_NAMES, translation))
     for kind in targets:
         if kind == "pose":
             check_pose_target(targets, translation is not None)

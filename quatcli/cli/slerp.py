@@ -410,10 +410,17 @@ class KeyframeSteps:
         q, warnings = self.quats_of(layout, values, self.conv)
         extras = values[:, 1 + layout.rotation_width:]
         if self.conv.frame is not None and layout.header:
-            # A keyframe's tx,ty,tz live in the world axes: they turn with them (SPEC §9).
-            names = [layout.header[c].strip().lower() for c in layout.extras]
-            if all(n in names for n in ("tx", "ty", "tz")):
-                at = [names.index(n) for n in ("tx", "ty", "tz")]
+            # A keyframe's position (tx,ty,tz, or x,y,z) lives in the world
+            # axes: it turns with them (SPEC §9).
+            from .. import names as _names
+
+            extra_names = [layout.header[c] for c in layout.extras]
+            try:
+                at = _names.find(extra_names, ("tx", "ty", "tz"), "translation") or \
+                    _names.find(extra_names, _names.POINT_NAMES, "position")
+            except _names.AmbiguousColumns as exc:
+                raise click.UsageError(f"{exc}: only one position turns with the axes") from None
+            if at:
                 extras = extras.copy()
                 extras[:, at] = self.conv.frame.points(extras[:, at])
         return [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)], warnings

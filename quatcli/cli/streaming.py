@@ -373,16 +373,15 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     asked representations: the stream form of convert and compose.
     ``transform(q, translation)`` returns both (translation None when the
     rows carry none)."""
-    # A translation is read (not passed through) for a pose, and whenever axes
-    # change: tx,ty,tz then turn with the rotation (SPEC §9).
-    options.wants_translation = "pose" in targets or settings.conv.frame is not None
+    options.wants_translation = wanted_translation(targets, settings.conv)
 
     def step(layout, values):
         q, warnings = quats_of(layout, values, settings.conv)
-        translation = kinds.reframe_points(translation_of(layout, values), settings.conv)
+        translation = translation_of(layout, values, settings.conv)
         if transform is not None:
             q, translation = transform(q, translation)
-        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation)
+        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation,
+                                              translation_names=layout.translation_names)
         return blocks, warnings + notes
 
     run_rows(settings, reporter, options, role="rotation",
@@ -390,9 +389,20 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
              stateless=stateless and hemisphere is None)
 
 
-def translation_of(layout: Layout, values: FloatArray) -> FloatArray | None:
-    """The rows' translations tx, ty, tz, when the layout has one."""
-    return values[:, layout.translation_at] if layout.translation_at is not None else None
+def wanted_translation(targets, conv: kinds.Conventions) -> bool | str:
+    """What rows' translations are read for (not passed through as text):
+    a pose, and whenever axes change, when tx,ty,tz and a position x,y,z
+    turn with the rotation (SPEC §9)."""
+    if conv.frame is not None:
+        return "positions"
+    return "pose" in targets
+
+
+def translation_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> FloatArray | None:
+    """The rows' translations, when the layout has one, in the output's axes."""
+    if layout.translation_at is None:
+        return None
+    return kinds.reframe_points(values[:, layout.translation_at], conv)
 
 
 def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str]:
@@ -400,7 +410,7 @@ def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str
     check_pose_target(targets, layout.translation_at is not None)
     names = representation_names(targets, conv)
     if layout.translation_at is not None and "pose" not in targets:
-        names = kinds.TRANSLATION_NAMES + names
+        names = (layout.translation_names or kinds.TRANSLATION_NAMES) + names
     return names
 
 
