@@ -179,25 +179,10 @@ def resample(
     >>> np.allclose(resample([0, 2], keys, [1.0]), [[np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)]])
     True
     """
-    t = check_times(times)
-    k = as_quat(keys, name="keys")
-    if k.shape != (len(t), 4):
-        raise ValueError(f"Expected keys with shape ({len(t)}, 4), got {k.shape}")
-    if len(t) == 0:
-        raise ValueError("Expected at least one keyframe, got none")
-    s = _times(query, "query times").reshape(-1)
-    if extrapolate not in ("error", "hold"):
-        raise ValueError(f"Expected extrapolate 'error' or 'hold', got {extrapolate!r}")
-    outside = (s < t[0]) | (s > t[-1])
-    if extrapolate == "error" and outside.any():
-        first = s[np.flatnonzero(outside)[0]]
-        raise ValueError(f"query time {first:g} is outside the keyframes' [{t[0]:g}, {t[-1]:g}]")
-    s = np.clip(s, t[0], t[-1])
-    if len(t) == 1:
-        return finish(np.repeat(k, len(s), axis=0), canonical=canonical)
-    segment = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2)
-    local = (s - t[segment]) / (t[segment + 1] - t[segment])
-    return finish(unit_slerp(k[segment], k[segment + 1], local, shortest=shortest), canonical=canonical)
+    from .keyframes import interpolate_keyframes  # the one piecewise path, with squad and spline
+
+    return interpolate_keyframes(times, keys, query, method="slerp", extrapolate=extrapolate, shortest=shortest,
+                                 canonical=canonical)
 
 
 def _decimals(x: float) -> int | None:

@@ -468,12 +468,13 @@ def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
 
 
 def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",
-                values: ArrayLike | None = None, extrapolate: str = "error",
-                canonical: bool = True) -> FloatArray | tuple[FloatArray, FloatArray]:
+                          values: ArrayLike | None = None, extrapolate: str = "error", shortest: bool = True,
+                          canonical: bool = True) -> FloatArray | tuple[FloatArray, FloatArray]:
     """Sample keyframes with any method: rotations (M, 4) at ``query`` (M,),
     and the numeric ``values`` (M, C) too when they are given. Outside the
     keys' times ``extrapolate="error"`` raises ValueError and ``"hold"`` holds
-    the first or last key. See :class:`Keyframes` for the methods.
+    the first or last key. ``shortest=False`` is slerp's long path (the
+    keys' own signs). See :class:`Keyframes` for the methods.
 
     >>> import numpy as np
     >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)], [0.0, 0, 0, 1]]
@@ -481,7 +482,7 @@ def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *
     >>> np.allclose(q, keys)
     True
     """
-    path = Keyframes(times, keys, values, method=method)
+    path = Keyframes(times, keys, values, method=method, shortest=shortest)
     s = np.asarray(query, dtype=np.float64).reshape(-1)
     if not np.isfinite(s).all():
         raise ValueError("Expected finite query times, got NaN or infinity")
