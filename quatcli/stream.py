@@ -231,6 +231,13 @@ def _find_euler(names: list[str]) -> tuple[list[int], str] | None:
     return None
 
 
+def _as_named(named: tuple[str, list[int], str | None], conv: Conventions) -> tuple[str, list[int], str | None]:
+    """Columns a header names: their kind, indices and Euler sequence, which
+    --in-seq overrides."""
+    kind, picked, seq = named
+    return kind, picked, (conv.in_seq if kind == "euler" and conv.in_seq else seq)
+
+
 def _rotation_from_header(names: list[str], kind: str | None, conv: Conventions) -> tuple[str, list[int], str | None] | None:
     """The first rotation the header names (quat, matrix, axis-angle,
     rotvec, Euler), or the one of ``kind`` when --from says which."""
@@ -484,9 +491,7 @@ def _make_layout(
             named = _named_columns(columns, picked, header, source_kind, conv)
             by_names = bool(named)
             if named:
-                kind, picked, seq = named
-                if kind == "euler" and conv.in_seq:
-                    seq = conv.in_seq
+                kind, picked, seq = _as_named(named, conv)
             else:
                 kind = _kind_by_count(len(picked), source_kind)
                 seq = conv.input_seq if kind == "euler" else None
@@ -503,9 +508,7 @@ def _make_layout(
         named = _rotation_from_header(header, source_kind, conv) if header else None
         by_names = bool(named)
         if named:
-            kind, picked, seq = named
-            if kind == "euler" and conv.in_seq:
-                seq = conv.in_seq
+            kind, picked, seq = _as_named(named, conv)
         else:
             if header and _names.groups(header, _names.POINT_NAMES):
                 raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
