@@ -1,5 +1,3 @@
-from contextlib import closing
-
 import click
 import numpy as np
 
@@ -29,7 +27,7 @@ def align(files, targets, stream, settings):
     Writes the rotation, then n and the rmsd √(Σ w‖v − R·u‖² / Σ w). A
     warning says when the vectors do not fix the rotation (all parallel).
     """
-    from .streaming import evaluated, open_sources
+    from .streaming import rows_of
 
     reporter = Reporter(settings)
     if files and not wants_stream(files, stream, what="a file of rows"):
@@ -47,17 +45,9 @@ def align(files, targets, stream, settings):
             raise InvalidRotationError.where(w < 0, lambda i: f"a weight must not be negative, found {w[i]!r}")
         return [Block("pairs", [], np.column_stack((values[:, :6], w)))], []
 
-    accounting = None
-    with closing(open_sources(settings, reporter, stream, "vectors", lambda _: [], writes_rows=False)) as sources:
-        for reader, layout, _, accounting in sources:
-            for result in evaluated(reader, layout, accounting, step, settings):
-                if result.rows:
-                    pairs = next(b for b in result.blocks if b.kind == "pairs").values
-                    acc.add(pairs[:, :3], pairs[:, 3:6], pairs[:, 6])
-                    spool.write(pairs)
-                accounting.report_bad(result)
-    if accounting is not None:
-        accounting.finish()
+    for pairs in rows_of(settings, reporter, stream, "vectors", step, "pairs"):
+        acc.add(pairs[:, :3], pairs[:, 3:6], pairs[:, 6])
+        spool.write(pairs)
     try:
         q, unique = acc.solve()
     except ValueError:

@@ -1,5 +1,3 @@
-from contextlib import closing
-
 import click
 import numpy as np
 
@@ -62,7 +60,7 @@ def mean(rotations, weights, targets, stream, settings):
 
 
 def _read_rows(settings, reporter, stream, weighted: bool):
-    from .streaming import evaluated, open_sources, quats_of
+    from .streaming import quats_of, rows_of
 
     acc, spool = MeanSum(), Spool(4)
 
@@ -77,15 +75,7 @@ def _read_rows(settings, reporter, stream, weighted: bool):
             q = np.column_stack((q, w))
         return [Block("quat", [], q)], notes
 
-    accounting = None
-    with closing(open_sources(settings, reporter, stream, "rotation", lambda _: [], writes_rows=False)) as sources:
-        for reader, layout, _, accounting in sources:
-            for result in evaluated(reader, layout, accounting, step, settings):
-                if result.rows:
-                    values = next(b for b in result.blocks if b.kind == "quat").values
-                    acc.add(values[:, :4], values[:, 4] if weighted else None)
-                    spool.write(values[:, :4])
-                accounting.report_bad(result)
-    if accounting is not None:
-        accounting.finish()
+    for values in rows_of(settings, reporter, stream, "rotation", step, "quat"):
+        acc.add(values[:, :4], values[:, 4] if weighted else None)
+        spool.write(values[:, :4])
     return acc, spool

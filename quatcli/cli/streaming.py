@@ -328,6 +328,22 @@ def run_rows(
         accounting.finish()
 
 
+def rows_of(settings: Settings, reporter: Reporter, options: StreamOptions, role: str, step, kind: str):
+    """The values of the ``kind`` block ``step`` makes of each chunk's good
+    rows, from every source in turn, for commands that fold rows into one
+    result (a mean, an alignment): bad rows are reported after the good ones
+    before them, and the accounting finished when the rows are used up."""
+    accounting = None
+    with closing(open_sources(settings, reporter, options, role, lambda _: [], writes_rows=False)) as sources:
+        for reader, layout, _, accounting in sources:
+            for result in evaluated(reader, layout, accounting, step, settings):
+                if result.rows:
+                    yield next(b for b in result.blocks if b.kind == kind).values
+                accounting.report_bad(result)
+    if accounting is not None:
+        accounting.finish()
+
+
 def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step, settings: Settings, *,
               prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None):
     """Each chunk of a source parsed, counted and evaluated through ``step``,
