@@ -110,6 +110,12 @@ class Conventions:
         """The conventions rotations are read in."""
         return self.reading if self.reading is not None else self
 
+    def written_perm(self, seq: str) -> list[int] | None:
+        """Where each written column's angle comes in ``seq`` when these
+        conventions write its angles in another order (:func:`written_order`);
+        only their own sequence has one."""
+        return written_order(seq, self.angle_order) if seq == self.seq else None
+
 
 def reframe_points(p: FloatArray | None, conv: Conventions) -> FloatArray | None:
     """Points or translations (N, 3) read in the input's axes, in the
@@ -196,7 +202,7 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     if kind == "euler":
         s = seq or conv.seq
         names = [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
-        perm = written_order(s, conv.angle_order) if s == conv.seq else None
+        perm = conv.written_perm(s)
         return [names[i] for i in perm] if perm else names
     raise ValueError(f"unknown kind {kind!r}")
 
@@ -270,7 +276,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         return quat_from_rotvec(values, degrees=conv.degrees, canonical=False), warnings
     if kind == "euler":
         seq = check_seq(seq or conv.input_seq)
-        perm = written_order(seq, conv.angle_order) if seq == conv.input_seq else None
+        perm = conv.written_perm(seq)  # conv is the reading side here
         if perm:
             values = values[:, np.argsort(perm)]
         return quat_from_euler(values, seq=seq, degrees=conv.degrees, canonical=False), warnings
@@ -297,7 +303,7 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
 
 
 def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
-    perm = written_order(seq, conv.angle_order) if seq == conv.seq else None
+    perm = conv.written_perm(seq)
     return angles[:, perm] if perm else angles
 
 
@@ -313,7 +319,7 @@ def input_gimbal_notes(values: FloatArray, seq: str, conv: Conventions) -> Warni
     """Gimbal-lock warnings about Euler angles as they were read: in the
     input's unit, and in sequence order whatever order they were written in."""
     reading = conv.inp
-    perm = written_order(seq, reading.angle_order) if seq == conv.input_seq else None
+    perm = reading.written_perm(seq)
     angles = np.asarray(values, dtype=np.float64)
     return gimbal_notes(angles[:, np.argsort(perm)] if perm else angles, seq, reading, what="input ")
 

@@ -301,7 +301,7 @@ def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Con
             values, notes = kinds.euler_with_notes(q, conv)
         else:
             values = kinds.from_quat(kind, q, conv)
-        order = kinds.written_order(conv.seq, conv.angle_order) if kind == "euler" else None
+        order = conv.written_perm(conv.seq) if kind == "euler" else None
         blocks.append(Block(kind, kinds.columns(kind, conv), values, seq=conv.seq, order=order))
     return blocks, notes
 
