@@ -12,13 +12,13 @@ True
 
 __version__ = "0.1.0"
 
-from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from .euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
-from .interpolate import ambiguous, nlerp, opposite, resample, slerp
-from .keyframes import Keyframes, interpolate_keyframes
-from . import frames  # noqa: E402  presets and axes: quatcli.frames.PRESETS, FrameChange
-from .measures import align, cumulative, delta, mean, random, spread
-from .matrix import (
+from .core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
+from .core.euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
+from .core.interpolate import ambiguous, nlerp, opposite, resample, slerp
+from .core.keyframes import Keyframes, interpolate_keyframes
+from .core import frames  # noqa: E402  presets and axes: quatcli.frames.PRESETS, FrameChange
+from .core.measures import align, cumulative, delta, mean, random, spread
+from .core.matrix import (
     check_matrix,
     euler_from_matrix,
     matrix_defects,
@@ -28,7 +28,7 @@ from .matrix import (
     quat_from_matrix,
     rotate_points,
 )
-from .quaternion import (
+from .core.quaternion import (
     InvalidRotationError,
     angle,
     canonical,

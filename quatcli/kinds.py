@@ -2,7 +2,7 @@
 columns are called, and how to go to and from the quaternion hub.
 
 Values are 2-D float arrays, one rotation a row, in the column order of
-:func:`columns`; errors are :class:`~quatcli.quaternion.InvalidRotationError`
+:func:`columns`; errors are :class:`~quatcli.core.quaternion.InvalidRotationError`
 naming the rows, warnings are returned as :class:`Note` s for the caller to
 report.
 """
@@ -14,9 +14,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from .euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
-from .matrix import (
+from .core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
+from .core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
+from .core.matrix import (
     REPAIR_WARNING,
     check_matrix,
     nearest_rotation,
@@ -24,7 +24,8 @@ from .matrix import (
     split_homogeneous,
     unit_matrix,
 )
-from .quaternion import (
+from .core.frames import written_order
+from .core.quaternion import (
     UNIT_ULPS,
     FloatArray,
     InvalidRotationError,
@@ -123,22 +124,6 @@ def reframe_points(p: FloatArray | None, conv: Conventions) -> FloatArray | None
     if p is None or conv.frame is None:
         return p
     return conv.frame.points(p)
-
-
-def written_order(seq: str, order: str | None) -> list[int] | None:
-    """Column positions of a sequence's angles as written in ``order``
-    (letters of the sequence's axes), or None when they are the sequence's own.
-
-    >>> written_order("zxy", "xyz")       # Unity: Euler(x, y, z), applied z, x, y
-    [1, 2, 0]
-    """
-    if not order:
-        return None
-    letters = seq.lower()
-    if len(set(letters)) != 3 or sorted(order.lower()) != sorted(letters):
-        return None
-    perm = [letters.index(c) for c in order.lower()]
-    return None if perm == [0, 1, 2] else perm
 
 
 #: Where R and t sit in a pose row: 3×4 [R|t] row-major (KITTI), or the

@@ -15,13 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import names as _names
-from .euler import SEQUENCES
+from .core import names as _names
+from .core.euler import SEQUENCES
 from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
 from numpy.typing import NDArray
 
-from .quaternion import FloatArray
+from .core.quaternion import FloatArray
 
 #: A row that starts with this is no row: the rest is the reason, found by
 #: the reader strategy that made it (JSON input that is no object).

@@ -25,8 +25,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import quatcli
-from quatcli.frames import PRESET_NAMES, PRESETS, Axes, FrameChange, Preset, axes_matrix, change_matrix, preset
-from quatcli.identify import identify, readings
+from quatcli.core.frames import PRESET_NAMES, PRESETS, Axes, FrameChange, Preset, axes_matrix, change_matrix, preset
+from quatcli.core.identify import identify, readings
 from tests.cli_helpers import numbers, run
 from tests.rotations import assert_same_rotation, random_quats
 

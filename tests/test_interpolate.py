@@ -82,6 +82,6 @@ def test_times_must_increase(times, found):
 
 
 def test_grid_includes_last_when_on_grid():
-    np.testing.assert_allclose(qc.interpolate.grid(0.0, 1.0, 0.1), np.linspace(0, 1, 11))
-    np.testing.assert_allclose(qc.interpolate.grid(0.0, 1.05, 0.5), [0, 0.5, 1.0])
-    assert qc.interpolate.grid(0.0, 1.0, 0.1)[-1] <= 1.0
+    np.testing.assert_allclose(qc.core.interpolate.grid(0.0, 1.0, 0.1), np.linspace(0, 1, 11))
+    np.testing.assert_allclose(qc.core.interpolate.grid(0.0, 1.05, 0.5), [0, 0.5, 1.0])
+    assert qc.core.interpolate.grid(0.0, 1.0, 0.1)[-1] <= 1.0

@@ -111,8 +111,8 @@ def test_split_homogeneous():
     M = np.eye(4)
     M[:3, :3] = qc.matrix_from_quat([0.5, 0.5, 0.5, 0.5])
     M[:3, 3] = [1, 2, 3]
-    R, t, ok = qc.matrix.split_homogeneous(M)
+    R, t, ok = qc.core.matrix.split_homogeneous(M)
     np.testing.assert_array_equal(t, [1, 2, 3])
     assert ok
     M[3, 0] = 0.1
-    assert not qc.matrix.split_homogeneous(M)[2]
+    assert not qc.core.matrix.split_homogeneous(M)[2]

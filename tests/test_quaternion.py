@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given
 
 import quatcli as qc
-from quatcli.quaternion import hamilton
+from quatcli.core.quaternion import hamilton
 from tests.rotations import adversarial_quats, assert_same_rotation, random_quats, unit_quats
 
 S = np.sqrt(0.5)

@@ -11,7 +11,7 @@ import sys
 import click
 
 from .. import __version__
-from ..quaternion import InvalidRotationError
+from ..core.quaternion import InvalidRotationError
 from .runtime import DataError, ExitStatus
 
 #: Each command lives in its own module, imported only when it runs (or when
@@ -32,7 +32,7 @@ class QuatcliGroup(click.Group):
 
     def _main_shell_completion(self, ctx_args, prog_name, complete_var=None):
         if complete_var is None and os.environ.get("_QUATCLI_COMPLETE"):
-            from . import completion  # noqa: F401  registers quatcli's bash completion class
+            from . import completion# noqa: F401  registers quatcli's bash completion class
         return super()._main_shell_completion(ctx_args, prog_name, complete_var)
 
     def invoke(self, ctx: click.Context):

@@ -1,8 +1,8 @@
 import click
 import numpy as np
 
-from ..measures import AlignSum
-from ..quaternion import InvalidRotationError
+from ..core.measures import AlignSum
+from ..core.quaternion import InvalidRotationError
 from ..table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, wants_stream
@@ -63,7 +63,7 @@ def align(files, targets, stream, settings):
 
 
 def _turn(q, u):
-    from ..matrix import rotate_points
+    from ..core.matrix import rotate_points
 
     return rotate_points(q, u)
 

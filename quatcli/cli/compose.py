@@ -1,8 +1,8 @@
 import click
 
-from .. import measures
-from ..matrix import rotate_points
-from ..quaternion import multiply
+from ..core import measures
+from ..core.matrix import rotate_points
+from ..core.quaternion import multiply
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 

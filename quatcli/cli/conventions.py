@@ -1,7 +1,7 @@
 import click
 
-from ..frames import PRESETS, Preset, is_right_handed
-from ..frames import preset as find_preset
+from ..core.frames import PRESETS, Preset, is_right_handed
+from ..core.frames import preset as find_preset
 from ..kinds import Conventions
 from ..table import FORMATS, Block
 from .options import PRESET_CHOICE, QuatcliCommand

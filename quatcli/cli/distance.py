@@ -5,7 +5,7 @@ import click
 import numpy as np
 
 from ..kinds import Note
-from ..quaternion import hamilton, unit_distance
+from ..core.quaternion import hamilton, unit_distance
 from ..table import Block
 from .options import ROTATION, KindList, QuatcliCommand, shared_options, stream_options
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,

@@ -3,7 +3,7 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from ..euler import SEQUENCES
+from ..core.euler import SEQUENCES
 from ..kinds import euler_with_notes, input_gimbal_notes
 from ..literal import parse_rotation
 from ..table import Block

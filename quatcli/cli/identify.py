@@ -57,7 +57,7 @@ def identify(texts, tol, radians, fmt):
     they all agree, best first, with the largest angle between them and the
     presets that read each text that way. Exit 1 when none does.
     """
-    from ..identify import identify as find
+    from ..core.identify import identify as find
 
     if len(texts) < 2:
         raise click.UsageError("identify compares two or more TEXTs: the same rotation written different ways")

@@ -10,8 +10,8 @@ from click.shell_completion import CompletionItem
 
 from dataclasses import dataclass
 
-from ..euler import SEQUENCES
-from ..frames import PRESET_NAMES, Axes, FrameChange, preset
+from ..core.euler import SEQUENCES
+from ..core.frames import PRESET_NAMES, Axes, FrameChange, preset
 from ..kinds import Conventions
 from ..literal import ALIASES, INPUT_KINDS, KINDS
 from ..table import FORMATS

@@ -1,7 +1,7 @@
 import click
 import numpy as np
 
-from .. import measures
+from ..core import measures
 from .options import QuatcliCommand, shared_options, to_option
 from .runtime import Reporter, representation_blocks, representation_names
 

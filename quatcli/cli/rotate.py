@@ -3,8 +3,8 @@ import numpy as np
 
 from ..kinds import reframe_points
 from ..literal import LiteralError, parse_numbers
-from ..matrix import rotate_points
-from ..quaternion import InvalidRotationError, conjugate
+from ..core.matrix import rotate_points
+from ..core.quaternion import InvalidRotationError, conjugate
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options
 from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream

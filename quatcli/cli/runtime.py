@@ -14,8 +14,8 @@ import numpy as np
 
 from .. import kinds
 from ..literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
-from ..euler import SEQUENCES
-from ..quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
+from ..core.euler import SEQUENCES
+from ..core.quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
 from ..table import Block, write
 
 
@@ -246,7 +246,7 @@ def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
 def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[FloatArray, FloatArray | None]:
     """--inverse: each rotation inverted, and with a translation the inverse
     pose [Rᵀ | −Rᵀ·t] (camera-to-world into world-to-camera, and back)."""
-    from ..matrix import rotate_points
+    from ..core.matrix import rotate_points
 
     inverse = q * np.array([1.0, -1.0, -1.0, -1.0])
     if translation is not None:

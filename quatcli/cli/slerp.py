@@ -3,11 +3,11 @@ import sys
 import click
 import numpy as np
 
-from ..interpolate import Grid, ambiguous, nlerp as nlerp_core, opposite, slerp as slerp_core
-from ..keyframes import METHODS, Keyframes
+from ..core.interpolate import Grid, ambiguous, nlerp as nlerp_core, opposite, slerp as slerp_core
+from ..core.keyframes import METHODS, Keyframes
 from ..kinds import Note
 from ..literal import LiteralError, parse_numbers
-from ..quaternion import InvalidRotationError
+from ..core.quaternion import InvalidRotationError
 from ..table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
@@ -412,7 +412,7 @@ class KeyframeSteps:
         if self.conv.frame is not None and layout.header:
             # A keyframe's position (tx,ty,tz, or x,y,z) lives in the world
             # axes: it turns with them (SPEC §9).
-            from .. import names as _names
+            from ..core import names as _names
 
             extra_names = [layout.header[c] for c in layout.extras]
             try:

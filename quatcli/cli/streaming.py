@@ -16,7 +16,7 @@ import click
 import numpy as np
 
 from .. import kinds
-from ..quaternion import FloatArray, InvalidRotationError
+from ..core.quaternion import FloatArray, InvalidRotationError
 from ..stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimiter_option, make_layout, open_reader,
                       parse)
 from ..table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,

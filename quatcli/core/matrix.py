@@ -104,7 +104,7 @@ def check_matrix(R: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE) -> None:
     >>> check_matrix(np.diag([1.0, 1.0, -1.0]))
     Traceback (most recent call last):
     ...
-    quatcli.quaternion.InvalidRotationError: row 0: a rotation matrix needs det = +1, found det = -1 (a reflection)
+    quatcli.InvalidRotationError: row 0: a rotation matrix needs det = +1, found det = -1 (a reflection)
     """
     R = _as_matrix(R)
     err, det = matrix_defects(R.reshape(-1, 3, 3))

@@ -55,6 +55,22 @@ def is_right_handed(letters: str) -> bool:
     return bool(np.linalg.det(axes_matrix(letters)) > 0)
 
 
+def written_order(seq: str, order: str | None) -> list[int] | None:
+    """Column positions of a sequence's angles as written in ``order``
+    (letters of the sequence's axes), or None when they are the sequence's own.
+
+    >>> written_order("zxy", "xyz")       # Unity: Euler(x, y, z), applied z, x, y
+    [1, 2, 0]
+    """
+    if not order:
+        return None
+    letters = seq.lower()
+    if len(set(letters)) != 3 or sorted(order.lower()) != sorted(letters):
+        return None
+    perm = [letters.index(c) for c in order.lower()]
+    return None if perm == [0, 1, 2] else perm
+
+
 @dataclass(frozen=True)
 class Axes:
     """World and body axes of an attitude; one set of letters is both."""

@@ -24,8 +24,7 @@ from numpy.typing import ArrayLike
 
 from .axisangle import quat_from_rotvec
 from .euler import SEQUENCES, quat_from_euler
-from .frames import PRESETS, Preset
-from .kinds import written_order
+from .frames import PRESETS, Preset, written_order
 from .matrix import nearest_rotation, quat_from_matrix
 from .quaternion import FloatArray, from_scalar_last, unit_distance
 

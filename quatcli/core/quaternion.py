@@ -48,6 +48,9 @@ class InvalidRotationError(ValueError):
     report the bad ones.
     """
 
+    # Users meet it as quatcli.InvalidRotationError, wherever the core keeps it.
+    __module__ = "quatcli"
+
     def __init__(self, rows: Sequence[int] | NDArray[np.intp], reasons: Sequence[str]):
         self.rows = np.asarray(rows, dtype=np.intp).reshape(-1)
         self.reasons = list(reasons)
@@ -223,7 +226,7 @@ def check_quat(q: ArrayLike) -> FloatArray:
     >>> check_quat([[0.0, 0.0, 0.0, 0.0]])
     Traceback (most recent call last):
     ...
-    quatcli.quaternion.InvalidRotationError: row 0: a quaternion must be non-zero, found norm 0
+    quatcli.InvalidRotationError: row 0: a quaternion must be non-zero, found norm 0
     """
     q = as_array(q, 4, "quaternion")
     flat = q.reshape(-1, 4)
