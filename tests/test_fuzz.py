@@ -189,7 +189,7 @@ def test_streams(command, stream, on_error):
 
 
 def starts_like_json(data: bytes) -> bool:
-    from quatcli.jsonrows import starts_like_json as rule
+    from quatcli.io.formats.jsonrows import starts_like_json as rule
 
     return rule(data)
 
@@ -200,7 +200,7 @@ def _lines(data: bytes) -> list[str]:
 
 
 def _first_is_header(data: bytes) -> bool:
-    from quatcli.stream import detect_delimiter, is_header, split
+    from quatcli.io.stream import detect_delimiter, is_header, split
 
     rows = [line for line in _lines(data) if line.strip() and not line.lstrip().startswith("#")]
     if not rows:

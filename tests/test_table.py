@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from quatcli.table import Block, format_lines, format_numbers, time_decimals, write
+from quatcli.io.table import Block, format_lines, format_numbers, time_decimals, write
 
 
 def reference(v: float, precision: int) -> str:

@@ -3,7 +3,7 @@ import numpy as np
 
 from ..core.measures import AlignSum
 from ..core.quaternion import InvalidRotationError
-from ..table import Block
+from ..io.table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, wants_stream
 from .streaming import Spool

@@ -2,8 +2,8 @@ import click
 
 from ..core.frames import PRESETS, Preset, is_right_handed
 from ..core.frames import preset as find_preset
-from ..kinds import Conventions
-from ..table import FORMATS, Block
+from ..io.kinds import Conventions
+from ..io.table import FORMATS, Block
 from .options import PRESET_CHOICE, QuatcliCommand
 from .runtime import Settings, _no_color
 

@@ -4,9 +4,9 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from ..kinds import Note
+from ..io.kinds import Note
 from ..core.quaternion import hamilton, unit_distance
-from ..table import Block
+from ..io.table import Block
 from .options import ROTATION, KindList, QuatcliCommand, shared_options, stream_options
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)

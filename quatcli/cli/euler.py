@@ -4,9 +4,9 @@ import click
 import numpy as np
 
 from ..core.euler import SEQUENCES
-from ..kinds import euler_with_notes, input_gimbal_notes
-from ..literal import parse_rotation
-from ..table import Block
+from ..io.kinds import euler_with_notes, input_gimbal_notes
+from ..io.literal import parse_rotation
+from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
 from .runtime import (
     Reporter,

@@ -3,9 +3,9 @@ import re
 import click
 import numpy as np
 
-from ..kinds import Conventions
-from ..literal import LiteralError, parse_numbers
-from ..table import FORMATS, Block
+from ..io.kinds import Conventions
+from ..io.literal import LiteralError, parse_numbers
+from ..io.table import FORMATS, Block
 from .options import QuatcliCommand
 from .runtime import DataError, Settings, emit
 

@@ -3,7 +3,7 @@ import numpy as np
 
 from ..core.measures import MeanSum
 from ..core.quaternion import InvalidRotationError, unit_distance
-from ..table import Block
+from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, read_rotations, wants_stream
 from .streaming import Spool

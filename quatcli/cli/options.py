@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 from ..core.euler import SEQUENCES
 from ..core.frames import PRESET_NAMES, Axes, FrameChange, preset
-from ..kinds import Conventions
-from ..literal import ALIASES, INPUT_KINDS, KINDS
-from ..table import FORMATS
+from ..io.kinds import Conventions
+from ..io.literal import ALIASES, INPUT_KINDS, KINDS
+from ..io.table import FORMATS
 from .runtime import Settings, StreamOptions
 
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading

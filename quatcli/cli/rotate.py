@@ -1,11 +1,11 @@
 import click
 import numpy as np
 
-from ..kinds import reframe_points
-from ..literal import LiteralError, parse_numbers
+from ..io.kinds import reframe_points
+from ..io.literal import LiteralError, parse_numbers
 from ..core.matrix import rotate_points
 from ..core.quaternion import InvalidRotationError, conjugate
-from ..table import Block
+from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options
 from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
 

@@ -12,11 +12,11 @@ from enum import IntEnum
 import click
 import numpy as np
 
-from .. import kinds
-from ..literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
+from ..io import kinds
+from ..io.literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
 from ..core.euler import SEQUENCES
 from ..core.quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
-from ..table import Block, write
+from ..io.table import Block, write
 
 
 class ExitStatus(IntEnum):
@@ -117,7 +117,7 @@ class Reporter:
     """The one way to warn: ``quatcli: warning: …`` on stderr,
     silenced by --quiet, turned into an error (exit 1) by --strict.
 
-    A warning that repeats row after row (a :class:`~quatcli.kinds.Note`
+    A warning that repeats row after row (a :class:`~quatcli.io.kinds.Note`
     with a topic) is written for its first :attr:`SHOWN` rows; the rest are
     counted, and one line at the end says how many more there were and the
     worst of them (SPEC §6)."""
@@ -327,7 +327,7 @@ def emit(blocks: Sequence[Block], settings: Settings, label=argument_label) -> N
         raise DataError(f"{label(int(exc.rows[0]))}: {exc.reasons[0]}") from None
     fmt = settings.output_format
     if fmt == "table":
-        from ..render import print_table
+        from ..io.render import print_table
 
         print_table(blocks, settings.precision, no_color=_no_color())
     else:
@@ -353,8 +353,8 @@ def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, re
 
 
 def panels(q: FloatArray, settings: Settings) -> None:
-    from ..render import print_panels
-    from ..table import format_numbers
+    from ..io.render import print_panels
+    from ..io.table import format_numbers
 
     conv = settings.conv
     unit = "°" if conv.degrees else " rad"

@@ -5,10 +5,10 @@ import numpy as np
 
 from ..core.interpolate import Grid, ambiguous, nlerp as nlerp_core, opposite, slerp as slerp_core
 from ..core.keyframes import METHODS, Keyframes
-from ..kinds import Note
-from ..literal import LiteralError, parse_numbers
+from ..io.kinds import Note
+from ..io.literal import LiteralError, parse_numbers
 from ..core.quaternion import InvalidRotationError
-from ..table import Block
+from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from .runtime import (DataError, Hemisphere, Reporter, emit_rotations, read_rotations, representation_blocks,
                       representation_names, wants_stream)

@@ -15,17 +15,17 @@ from dataclasses import dataclass, replace
 import click
 import numpy as np
 
-from .. import kinds
+from ..io import kinds
 from ..core.quaternion import FloatArray, InvalidRotationError
-from ..stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimiter_option, make_layout, open_reader,
+from ..io.stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimiter_option, make_layout, open_reader,
                       parse)
-from ..table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
+from ..io.table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
                      slot_lines)
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, check_pose_target,
                       representation_blocks, representation_names)
 
 #: What a row-wise step returns for the n good rows it was given: the output
-#: blocks, and warnings (:class:`~quatcli.kinds.Note`, by row index).
+#: blocks, and warnings (:class:`~quatcli.io.kinds.Note`, by row index).
 Processed = tuple[list[Block], kinds.Warnings]
 
 

@@ -15,13 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .core import names as _names
-from .core.euler import SEQUENCES
+from ..core import names as _names
+from ..core.euler import SEQUENCES
 from .kinds import Conventions, count, kind_for_count
 from .literal import to_number
 from numpy.typing import NDArray
 
-from .core.quaternion import FloatArray
+from ..core.quaternion import FloatArray
 
 #: A row that starts with this is no row: the rest is the reason, found by
 #: the reader strategy that made it (JSON input that is no object).
@@ -818,15 +818,15 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
             break
         head += more
     peeked = Peeked(stream, head)
-    from .colmap import looks_like_colmap
-    from .jsonrows import starts_like_json
+    from .formats.colmap import looks_like_colmap
+    from .formats.jsonrows import starts_like_json
 
     if looks_like_colmap(head):
-        from .colmap import ColmapRowReader
+        from .formats.colmap import ColmapRowReader
 
         return ColmapRowReader(peeked, line_buffered=line_buffered)
     if starts_like_json(head):
-        from .jsonrows import JsonRowReader
+        from .formats.jsonrows import JsonRowReader
 
         return JsonRowReader(peeked, scalar_last=scalar_last, line_buffered=line_buffered)
     return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .core.quaternion import FloatArray
+from ..core.quaternion import FloatArray
 
 FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
 

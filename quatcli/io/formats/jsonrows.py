@@ -17,8 +17,8 @@ import json
 from collections.abc import Iterator
 
 
-from .stream import ROW_ERROR, RawRows, is_data_line, row_blocks
-from .table import quote
+from ..stream import ROW_ERROR, RawRows, is_data_line, row_blocks
+from ..table import quote
 
 
 class JsonRowError(ValueError):
@@ -198,7 +198,7 @@ class JsonRowReader:
         return line, ",".join(quote(fields[k], ",") for k in self.header)
 
     def start(self) -> list[str] | None:
-        from .stream import split
+        from ..stream import split
 
         for line, value in self._objects:
             row = self._row(line, value)

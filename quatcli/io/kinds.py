@@ -14,9 +14,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from .core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
-from .core.matrix import (
+from ..core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
+from ..core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
+from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
     nearest_rotation,
@@ -24,8 +24,8 @@ from .core.matrix import (
     split_homogeneous,
     unit_matrix,
 )
-from .core.frames import written_order
-from .core.quaternion import (
+from ..core.frames import written_order
+from ..core.quaternion import (
     UNIT_ULPS,
     FloatArray,
     InvalidRotationError,

@@ -14,7 +14,7 @@ import re
 from collections.abc import Iterator
 
 
-from .stream import RawRows, is_data_line, row_blocks
+from ..stream import RawRows, is_data_line, row_blocks
 
 HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
 TRAILER = "POINTS2D[]"
