@@ -153,9 +153,9 @@ def test_warnings_name_lines_and_strict_stops_there():
 
 
 def test_errors_across_chunks_keep_line_numbers(monkeypatch):
-    import quatcli.io.stream
+    import quatcli.io.reader
 
-    monkeypatch.setattr(quatcli.io.stream.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
     data = "qw,qx,qy,qz\n" + "1,0,0,0\n" * 7 + "1,0,0\n" + "1,0,0,0\n"
     result = run("convert", input=data)
     assert result.exit_code == 1
@@ -320,7 +320,7 @@ def test_many_chunks_lose_nothing(workers):
     q, data = long_input()
     env = {**__import__("os").environ, "QUATCLI_WORKERS": workers}
     # Small blocks force many chunks; a real process is needed for the workers.
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 4096; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 4096; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     result = subprocess.run([sys.executable, "-c", code, "convert", "--precision", "exact"], input=data.encode(),
                             capture_output=True, env=env, timeout=120)
@@ -334,7 +334,7 @@ def test_many_chunks_lose_nothing(workers):
 def test_many_chunks_errors_and_skips_like_one_process(workers):
     _, data = long_input(bad_every=700)
     env = {**__import__("os").environ, "QUATCLI_WORKERS": workers}
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 4096; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 4096; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     fail = subprocess.run([sys.executable, "-c", code, "convert"], input=data.encode(), capture_output=True,
                           env=env, timeout=120)

@@ -200,7 +200,7 @@ def _lines(data: bytes) -> list[str]:
 
 
 def _first_is_header(data: bytes) -> bool:
-    from quatcli.io.stream import detect_delimiter, is_header, split
+    from quatcli.io.lines import detect_delimiter, is_header, split
 
     rows = [line for line in _lines(data) if line.strip() and not line.lstrip().startswith("#")]
     if not rows:

@@ -65,7 +65,7 @@ def test_the_interpolant_passes_through_every_key_exactly():
 
 def test_a_grid_across_many_blocks_keeps_every_column():
     text, t, q, pos, fov, shot = keyframes(2000, 2)
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 8192; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 8192; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     out = subprocess.run([sys.executable, "-c", code, "slerp", "--fps", "3", "--precision", "exact", "-q"],
                          input=text.encode(), capture_output=True, timeout=120)

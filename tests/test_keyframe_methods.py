@@ -389,13 +389,13 @@ def test_workers_write_what_one_process_writes(method, tmp_path):
 def test_keys_read_a_few_at_a_time_give_the_same_samples(method, monkeypatch):
     """slerp and nlerp stream the keys chunk by chunk (a segment spans two
     chunks at each seam); squad and spline join the chunks first."""
-    import quatcli.io.stream
+    import quatcli.io.reader
 
     t, q, _ = path_keys(20, 9)
     text = keyframe_csv(t, q, np.random.default_rng(1).normal(size=(20, 3)))
     args = ("slerp", "--step", "0.1", "--method", method, "--rates", "world", "--precision", "exact")
     whole = ok(*args, input=text).stdout
-    monkeypatch.setattr(quatcli.io.stream.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
     assert ok(*args, input=text).stdout == whole
 
 

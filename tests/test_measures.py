@@ -129,7 +129,7 @@ def test_compose_cumulative_and_delta_on_rows_round_trip():
 
 def test_compose_cumulative_across_many_blocks():
     q = random_quats(5000, seed=11)
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 8192; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 8192; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     import subprocess
     import sys

@@ -60,7 +60,7 @@ def test_norm_tol_decides_which_norms_warn():
 def test_the_summary_is_the_same_with_workers_and_without():
     q = np.round(random_quats(30000, seed=51), 4)
     text = quat_rows(q, digits=6).encode()
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 65536; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 65536; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     outs = [subprocess.run([sys.executable, "-c", code, "euler"], input=text, capture_output=True, timeout=120,
                            env={**os.environ, "QUATCLI_WORKERS": w}) for w in ("1", "2")]
@@ -227,7 +227,7 @@ def test_many_keys_at_decimal_times_across_chunks(fps):
     # Keys at k·0.1 (0.30000000000000004 and friends), read in many blocks.
     q = random_quats(3000, seed=54)
     keys = "t,qw,qx,qy,qz\n" + "".join(f"{k * 0.1!r},{','.join(map(repr, row.tolist()))}\n" for k, row in enumerate(q))
-    code = ("import sys, quatcli.io.stream as s; s.RowReader.BLOCK_BYTES = 8192; "
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 8192; "
             "from quatcli.cli import main; main(sys.argv[1:])")
     result = subprocess.run([sys.executable, "-c", code, "slerp", "--fps", fps, "-q"], input=keys.encode(),
                             capture_output=True, timeout=120)

@@ -17,8 +17,11 @@ import numpy as np
 
 from ..io import kinds
 from ..core.quaternion import FloatArray, InvalidRotationError
-from ..io.stream import (Chunk, Layout, RowReader, StreamError, TextSlots, delimiter_option, make_layout, open_reader,
-                      parse)
+from ..io.fastparse import parse
+from ..io.layout import Layout, make_layout
+from ..io.lines import StreamError, delimiter_option
+from ..io.reader import RowReader, open_reader
+from ..io.rows import Chunk, TextSlots
 from ..io.table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
                      slot_lines)
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, check_pose_target,

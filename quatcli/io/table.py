@@ -356,7 +356,7 @@ def quote(field: str, delimiter: str) -> str:
 
 def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> bytes | None:
     """Rows whose text columns are byte slots (the fast path's
-    :class:`~quatcli.stream.TextSlots`) and whose other columns are
+    :class:`~quatcli.io.rows.TextSlots`) and whose other columns are
     numbers, rendered without a Python call per row: every cell a
     zero-padded slot, a delimiter slot after each, the empty bytes dropped.
     None when some block cannot go this way (text as strings, huge values)."""

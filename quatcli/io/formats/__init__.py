@@ -1,2 +1,38 @@
-"""Input formats other than delimited rows, each a reader strategy that
-yields the same blocks of (line number, text) rows as the row reader."""
+"""Input formats other than plain delimited rows, as strategies the row
+reader looks up by name or by their first bytes: each yields the same blocks
+of (line number, text) rows as :class:`~quatcli.io.reader.RowReader`, and
+none imports the reader back (the arrows point down only)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Format:
+    """A reader strategy: ``detects(head)`` says from the stream's first
+    bytes whether the stream is in this format, ``open(stream, **options)``
+    returns its reader (``line_buffered``, ``scalar_last``, ... as keywords;
+    each takes the ones it needs)."""
+
+    name: str
+    detects: Callable[[bytes], bool]
+    open: Callable
+
+
+#: The formats, in the order they are tried on a stream's first bytes.
+REGISTRY: list[Format] = []
+
+
+def register(fmt: Format) -> Format:
+    REGISTRY.append(fmt)
+    return fmt
+
+
+def detect(head: bytes) -> Format | None:
+    """The first registered format whose signature the head shows."""
+    return next((f for f in REGISTRY if f.detects(head)), None)
+
+
+from . import colmap, jsonrows  # noqa: E402,F401  each registers itself

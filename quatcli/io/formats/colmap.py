@@ -14,7 +14,9 @@ import re
 from collections.abc import Iterator
 
 
-from ..stream import RawRows, is_data_line, row_blocks
+from ..lines import is_data_line
+from ..rows import RawRows, row_blocks
+from . import Format, register
 
 HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
 TRAILER = "POINTS2D[]"
@@ -27,7 +29,7 @@ def looks_like_colmap(head: bytes) -> bool:
 
 
 class ColmapRowReader:
-    """The :class:`~quatcli.stream.RowReader` interface over images.txt:
+    """The :class:`~quatcli.io.reader.RowReader` interface over images.txt:
     rows are the image lines' fields joined by tabs, then the POINTS2D
     line; the output keeps COLMAP's spaces (``output_delimiter``)."""
 
@@ -95,3 +97,7 @@ class ColmapRowReader:
     def chunks(self) -> Iterator[RawRows]:
         pending, self._pending = self._pending, []
         yield from row_blocks(pending, self._pairs, 1 if self.line_buffered else self.BLOCK_PAIRS)
+
+
+register(Format("colmap", looks_like_colmap,
+                lambda stream, *, line_buffered=False, **_: ColmapRowReader(stream, line_buffered=line_buffered)))

@@ -17,7 +17,9 @@ import json
 from collections.abc import Iterator
 
 
-from ..stream import ROW_ERROR, RawRows, is_data_line, row_blocks
+from ..lines import is_data_line
+from ..rows import ROW_ERROR, RawRows, row_blocks
+from . import Format, register
 from ..table import quote
 
 
@@ -101,7 +103,7 @@ def starts_like_json(head: bytes) -> bool:
 
 
 class JsonRowReader:
-    """The :class:`~quatcli.stream.RowReader` interface over JSON input:
+    """The :class:`~quatcli.io.reader.RowReader` interface over JSON input:
     ``start`` returns the first row's fields and sets ``header`` to the
     first object's names; ``chunks`` yields rows as comma-delimited text
     (quoted where needed) with their line numbers. JSON lines stream a block
@@ -198,7 +200,7 @@ class JsonRowReader:
         return line, ",".join(quote(fields[k], ",") for k in self.header)
 
     def start(self) -> list[str] | None:
-        from ..stream import split
+        from ..lines import split
 
         for line, value in self._objects:
             row = self._row(line, value)
@@ -213,3 +215,8 @@ class JsonRowReader:
         pending, self._pending = self._pending, []
         rows = (self._row(line, value) for line, value in self._objects)
         yield from row_blocks(pending, rows, 1 if self.line_buffered else self.BLOCK_OBJECTS)
+
+
+register(Format("json", starts_like_json,
+                lambda stream, *, line_buffered=False, scalar_last=False, **_:
+                JsonRowReader(stream, scalar_last=scalar_last, line_buffered=line_buffered)))

@@ -1,0 +1,169 @@
+"""Which columns of a header hold what: the rotation of each kind, its
+Euler sequence and angle unit, a time, and columns named on the command
+line (``--columns``, ``--time-column``)."""
+
+from __future__ import annotations
+
+import re
+
+from ..core import names as _names
+from ..core.euler import SEQUENCES
+from .kinds import Conventions, kind_for_count
+from .lines import StreamError
+
+
+_NAMES = {
+    "matrix": _names.MATRIX_NAMES,
+    "axis-angle": _names.AXIS_ANGLE_NAMES,
+    "rotvec": _names.ROTVEC_NAMES,
+}
+
+
+_EULER_NAME = re.compile(r"^([XYZxyz])([123])$")
+
+
+#: Which columns of each kind hold angles, whose unit a header may name.
+_ANGLE_COLUMNS = {"euler": (0, 1, 2), "axis-angle": (3,), "rotvec": (0, 1, 2)}
+
+
+def find_euler(names: list[str]) -> tuple[list[int], str] | None:
+    by_position: dict[int, tuple[int, str]] = {}
+    for i, name in enumerate(names):
+        m = _EULER_NAME.match(_names.split_unit(name)[0])
+        if m:
+            by_position.setdefault(int(m.group(2)), (i, m.group(1)))
+    if len(by_position) == 3:
+        cols, letters = zip(*(by_position[p] for p in (1, 2, 3)))
+        seq = "".join(letters)
+        if seq in SEQUENCES:
+            return list(cols), seq
+    found = _names.find(names, ("yaw", "pitch", "roll"))
+    if found:
+        return found, "ZYX"
+    return None
+
+
+def as_named(named: tuple[str, list[int], str | None], conv: Conventions) -> tuple[str, list[int], str | None]:
+    """Columns a header names: their kind, indices and Euler sequence, which
+    --in-seq overrides."""
+    kind, picked, seq = named
+    return kind, picked, (conv.in_seq if kind == "euler" and conv.in_seq else seq)
+
+
+def rotation_from_header(names: list[str], kind: str | None, conv: Conventions) -> tuple[str, list[int], str | None] | None:
+    """The first rotation the header names (quat, matrix, axis-angle,
+    rotvec, Euler), or the one of ``kind`` when --from says which."""
+    for candidate in ("quat", "matrix", "axis-angle", "rotvec", "euler"):
+        if kind not in (None, candidate):
+            continue
+        if candidate == "quat":
+            cols = _names.quat_columns(names)
+            if cols:
+                # Reading follows the output's order switch, so hand the
+                # columns over in the order --scalar-last expects.
+                return "quat", cols[1:] + cols[:1] if conv.inp.scalar_last else cols, None
+        elif candidate == "euler":
+            found = find_euler(names)
+            if found:
+                return "euler", found[0], found[1]
+        else:
+            cols = _names.find(names, _NAMES[candidate])
+            if cols:
+                return candidate, cols, None
+    return None
+
+
+def all_rotation_columns(names: list[str], conv: Conventions) -> list[int]:
+    found = []
+    for kind in ("quat", "matrix", "axis-angle", "rotvec", "euler"):
+        named = rotation_from_header(names, kind, conv)
+        if named:
+            found += named[1]
+    return found
+
+
+def kind_by_count(n: int, source_kind: str | None) -> str:
+    kind = source_kind or kind_for_count(n, rows=True)
+    if kind:
+        return kind
+    if n == 3:
+        raise StreamError("rows of 3 numbers could be Euler angles or rotation vectors: "
+                          "say which with --from euler or --from rotvec", usage=True)
+    raise StreamError(f"cannot tell the rotation in rows of {n} fields: expected 4 (quat), 9 (matrix) or 12 "
+                      "or 16 (a pose), or name its columns with --columns and its kind with --from")
+
+
+def resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: str = "--columns") -> list[int]:
+    cols = []
+    keys = [_names.key(h) for h in header] if header else []
+    for item in (s.strip() for s in spec.split(",") if s.strip()):
+        if item.isdigit():
+            i = int(item) - 1
+            if not 0 <= i < n_fields:
+                raise StreamError(f"{option}: column {item} does not exist, the rows have {n_fields}", usage=True)
+        elif header and item in header:
+            i = header.index(item)
+        elif header and _names.key(item) in keys:
+            i = keys.index(_names.key(item))
+        else:
+            raise StreamError(f"{option}: no column named {item!r}" +
+                              (f" (the header has {', '.join(header)})" if header else " (the input has no header)"),
+                              usage=True)
+        cols.append(i)
+    return cols
+
+
+def named_columns(spec: str, picked: list[int], header: list[str] | None, source_kind: str | None,
+                   conv: Conventions) -> tuple[str, list[int], str | None] | None:
+    """--columns given by names that name a rotation keep their meaning:
+    ``--columns qx,qy,qz,qw`` is x, y, z, w whatever the flags' order."""
+    items = [s.strip() for s in spec.split(",") if s.strip()]
+    if not header or any(i.isdigit() for i in items):
+        return None
+    named = rotation_from_header([header[c] for c in picked], source_kind, conv)
+    if named is None or len(named[1]) != len(picked):
+        return None
+    kind, local, seq = named
+    return kind, [picked[i] for i in local], seq
+
+
+def header_unit(header: list[str] | None, kind: str | None, columns: list[int], conv: Conventions) -> bool | None:
+    """The angle unit the header's suffixes name (``Z1[rad]``), True for
+    degrees, or None when they name none; a unit that contradicts
+    --radians, or two units in one rotation, is bad usage."""
+    if not header or kind not in _ANGLE_COLUMNS:
+        return None
+    units = {_names.split_unit(header[columns[i]])[1] for i in _ANGLE_COLUMNS[kind]} - {None}
+    units = {"deg" if u in ("deg", "degree", "degrees", "°") else "rad" if u in ("rad", "radian", "radians") else u
+             for u in units}
+    units &= {"deg", "rad"}
+    if not units:
+        return None
+    if len(units) > 1:
+        raise StreamError("the header names both degrees and radians for one rotation's angles", usage=True)
+    degrees = units == {"deg"}
+    if not conv.inp.degrees and degrees:
+        raise StreamError("the header says the angles are in degrees ([deg]) but --radians says radians: "
+                          "drop --radians, or fix the header", usage=True)
+    return degrees
+
+
+def find_time_column(header: list[str] | None, n: int, rotation: list[int], time_column: str | None,
+                 candidates: list[int] | None = None) -> int:
+    """The keyframes' time: --time-column, else a column named as a time,
+    else the first (numeric) column not used by the rotation."""
+    if time_column is not None:
+        picked = resolve_columns(time_column, header, n, "--time-column")
+        if len(picked) != 1:
+            raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
+        return picked[0]
+    if header:
+        for name in _names.TIME_NAMES:
+            found = _names.find(header, (name,)) or _names.find(header, (f"field.header.{name}",))
+            if found:
+                return found[0]
+    rest = [i for i in (range(n) if candidates is None else candidates) if i not in rotation]
+    if not rest:
+        raise StreamError("keyframes need a time column besides the rotation: none is left "
+                          "(name it with --time-column)", usage=True)
+    return rest[0]

@@ -1,0 +1,115 @@
+"""The byte path: a block of lines that are all rows of numbers is parsed by
+numpy at C speed, never split into Python strings; passed-through columns
+stay bytes (:class:`~quatcli.io.rows.TextSlots`)."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.quaternion import FloatArray
+from .layout import Layout
+from .rows import Chunk, RawRows, TextSlots, parse_rows
+
+
+def parse(raw: RawRows, layout: Layout) -> Chunk:
+    """Parse a block of rows: at C speed when every line is a row of numbers
+    in place, row by row (skipping comments, naming each bad row) otherwise."""
+    if raw.rows is None and _fast_layout(layout):
+        n = raw.count
+        parsed = _parse_blob(raw.blob, layout, n)
+        if parsed is not None:
+            return Chunk(np.arange(raw.start, raw.start + n), parsed[0], {}, parsed[1])
+    raw.split()
+    return parse_rows(raw.rows, raw.lines, layout)
+
+
+def _fast_layout(layout: Layout) -> bool:
+    return layout.delimiter != " " and not layout.trailer
+
+
+def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> None:
+    """Move field bounds past spaces and CRs at their edges, in place."""
+    while True:
+        inside = starts < ends
+        front = inside & np.isin(codes[np.minimum(starts, len(codes) - 1)], (32, 9, 13))
+        if not front.any():
+            break
+        starts[front] += 1
+    while True:
+        inside = starts < ends
+        back = inside & np.isin(codes[np.maximum(ends - 1, 0)], (32, 9, 13))
+        if not back.any():
+            break
+        ends[back] -= 1
+
+
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int, *, bounds: bool = True):
+    """(starts, ends) of every field of a blob of n lines, n·k each, or None
+    unless every line holds exactly k fields. ``bounds=False`` only checks
+    (True when every line is right): the common case, with no passthrough."""
+    newline = codes == 10
+    if delimiter is None:
+        space = newline | (codes == 32) | (codes == 9) | (codes == 13)
+        starts = np.flatnonzero(~space & np.concatenate(([True], space[:-1])))
+        ends = np.flatnonzero(~space & np.concatenate((space[1:], [True]))) + 1
+        if len(starts) != n * k:
+            return None
+        row = np.searchsorted(np.flatnonzero(newline), starts)
+        if not np.array_equal(row, np.repeat(np.arange(n), k)):
+            return None
+        return starts, ends
+    separators = np.flatnonzero((codes == ord(delimiter)) | newline)
+    # Well-formed rows put a newline at every k-th separator, and only there.
+    if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
+        return None
+    if not bounds:
+        return True
+    starts = np.concatenate(([0], separators[:-1] + 1))
+    ends = separators.copy()
+    _trim(codes, starts, ends)
+    return starts, ends
+
+
+def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
+    width = int(np.max(ends - starts, initial=0))
+    index = starts[:, None] + np.arange(width)
+    cells = codes[np.minimum(index, len(codes) - 1)]
+    return np.where(index < ends[:, None], cells, 0).astype(np.uint8)
+
+
+def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
+    """All rows of a blob at once: the value columns as floats, and the
+    passthrough columns as :class:`TextSlots` (when every field is a
+    number); None when any line is not exactly n_fields numbers - a
+    comment, a blank line, a bad row, a quote or a text field - and the
+    row-by-row path then reads, skips or names it. A CR before the newline
+    is whitespace to the parser, so CRLF files stay on this path."""
+    k = layout.n_fields
+    if b'"' in blob:
+        return None
+    codes = np.frombuffer(blob, dtype=np.uint8)
+    bounds = _field_bounds(codes, layout.delimiter, n, k, bounds=bool(layout.passthrough))
+    if bounds is None:
+        return None
+    if layout.delimiter is None or layout.delimiter == "\t":
+        text, sep = blob, " "
+    else:
+        text = blob.replace(layout.delimiter.encode(), b",") if layout.delimiter != "," else blob
+        text, sep = text.replace(b"\n", b","), ","
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            flat = np.fromstring(text, sep=sep)
+        except ValueError:  # numpy ≥ 2.x raises where it used to warn
+            return None
+    if flat.size != n * k:
+        return None
+    table = flat.reshape(n, k)
+    values = table if layout.value_columns == list(range(k)) else table[:, layout.value_columns]
+    if not layout.passthrough:
+        return values, None
+    starts, ends = (b.reshape(n, k) for b in bounds)
+    return values, TextSlots([_slots(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])

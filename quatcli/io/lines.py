@@ -1,0 +1,126 @@
+"""What a line of text is to the row reader (SPEC §4): data or not, its
+delimiter, its fields (quoted or not), and whether the first line is a
+header."""
+
+from __future__ import annotations
+
+import re
+
+from ..core import names as _names
+from .literal import to_number
+
+
+class StreamError(ValueError):
+    """A problem with the stream as a whole (no row to blame): bad usage of
+    --columns, a header that names no rotation, and so on. ``usage`` marks
+    the ones that are the command line's fault (exit 2)."""
+
+    def __init__(self, message: str, *, usage: bool = False):
+        super().__init__(message)
+        self.usage = usage
+
+
+def is_data_line(line: str) -> bool:
+    """A line that holds a row: neither blank nor a ``#`` comment (SPEC §4)."""
+    stripped = line.lstrip()
+    return bool(stripped) and not stripped.startswith("#")
+
+
+def detect_delimiter(line: str) -> str | None:
+    if '"' in line:
+        line = re.sub(r'"[^"]*"', "", line)  # a comma inside quotes delimits nothing
+    if "," in line:
+        return ","
+    if "\t" in line:
+        return "\t"
+    return None
+
+
+def split(line: str, delimiter: str | None) -> list[str]:
+    """The fields of a line. Fields in double quotes (RFC 4180, as
+    spreadsheets export) may hold the delimiter, and "" is a quote."""
+    if '"' in line:
+        import csv  # only quoted lines need it
+
+        try:
+            row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
+            return [f.strip() for f in row if delimiter is not None or f != ""]
+        except csv.Error:  # a stray CR or the like: split plainly; the row checks then name it
+            pass
+    if delimiter is None:
+        return line.split()
+    return [f.strip() for f in line.split(delimiter)]
+
+
+def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
+    """The fields of many lines: one csv reader for a block with quotes in
+    it (a reader per line costs five times as much), else plain splits. An
+    unclosed quote would let the reader run on into the next line: then
+    every line of the block is split on its own, so a row never takes
+    another's fields."""
+    if delimiter is not None and any('"' in row for row in rows):
+        import csv
+
+        reader = csv.reader(rows, delimiter=delimiter, skipinitialspace=True)
+        out = []
+        try:
+            for fields in reader:
+                if reader.line_num != len(out) + 1:
+                    break
+                out.append([f.strip() for f in fields])
+            else:
+                if len(out) == len(rows):
+                    return out
+        except csv.Error:
+            pass
+    return [split(row, delimiter) for row in rows]
+
+
+def delimiter_option(text: str | None) -> str | None | bool:
+    """--delimiter's value: one character, ``tab``/``\\t``, or ``space``
+    (runs of white space); False when it is not given."""
+    if text is None:
+        return False
+    named = {"tab": "\t", "\\t": "\t", "space": None, " ": None, "whitespace": None}
+    if text.lower() in named:
+        return named[text.lower()]
+    if len(text) != 1 or text in '"\n\r' or text.isalnum() or text in ".-+":
+        raise StreamError(f"--delimiter takes one character (or tab, space), not a quote, digit, letter, "
+                          f"point or sign; given {text!r}", usage=True)
+    return text
+
+
+def is_number(text: str) -> bool:
+    try:
+        to_number(text)
+    except ValueError:
+        return False
+    return True
+
+
+def is_header(fields: list[str], following: list[str] | None) -> bool:
+    """SPEC §4: the first line is a header when it holds a known column
+    name, or when a field that is a number in the next data line is not a
+    number in it; so a data row is never taken for a header. A line with
+    numbers in it is data even when a label in it is a known name (a row
+    labelled ``t``); a first line with nothing after it is a header only if
+    it holds no number at all."""
+    has_number = any(is_number(f) for f in fields)
+    if not has_number and any(_names.is_known(f) for f in fields):
+        return True
+    if following is None:
+        return not has_number
+    return len(following) == len(fields) and any(
+        is_number(b) and not is_number(a) for a, b in zip(fields, following))
+
+
+def comment_header(comment: str | None, delimiter: str | None, n_fields: int) -> list[str] | None:
+    """The names in the last comment line before the data (TUM's ``#
+    timestamp tx ty tz qx qy qz qw``, EuRoC's ``#timestamp, p_RS_R_x [m],
+    …``), when it names as many columns as the rows have and one is known."""
+    if comment is None:
+        return None
+    names = split(comment.lstrip()[1:], delimiter)
+    if len(names) == n_fields and any(_names.is_known(n) for n in names):
+        return names
+    return None

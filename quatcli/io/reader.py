@@ -1,0 +1,218 @@
+"""The one row reader: a binary stream in, blocks of rows out, with the
+header and delimiter found once. Other formats (COLMAP, JSON) are
+strategies it looks up in :mod:`quatcli.io.formats`."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from ..core import names as _names
+from . import formats
+from .lines import comment_header, detect_delimiter, is_header, is_number, split
+from .rows import CHUNK_ROWS, RawRows, first_row
+
+
+class Peeked:
+    """A binary stream whose first bytes were read to choose a reader:
+    they are handed out again first."""
+
+    def __init__(self, stream, head: bytes):
+        self.stream, self.head = stream, head
+
+    def read(self, n: int = -1) -> bytes:
+        if self.head:
+            if n is None or n < 0:
+                data, self.head = self.head + self.stream.read(), b""
+                return data
+            data, self.head = self.head[:n], self.head[n:]
+            return data
+        return self.stream.read(n)
+
+    def readline(self) -> bytes:
+        if self.head:
+            cut = self.head.find(b"\n") + 1
+            if cut:
+                data, self.head = self.head[:cut], self.head[cut:]
+                return data
+            data, self.head = self.head + self.stream.readline(), b""
+            return data
+        return self.stream.readline()
+
+
+def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
+                delimiter: str | None | bool = False, scalar_last: bool = False):
+    """The reader strategy for a binary stream: the registered format whose
+    signature its first bytes show (COLMAP images.txt by its comment header,
+    JSON by a first ``[`` or ``{``), else delimited rows."""
+    head = stream.readline() if line_buffered else stream.read(4096)
+    while head.strip() == b"" and head:
+        more = stream.readline() if line_buffered else stream.read(4096)
+        if not more:
+            break
+        head += more
+    peeked = Peeked(stream, head)
+    fmt = formats.detect(head)
+    if fmt is not None:
+        return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last)
+    return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
+
+
+class RowReader:
+    """Reads a binary stream: skips comments and blank lines, finds the
+    header, and yields the data rows in blocks with their line numbers.
+
+    CRLF endings and a UTF-8 byte-order mark are accepted; bytes that are not
+    UTF-8 are replaced, so they reach the row checks (and their errors)
+    instead of stopping the stream. ``line_buffered`` reads and yields one
+    line at a time, for live pipes. Otherwise the stream is read in blocks of
+    about 1 MB, and a block of only data lines is passed on as bytes, never
+    split into Python strings. ``no_header`` says the first line is data.
+    """
+
+    BLOCK_BYTES = 1 << 20
+
+    def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False,
+                 no_header: bool = False, delimiter: str | None | bool = False):
+        self.stream = stream
+        self.chunk_rows = 1 if line_buffered else chunk_rows
+        self.line_buffered = line_buffered
+        self.no_header = no_header
+        #: --delimiter (None: white space); False: detect it from the first data line.
+        self.given_delimiter = delimiter
+        self.header: list[str] | None = None
+        #: "# " when the header was the last comment line (TUM, EuRoC): the
+        #: output header is then written as a comment too.
+        self.header_prefix = ""
+        self.delimiter: str | None = None
+        self.first_line = 0  # the line number of the first data row
+        self._next_line = 1  # the number of the next line to be read
+        self._blocks = self._byte_blocks()
+        self._carry: list[RawRows] = []
+
+    def _byte_blocks(self) -> Iterator[bytes]:
+        """Blocks of complete lines, each ending in a newline."""
+        if self.line_buffered:
+            while True:
+                line = self.stream.readline()
+                if not line:
+                    return
+                yield line if line.endswith(b"\n") else line + b"\n"
+        tail = b""
+        while True:
+            block = self.stream.read(self.BLOCK_BYTES)
+            if not block:
+                break
+            block = tail + block
+            cut = block.rfind(b"\n") + 1
+            block, tail = block[:cut], block[cut:]
+            if block:
+                yield block
+        if tail:
+            yield tail + b"\n"
+
+    def _raw(self, block: bytes) -> RawRows:
+        start = self._next_line
+        count = block.count(b"\n")
+        self._next_line += count
+        return RawRows(start, blob=block, count=count)
+
+    def _prelude(self) -> tuple[str | None, list[tuple[int, str]], bytes]:
+        """Lines up to the point where the header is decided: the last
+        comment before the data, the first data lines (one, or two when the
+        header rule must compare them), and the unread rest of the block."""
+        comment: str | None = None
+        data: list[tuple[int, str]] = []
+        buf, pos, first = b"", 0, True
+        for block in self._blocks:
+            if first and block.startswith(b"\xef\xbb\xbf"):
+                block = block[3:]
+            first = False
+            buf, pos = buf[pos:] + block, 0
+            while True:
+                end = buf.find(b"\n", pos)
+                if end < 0:
+                    break
+                line = buf[pos:end].decode("utf-8", errors="replace").rstrip("\r")
+                pos = end + 1
+                number = self._next_line
+                self._next_line += 1
+                if not line.strip():
+                    continue
+                if line.lstrip().startswith("#"):
+                    if not data:
+                        comment = line
+                    continue
+                data.append((number, line))
+                if self._decided(data):
+                    return comment, data, buf[pos:]
+        return comment, data, b""
+
+    def _delimiter_of(self, line: str) -> str | None:
+        return detect_delimiter(line) if self.given_delimiter is False else self.given_delimiter
+
+    def _decided(self, data: list[tuple[int, str]]) -> bool:
+        if self.no_header or len(data) >= 2:
+            return True
+        fields = split(data[0][1], self._delimiter_of(data[0][1]))
+        # A line of numbers is data, and one of text with a known name a
+        # header; any other needs the next data line to compare with.
+        numbers = [is_number(f) for f in fields]
+        return all(numbers) or (not any(numbers) and any(_names.is_known(f) for f in fields))
+
+    def start(self) -> list[str] | None:
+        """Read up to the first data row and return its fields (None if
+        there is none); a header before it is kept in ``header``."""
+        comment, data, rest = self._prelude()
+        if not data:
+            return None
+        self.delimiter = self._delimiter_of(data[0][1])
+        fields = split(data[0][1], self.delimiter)
+        following = split(data[1][1], self.delimiter) if len(data) > 1 else None
+        if not self.no_header and is_header(fields, following):
+            self.header = fields
+            data = data[1:]
+        elif not self.no_header:
+            self.header = comment_header(comment, self.delimiter, len(fields))
+            if self.header is not None:
+                self.header_prefix = "# " if comment.lstrip()[1:2].isspace() else "#"
+        start_rest = self._next_line
+        self._next_line += rest.count(b"\n")  # the lines of the rest, read later
+        if data:
+            lines = np.array([n for n, _ in data], dtype=np.int64)
+            self._carry.append(RawRows(int(lines[0]), rows=[line for _, line in data], lines=lines))
+        if rest:
+            self._carry.append(RawRows(start_rest, blob=rest, count=rest.count(b"\n")))
+        # The first row: in the lines read, or (after a header) in the rest,
+        # which stays bytes for the fast path.
+        for raw in self._carry_then_stream():
+            found = first_row(raw)
+            if found is not None:
+                self._carry.insert(0, raw)
+                self.first_line = found[0]
+                return split(found[1], self.delimiter)
+        return None
+
+    def _carry_then_stream(self) -> Iterator[RawRows]:
+        while self._carry:
+            yield self._carry.pop(0)
+        for block in self._blocks:
+            yield self._raw(block)
+
+    def chunks(self) -> Iterator[RawRows]:
+        """Blocks of rows; split ones hold at most ``chunk_rows`` rows."""
+        for raw in self._carry:
+            yield from self._limit(raw)
+        self._carry = []
+        for block in self._blocks:
+            yield from self._limit(self._raw(block))
+
+    def _limit(self, raw: RawRows) -> Iterator[RawRows]:
+        if raw.rows is None and raw.count <= self.chunk_rows:
+            yield raw
+            return
+        raw.split()
+        for i in range(0, len(raw.rows), self.chunk_rows):
+            lines = raw.lines[i:i + self.chunk_rows]
+            yield RawRows(int(lines[0]), rows=raw.rows[i:i + self.chunk_rows], lines=lines)

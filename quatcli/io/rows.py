@@ -1,0 +1,155 @@
+"""Blocks of rows as reader strategies hand them on, and the row-by-row
+parse that names every bad row: the accounting of SPEC §4 is written once,
+here, whatever format the rows came in."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.quaternion import FloatArray
+from .lines import is_data_line, is_number, split_rows
+from .literal import to_number
+
+#: A row that starts with this is no row: the rest is the reason, found by
+#: the reader strategy that made it (JSON input that is no object).
+ROW_ERROR = "\x00"
+
+if TYPE_CHECKING:
+    from .layout import Layout
+
+
+#: The most rows of a block handed on at once (blocks are about 1 MB, so
+#: only very short lines reach it): memory stays flat whatever the input.
+CHUNK_ROWS = 65536
+
+
+@dataclass
+class Chunk:
+    """Parsed data rows: ``lines`` their 1-based line numbers; ``values``
+    (n, len(value_columns)) floats (NaN where ``errors`` has the row);
+    ``text`` the passthrough fields per row, when there are any."""
+
+    lines: np.ndarray
+    values: FloatArray
+    errors: dict[int, str]
+    text: list[list[str]] | None
+
+
+@dataclass
+class RawRows:
+    """A block of input lines as the reader found them: ``blob`` (complete
+    lines, the first numbered ``start``), split into data ``rows`` and their
+    line numbers only when the fast path cannot take the block whole."""
+
+    start: int
+    blob: bytes | None = None
+    rows: list[str] | None = None
+    lines: np.ndarray | None = None
+    count: int = 0  # lines in the blob
+
+    def split(self) -> RawRows:
+        """Decode and split the blob, dropping comments and blank lines."""
+        if self.rows is None:
+            text = self.blob.decode("utf-8", errors="replace").split("\n")[:-1]
+            kept = [(self.start + i, line.rstrip("\r")) for i, line in enumerate(text)
+                    if is_data_line(line)]
+            self.lines = np.array([n for n, _ in kept], dtype=np.int64)
+            self.rows = [line for _, line in kept]
+        return self
+
+
+class TextSlots:
+    """Passed-through columns of a block read on the fast path, as bytes:
+    one (n, W) uint8 array a column, each cell's bytes left-aligned and
+    padded with 0 (a byte no text line holds), never split into Python
+    strings unless asked: ``rows[i]`` gives row i's fields as text."""
+
+    def __init__(self, columns: list[NDArray[np.uint8]]):
+        self.columns = columns
+
+    def __len__(self) -> int:
+        return len(self.columns[0]) if self.columns else 0
+
+    def __getitem__(self, i: int) -> list[str]:
+        return [bytes(col[i][col[i] != 0]).decode("utf-8", errors="replace") for col in self.columns]
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    def take(self, rows) -> TextSlots:
+        return TextSlots([col[rows] for col in self.columns])
+
+    def select(self, start: int, stop: int) -> TextSlots:
+        return TextSlots(self.columns[start:stop])
+
+
+def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
+    """Split and parse data lines. A row with the wrong number of fields or
+    a non-number where a number belongs gets an error naming what was
+    expected and what was found; the others are parsed exactly (float)."""
+    n = len(rows)
+    k = len(layout.value_columns)
+    values = np.full((n, k), np.nan)
+    errors: dict[int, str] = {}
+    text: list[list[str]] | None = [] if layout.passthrough else None
+    for r, (row, fields) in enumerate(zip(rows, split_rows(rows, layout.delimiter))):
+        if row.startswith(ROW_ERROR):  # a reader strategy's own finding (JSON that is no object)
+            errors[r] = row[1:]
+            if text is not None:
+                text.append([""] * len(layout.passthrough))
+            continue
+        if len(fields) != layout.n_fields:
+            errors[r] = f"expected {layout.n_fields} fields, found {len(fields)} ({_excerpt(row)!r})"
+            if text is not None:
+                text.append([""] * len(layout.passthrough))
+            continue
+        try:
+            values[r] = [to_number(fields[c]) for c in layout.value_columns]
+        except ValueError:
+            bad = next(fields[c] for c in layout.value_columns if not is_number(fields[c]))
+            errors[r] = f"expected a number, found {_excerpt(bad)!r} ({_excerpt(row)!r})"
+        if text is not None:
+            text.append([fields[c] for c in layout.passthrough])
+    return Chunk(np.array(lines), values, errors, text)
+
+
+def _excerpt(text: str, limit: int = 60) -> str:
+    return text if len(text) <= limit else text[:limit] + "…"
+
+
+def first_row(raw: RawRows) -> tuple[int, str] | None:
+    """The line number and text of a block's first data row, if any,
+    without splitting a blob into strings."""
+    if raw.rows is not None:
+        return (int(raw.lines[0]), raw.rows[0]) if raw.rows else None
+    pos = 0
+    for offset in range(raw.count):
+        end = raw.blob.find(b"\n", pos)
+        line = raw.blob[pos:end].decode("utf-8", errors="replace").rstrip("\r")
+        pos = end + 1
+        if is_data_line(line):
+            return raw.start + offset, line
+    return None
+
+
+def row_blocks(pending: list[tuple[int, str]], rows: Iterator[tuple[int, str]], size: int) -> Iterator[RawRows]:
+    """(line number, text) rows, the ``pending`` ones first, in blocks of
+    ``size``: how reader strategies (JSON, COLMAP) hand rows on."""
+    block = list(pending)
+    for row in rows:
+        block.append(row)
+        if len(block) >= size:
+            yield _raw_rows(block)
+            block = []
+    if block:
+        yield _raw_rows(block)
+
+
+def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
+    lines = np.array([n for n, _ in block], dtype=np.int64)
+    return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
