@@ -14,8 +14,8 @@ __version__ = "0.1.0"
 
 from .core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
 from .core.euler import SEQUENCES, euler_from_quat, gimbal_margin, quat_from_euler
-from .core.interpolate import ambiguous, nlerp, opposite, resample, slerp
-from .core.keyframes import Keyframes, interpolate_keyframes
+from .core.interpolate import ambiguous, nlerp, opposite, slerp
+from .core.keyframes import Keyframes, interpolate_keyframes, resample
 from .core import frames  # noqa: E402  presets and axes: quatcli.frames.PRESETS, FrameChange
 from .core.measures import align, cumulative, delta, mean, random, spread
 from .core.matrix import (

@@ -16,7 +16,8 @@ from scipy.interpolate import CubicHermiteSpline, CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatcli
-from quatcli.core.keyframes import METHODS, Keyframes, solve_block_tridiagonal
+from quatcli.core._spline_calculus import solve_block_tridiagonal
+from quatcli.core.keyframes import METHODS, Keyframes
 from quatcli.core.quaternion import hamilton
 from tests.cli_helpers import numbers, run
 from tests.rotations import assert_same_rotation

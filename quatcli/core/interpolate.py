@@ -164,27 +164,6 @@ def check_times(times: ArrayLike) -> FloatArray:
     return t
 
 
-def resample(
-    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error", shortest: bool = True,
-    canonical: bool = True,
-) -> FloatArray:
-    """Piecewise slerp through keyframes: ``keys`` (K, 4) at strictly
-    increasing ``times`` (K,), sampled at ``query`` (M,), on each segment the
-    shortest path (or, ``shortest=False``, the one the keys' signs give).
-    Outside [times[0], times[-1]] ``extrapolate="error"`` raises ValueError
-    and ``"hold"`` holds the first or last key.
-
-    >>> import numpy as np
-    >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]]
-    >>> np.allclose(resample([0, 2], keys, [1.0]), [[np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)]])
-    True
-    """
-    from .keyframes import interpolate_keyframes  # the one piecewise path, with squad and spline
-
-    return interpolate_keyframes(times, keys, query, method="slerp", extrapolate=extrapolate, shortest=shortest,
-                                 canonical=canonical)
-
-
 def _decimals(x: float) -> int | None:
     """Decimals of x as written in its shortest form ("0.01" → 2), or None
     when that form has an exponent or more digits than float64 holds."""

@@ -32,165 +32,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import _spline_calculus as calc
 from .interpolate import check_times, unit_nlerp, unit_slerp
 from .quaternion import FloatArray, as_quat, continuous, finish, hamilton
 
 METHODS = ("slerp", "nlerp", "squad", "spline")
-
-_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
-_SMALL = 1e-4  # below this angle (radians) the closed forms lose digits: use their series
-
-
-def _conj(q: FloatArray) -> FloatArray:
-    return q * _CONJ
-
-
-def _log(q: FloatArray) -> FloatArray:
-    """Half-angle vectors (N, 3) of unit quaternions, their sign kept: the
-    quaternion logarithm, up to π for w < 0."""
-    v = q[:, 1:]
-    n = np.sqrt(np.sum(v * v, axis=1))
-    f = np.where(n > 0, np.arctan2(n, q[:, 0]) / np.where(n > 0, n, 1.0), 1.0)
-    return f[:, None] * v
-
-
-def _exp(u: FloatArray) -> FloatArray:
-    """Unit quaternions (N, 4) from half-angle vectors: the exponential."""
-    n = np.sqrt(np.sum(u * u, axis=1))
-    sinc = np.where(n > 0, np.sin(n) / np.where(n > 0, n, 1.0), 1.0)
-    return np.concatenate((np.cos(n)[:, None], sinc[:, None] * u), axis=1)
-
-
-def _shortest(q: FloatArray) -> FloatArray:
-    return np.where(q[:, :1] < 0, -q, q)
-
-
-def _dlog(r: FloatArray, dr: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """log r and its derivative along dr, for unit r with w ≥ 0."""
-    c, v = r[:, 0], r[:, 1:]
-    dc, dv = dr[:, 0], dr[:, 1:]
-    n = np.sqrt(np.sum(v * v, axis=1))
-    safe = np.where(n > 0, n, 1.0)
-    f = np.where(n > 0, np.arctan2(n, c) / safe, 1.0)
-    dn = np.sum(v * dv, axis=1) / safe
-    # d(θ/n) = ((c − θ/n)·ṅ)/n − ċ for unit r; (c − θ/n)/n → −2n/3 as n → 0.
-    lead = np.where(n > _SMALL, (c - f) / safe, -2.0 * n / 3.0)
-    df = lead * dn - dc
-    return f[:, None] * v, f[:, None] * dv + df[:, None] * v
-
-
-def _dexp(w: FloatArray, dw: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """exp w and its derivative along dw, for half-angle vectors w."""
-    n = np.sqrt(np.sum(w * w, axis=1))
-    safe = np.where(n > 0, n, 1.0)
-    sinc = np.where(n > 0, np.sin(n) / safe, 1.0)
-    dot = np.sum(w * dw, axis=1)
-    # (cos θ − sinc θ)/θ², the derivative of sinc θ over θ; −1/3 + θ²/30 near 0.
-    bend = np.where(n > _SMALL, (np.cos(n) - sinc) / safe**2, -1.0 / 3.0 + n**2 / 30.0)
-    e = np.concatenate((np.cos(n)[:, None], sinc[:, None] * w), axis=1)
-    de = np.concatenate(((-sinc * dot)[:, None], sinc[:, None] * dw + (bend * dot)[:, None] * w), axis=1)
-    return e, de
-
-
-def _dslerp(x, dx, y, dy, h, dh):
-    """q = x·(x⁻¹·y)^h on the shortest path, and q̇ when x, y and h move."""
-    r = hamilton(_conj(x), y)
-    flip = np.where(r[:, :1] < 0, -1.0, 1.0)
-    r = r * flip
-    dr = (hamilton(_conj(dx), y) + hamilton(_conj(x), dy)) * flip
-    u, du = _dlog(r, dr)
-    e, de = _dexp(h[:, None] * u, dh[:, None] * u + h[:, None] * du)
-    return hamilton(x, e), hamilton(dx, e) + hamilton(x, de)
-
-
-def _skew(x: FloatArray) -> FloatArray:
-    out = np.zeros((len(x), 3, 3))
-    out[:, 0, 1], out[:, 0, 2] = -x[:, 2], x[:, 1]
-    out[:, 1, 0], out[:, 1, 2] = x[:, 2], -x[:, 0]
-    out[:, 2, 0], out[:, 2, 1] = -x[:, 1], x[:, 0]
-    return out
-
-
-def _rate_to_rotvec_dot(rotvecs: FloatArray) -> FloatArray:
-    """Matrices taking body angular rate to the rotation vector's derivative."""
-    n = np.linalg.norm(rotvecs, axis=1)
-    big = n > _SMALL
-    safe = np.where(big, n, 1.0)
-    k = np.where(big, (1 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2, 1 / 12 + n**2 / 720)
-    s = _skew(rotvecs)
-    return np.identity(3) + 0.5 * s + k[:, None, None] * (s @ s)
-
-
-def _rotvec_dot_to_rate(rotvecs: FloatArray) -> FloatArray:
-    """Matrices taking the rotation vector's derivative to body angular rate."""
-    n = np.linalg.norm(rotvecs, axis=1)
-    big = n > _SMALL
-    safe = np.where(big, n, 1.0)
-    k1 = np.where(big, (1 - np.cos(safe)) / safe**2, 0.5 - n**2 / 24)
-    k2 = np.where(big, (safe - np.sin(safe)) / safe**3, 1 / 6 - n**2 / 120)
-    s = _skew(rotvecs)
-    return np.identity(3) - k1[:, None, None] * s + k2[:, None, None] * (s @ s)
-
-
-def _acceleration_nonlinear_term(rotvecs: FloatArray, rotvecs_dot: FloatArray) -> FloatArray:
-    """The part of the angular acceleration quadratic in the rotation
-    vector's derivative (the constants are scipy's, series included)."""
-    n = np.linalg.norm(rotvecs, axis=1)
-    big = n > _SMALL
-    s = np.where(big, n, 1.0)
-    dp = np.sum(rotvecs * rotvecs_dot, axis=1)[:, None]
-    cp = np.cross(rotvecs, rotvecs_dot)
-    ccp = np.cross(rotvecs, cp)
-    dccp = np.cross(rotvecs_dot, cp)
-    k1 = np.where(big, (-s * np.sin(s) - 2 * (np.cos(s) - 1)) / s**4, 1 / 12 - n**2 / 180)
-    k2 = np.where(big, (-2 * s + 3 * np.sin(s) - s * np.cos(s)) / s**5, -1 / 60 + n**2 / 12604)
-    k3 = np.where(big, (s - np.sin(s)) / s**3, 1 / 6 - n**2 / 120)
-    return dp * (k1[:, None] * cp + k2[:, None] * ccp) + k3[:, None] * dccp
-
-
-def solve_block_tridiagonal(lower: FloatArray, diag: FloatArray, upper: FloatArray, rhs: FloatArray) -> FloatArray:
-    """Solve L_i·x_{i−1} + D_i·x_i + U_i·x_{i+1} = b_i for i = 0 … n−1 by block
-    cyclic reduction: blocks (n, b, b), right-hand sides (n, b, m). ``lower[0]``
-    and ``upper[-1]`` are ignored. Each level eliminates the odd rows at once,
-    so the Python loop runs log₂ n times, never once per row. Stable for the
-    block diagonally dominant systems of splines."""
-    lower, upper = lower.copy(), upper.copy()
-    lower[0] = 0.0
-    upper[-1] = 0.0
-    return _reduce(lower, diag, upper, rhs)
-
-
-def _reduce(lower, diag, upper, rhs):
-    n = len(diag)
-    if n == 1:
-        return np.linalg.solve(diag, rhs)
-    ne, no = (n + 1) // 2, n // 2
-    le, de, ue, be = lower[0::2], diag[0::2].copy(), upper[0::2], rhs[0::2].copy()
-    lo, do, uo, bo = lower[1::2], diag[1::2], upper[1::2], rhs[1::2]
-    inv_odd = np.linalg.inv(do)
-    new_lower, new_upper = np.zeros_like(le), np.zeros_like(ue)
-    # Even row 2j takes odd row 2j−1 (j ≥ 1) and odd row 2j+1 (j < no) into itself.
-    alpha = -le[1:] @ inv_odd[: ne - 1]
-    de[1:] += alpha @ uo[: ne - 1]
-    be[1:] += alpha @ bo[: ne - 1]
-    new_lower[1:] = alpha @ lo[: ne - 1]
-    beta = -ue[:no] @ inv_odd
-    de[:no] += beta @ lo
-    be[:no] += beta @ bo
-    new_upper[:no] = beta @ uo
-    xe = _reduce(new_lower, de, new_upper, be)
-    r = bo - lo @ xe[:no]
-    after = min(no, ne - 1)
-    r[:after] -= uo[:after] @ xe[1 : after + 1]
-    x = np.empty_like(rhs)
-    x[0::2], x[1::2] = xe, inv_odd @ r
-    return x
-
-
-def _tridiagonal(sub: FloatArray, main: FloatArray, sup: FloatArray, rhs: FloatArray) -> FloatArray:
-    """A scalar tridiagonal system with several right-hand sides (n, m)."""
-    x = solve_block_tridiagonal(sub[:, None, None], main[:, None, None], sup[:, None, None], rhs[:, None, :])
-    return x[:, 0, :]
 
 
 class Keyframes:
@@ -252,12 +98,12 @@ class Keyframes:
 
     def _squad_tangents(self) -> None:
         q, t = self.q, self.t
-        log_next = _log(hamilton(_conj(q[:-1]), q[1:]))  # L_i = log(q_i⁻¹ q_{i+1}), i < K−1
+        log_next = calc.log(hamilton(calc.conj(q[:-1]), q[1:]))  # L_i = log(q_i⁻¹ q_{i+1}), i < K−1
         ratio = self.dt[1:] / self.dt[:-1]  # (t_{i+1} − t_i)/(t_i − t_{i−1}) at interior keys i
         a = q.copy()
-        a[1:-1] = hamilton(q[1:-1], _exp(0.25 * (-log_next[1:] + log_next[:-1] * ratio[:, None])))
+        a[1:-1] = hamilton(q[1:-1], calc.exp(0.25 * (-log_next[1:] + log_next[:-1] * ratio[:, None])))
         b = np.empty((len(t) - 1, 4))  # b_i goes with q_{i+1}, the end of segment i
-        b[:-1] = hamilton(q[1:-1], _exp(-0.25 * (log_next[1:] / ratio[:, None] - log_next[:-1])))
+        b[:-1] = hamilton(q[1:-1], calc.exp(-0.25 * (log_next[1:] / ratio[:, None] - log_next[:-1])))
         b[-1] = q[-1]
         self.a, self.b = a, b
 
@@ -267,11 +113,11 @@ class Keyframes:
         solved for continuous angular acceleration (a fixed-point iteration
         on the nonlinear term, at most 10 passes, to 1e-9 relative)."""
         dt = self.dt
-        rotvecs = 2.0 * _log(_shortest(hamilton(_conj(self.q[:-1]), self.q[1:])))
+        rotvecs = 2.0 * calc.log(calc.shortest(hamilton(calc.conj(self.q[:-1]), self.q[1:])))
         rates = rotvecs / dt[:, None]
         first = rates[0].copy()
-        A = _rate_to_rotvec_dot(rotvecs)
-        A_inv = _rotvec_dot_to_rate(rotvecs)
+        A = calc.rate_to_rotvec_dot(rotvecs)
+        A_inv = calc.rotvec_dot_to_rate(rotvecs)
         n = len(dt) - 1
         diag = (4 * (1 / dt[:-1] + 1 / dt[1:]))[:, None, None] * np.identity(3)
         lower = np.zeros((n, 3, 3))
@@ -283,8 +129,8 @@ class Keyframes:
         b0[-1] -= 2 / dt[-1] * A[-1] @ rates[-1]
         for _ in range(10):
             rotvecs_dot = np.einsum("ijk,ik->ij", A, rates)
-            b = b0 - _acceleration_nonlinear_term(rotvecs[:-1], rotvecs_dot[:-1])
-            new = solve_block_tridiagonal(lower, diag, upper, b[:, :, None])[:, :, 0]
+            b = b0 - calc.acceleration_nonlinear_term(rotvecs[:-1], rotvecs_dot[:-1])
+            new = calc.solve_block_tridiagonal(lower, diag, upper, b[:, :, None])[:, :, 0]
             delta = np.abs(new - rates[:-1])
             rates[:-1] = new
             if np.all(delta < 1e-9 * (1 + np.abs(new))):
@@ -312,7 +158,7 @@ class Keyframes:
         elif self.method == "spline":
             # Natural cubic spline: second derivatives M, zero at both ends.
             secant = np.diff(v, axis=0) / dt[:, None]
-            inner = _tridiagonal(dt[:-1], 2 * (dt[:-1] + dt[1:]), dt[1:], 6 * np.diff(secant, axis=0))
+            inner = calc.tridiagonal(dt[:-1], 2 * (dt[:-1] + dt[1:]), dt[1:], 6 * np.diff(secant, axis=0))
             self.second = np.vstack((np.zeros((1, v.shape[1])), inner, np.zeros((1, v.shape[1]))))
             self.slopes = True
 
@@ -357,7 +203,7 @@ class Keyframes:
             c = self.coefficients[:, i]
             h = s - self.t[i]
             rotvec = ((c[0] * h[:, None] + c[1]) * h[:, None] + c[2]) * h[:, None]
-            out = hamilton(q[i], _exp(0.5 * rotvec))
+            out = hamilton(q[i], calc.exp(0.5 * rotvec))
         # At a key's own time, the key itself (not the path's rounding of it).
         at_start, at_end = s == self.t[i], s == self.t[np.minimum(i + 1, K - 1)]
         if at_start.any() or at_end.any():
@@ -416,13 +262,13 @@ class Keyframes:
             x = (s - self.t[i])[:, None]
             rotvec = ((c[0] * x + c[1]) * x + c[2]) * x
             rotvec_dot = (3 * c[0] * x + 2 * c[1]) * x + c[2]
-            body = np.einsum("ijk,ik->ij", _rotvec_dot_to_rate(rotvec), rotvec_dot)
+            body = np.einsum("ijk,ik->ij", calc.rotvec_dot_to_rate(rotvec), rotvec_dot)
             omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
         elif method == "slerp":
-            rel = hamilton(_conj(q[i]), q[i + 1])
+            rel = hamilton(calc.conj(q[i]), q[i + 1])
             if self.shortest:
-                rel = _shortest(rel)
-            body = 2.0 * _log(rel) / h[:, None]
+                rel = calc.shortest(rel)
+            body = 2.0 * calc.log(rel) / h[:, None]
             omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
         else:
             if method == "nlerp":
@@ -434,11 +280,11 @@ class Keyframes:
                 dq = (dmix - path * np.sum(path * dmix, axis=1)[:, None]) / norm
             else:
                 zero, one = np.zeros((len(s), 4)), np.ones(len(s))
-                inner, d_inner = _dslerp(q[i], zero, q[i + 1], zero, tau, one)
-                outer, d_outer = _dslerp(self.a[i], zero, self.b[i], zero, tau, one)
-                path, dq = _dslerp(inner, d_inner, outer, d_outer, 2 * tau * (1 - tau), 2 - 4 * tau)
+                inner, d_inner = calc.dslerp(q[i], zero, q[i + 1], zero, tau, one)
+                outer, d_outer = calc.dslerp(self.a[i], zero, self.b[i], zero, tau, one)
+                path, dq = calc.dslerp(inner, d_inner, outer, d_outer, 2 * tau * (1 - tau), 2 - 4 * tau)
             dq = dq / h[:, None]  # per time unit, not per segment
-            product = hamilton(_conj(path), dq) if frame == "body" else hamilton(dq, _conj(path))
+            product = hamilton(calc.conj(path), dq) if frame == "body" else hamilton(dq, calc.conj(path))
             omega = 2.0 * product[:, 1:]
         return omega
 
@@ -464,7 +310,7 @@ class Keyframes:
 def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
     """v (N, 3) rotated by q (N, 4): body axes to world axes."""
     p = np.concatenate((np.zeros((len(v), 1)), v), axis=1)
-    return hamilton(hamilton(q, p), _conj(q))[:, 1:]
+    return hamilton(hamilton(q, p), calc.conj(q))[:, 1:]
 
 
 def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",
@@ -495,3 +341,22 @@ def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *
     q, v = path.sample(s)
     q = finish(q, canonical=canonical)
     return (q, v + 0.0) if values is not None else q
+
+
+def resample(
+    times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, extrapolate: str = "error", shortest: bool = True,
+    canonical: bool = True,
+) -> FloatArray:
+    """Piecewise slerp through keyframes: ``keys`` (K, 4) at strictly
+    increasing ``times`` (K,), sampled at ``query`` (M,), on each segment the
+    shortest path (or, ``shortest=False``, the one the keys' signs give).
+    Outside [times[0], times[-1]] ``extrapolate="error"`` raises ValueError
+    and ``"hold"`` holds the first or last key.
+
+    >>> import numpy as np
+    >>> keys = [[1.0, 0, 0, 0], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]]
+    >>> np.allclose(resample([0, 2], keys, [1.0]), [[np.cos(np.pi / 8), 0, 0, np.sin(np.pi / 8)]])
+    True
+    """
+    return interpolate_keyframes(times, keys, query, method="slerp", extrapolate=extrapolate, shortest=shortest,
+                                 canonical=canonical)
