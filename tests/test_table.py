@@ -4,7 +4,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from quatcli.io.table import Block, format_lines, format_numbers, time_decimals, write
+from quatcli.io.numbers import format_lines, format_numbers, time_decimals
+from quatcli.io.table import Block, write
 
 
 def reference(v: float, precision: int) -> str:

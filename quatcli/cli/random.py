@@ -22,14 +22,14 @@ Examples:
 def random(count, seed, targets, settings):
     """N rotations uniform over SO(3): normalised Gaussian 4-vectors, the
     first k of N the same for any larger N with the same --seed."""
-    from .streaming import Writer
+    from ..io.writer import Writer
 
     reporter = Reporter(settings)
     conv = settings.conv
     if "pose" in targets:
         raise click.UsageError("--to pose needs a translation; random rotations have none")
     rng = np.random.default_rng(seed)
-    writer = Writer(settings, representation_names(targets, conv), with_header=settings.header, flush_each=False)
+    writer = Writer(settings.output_format, settings.precision, representation_names(targets, conv), with_header=settings.header, flush_each=False)
     try:
         for first in range(0, count, BLOCK):
             q = measures.random(min(BLOCK, count - first), seed=rng)

@@ -354,7 +354,7 @@ def emit_rotations(q: FloatArray, targets: Sequence[str], settings: Settings, re
 
 def panels(q: FloatArray, settings: Settings) -> None:
     from ..io.render import print_panels
-    from ..io.table import format_numbers
+    from ..io.numbers import format_numbers
 
     conv = settings.conv
     unit = "°" if conv.degrees else " rad"

@@ -223,7 +223,8 @@ class Keys:
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
                      step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
     from .parallel import workers_wanted
-    from .streaming import STATELESS_FORMATS, evaluated, render_rows
+    from ..io.writer import STATELESS_FORMATS, render_rows
+    from .streaming import evaluated
 
     conv = settings.conv
     steps = KeyframeSteps(conv)

@@ -6,25 +6,25 @@ or warnings (``skip``), always with their line numbers."""
 from __future__ import annotations
 
 import itertools
-import os
 import sys
 from collections.abc import Callable
 from contextlib import closing, nullcontext
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import click
 import numpy as np
 
 from ..io import kinds
-from ..core.quaternion import FloatArray, InvalidRotationError
+from ..core.quaternion import FloatArray
 from ..io.fastparse import parse
 from ..io.layout import Layout, make_layout
 from ..io.lines import StreamError, delimiter_option
 from ..io.reader import RowReader, open_reader
-from ..io.rows import Chunk, TextSlots
-from ..io.table import (AlignedColumns, Block, block_precision, delimited_lines, format_lines, json_objects, quote,
-                     slot_lines)
-from .runtime import (DataError, Reporter, Settings, StreamOptions, check_finite, check_pose_target,
+from ..io.rows import Chunk
+from ..io.table import Block
+from ..io.writer import STATELESS_FORMATS, Writer, render_rows
+from .chunks import ChunkResult, evaluate_chunk
+from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
                       representation_blocks, representation_names)
 
 #: What a row-wise step returns for the n good rows it was given: the output
@@ -76,12 +76,6 @@ def header_only_names(reader: RowReader, settings: Settings, options: StreamOpti
         return reader.header
 
 
-#: Formats whose rows render without knowing the rows around them, so that
-#: chunks can be rendered anywhere (in a worker process) and concatenated.
-STATELESS_FORMATS = ("csv", "tsv", "plain", "jsonl")
-_DELIMITERS = {"csv": ",", "tsv": "\t", "plain": " "}
-
-
 def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
     """A stream's csv output keeps the input's delimiter unless --format
     names one (SPEC §4): a space-separated TUM file stays space-separated."""
@@ -89,102 +83,6 @@ def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
         own = getattr(reader, "output_delimiter", reader.delimiter)
         return own if own is not None else " "
     return None
-
-
-def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter: str | None = None) -> bytes:
-    """Rows of a stateless format as bytes (``delimiter`` overrides the format's)."""
-    if not blocks or not len(blocks[0]):
-        return b""
-    if fmt == "jsonl":
-        return ("\n".join(json_objects(blocks, precision)) + "\n").encode()
-    delimiter = delimiter or _DELIMITERS[fmt]
-    if all(b.kind not in ("text", "trailer") for b in blocks):
-        groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
-        return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
-    fast = slot_lines(blocks, precision, delimiter)
-    if fast is not None:
-        return fast
-    return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode()
-
-
-class Writer:
-    """Writes stream output in the chosen format, a chunk at a time, as bytes."""
-
-    def __init__(self, settings: Settings, names: list[str], *, with_header: bool, flush_each: bool,
-                 delimiter: str | None = None, header_prefix: str = "", header_lines=None):
-        self.fmt = settings.output_format
-        self.precision = settings.precision
-        self.out = sys.stdout.buffer
-        self.flush_each = flush_each
-        self.first_json = True
-        self.delimiter = delimiter or _DELIMITERS.get(self.fmt)
-        self.names = names
-        # Escapes only for a terminal, and not under NO_COLOR (SPEC §5).
-        bold = "NO_COLOR" not in os.environ and sys.stdout.isatty()
-        self.aligned = AlignedColumns(names, bold=bold) if self.fmt == "table" else None
-        if self.delimiter and with_header and self.fmt != "plain":
-            if header_lines is not None:  # the input format's own header form (COLMAP)
-                self.out.write(header_lines(names, self.delimiter).encode())
-            else:
-                line = self.delimiter.join(quote(n, self.delimiter) for n in names)
-                self.out.write((header_prefix + line + "\n").encode())
-        if self.fmt == "json":
-            self.out.write(b"[")
-        self._flush()
-
-    def _flush(self) -> None:
-        if self.flush_each:
-            self.out.flush()
-
-    def write(self, blocks: list[Block]) -> None:
-        n = len(blocks[0]) if blocks else 0
-        if n == 0:
-            return
-        if self.fmt in STATELESS_FORMATS:
-            self.write_rendered(render_rows(blocks, self.fmt, self.precision, self.delimiter))
-            return
-        if self.fmt == "json":
-            objects = json_objects(blocks, self.precision)
-            self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode())
-            self.first_json = False
-        else:  # a table on a terminal: each block as it comes, in aligned columns
-            sys.stderr.flush()
-            self.out.write(self.aligned.render(blocks, self.precision))
-            self.out.flush()
-        self._flush()
-
-    def write_rendered(self, data: bytes) -> None:
-        """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""
-        self.out.write(data)
-        self._flush()
-
-    def close(self) -> None:
-        if self.aligned is not None and not self.aligned.header_written:
-            self.out.write(self.aligned.render([], self.precision))
-        if self.fmt == "json":
-            self.out.write(b"]\n" if self.first_json else b"\n]\n")
-        self.out.flush()
-
-
-def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.ndarray, out: list[Block]) -> list[Block]:
-    """The output blocks with the passthrough columns in their places."""
-    if not layout.passthrough or chunk_text is None:
-        return out
-    names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
-    at = layout.insert_at
-    end = len(names) - 1 if layout.trailer else len(names)
-    if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
-        picked = chunk_text.take(rows)
-        before = Block("text", names[:at], picked.select(0, at))
-        after = Block("text", names[at:end], picked.select(at, end))
-        return [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
-    picked = [chunk_text[i] for i in rows]
-    before = Block("text", names[:at], [r[:at] for r in picked])
-    after = Block("text", names[at:end], [r[at:end] for r in picked])
-    blocks = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
-    if layout.trailer:  # on its own line after the row (COLMAP's POINTS2D)
-        blocks.append(Block("trailer", names[-1:], [r[-1:] for r in picked]))
-    return blocks
 
 
 def output_names(layout: Layout, own: list[str]) -> list[str]:
@@ -263,7 +161,7 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     continue
                 names = output_names(layout, names_for(layout))
                 if writer is None:
-                    writer = Writer(settings, names, with_header=settings.header or layout.header is not None,
+                    writer = Writer(settings.output_format, settings.precision, names, with_header=settings.header or layout.header is not None,
                                     flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
                                     header_prefix=reader.header_prefix,
                                     header_lines=getattr(reader, "header_lines", None))
@@ -274,10 +172,10 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
         if writer is None and writes_rows:
             if header_only is not None:
                 reader, names = header_only
-                Writer(settings, names, with_header=True, flush_each=False,
+                Writer(settings.output_format, settings.precision, names, with_header=True, flush_each=False,
                        delimiter=output_delimiter(settings, reader), header_prefix=reader.header_prefix).close()
             elif settings.output_format == "json":  # no rows is still a JSON array
-                Writer(settings, [], with_header=False, flush_each=False).close()
+                Writer(settings.output_format, settings.precision, [], with_header=False, flush_each=False).close()
     finally:
         if writer is not None:
             writer.close()
@@ -453,76 +351,6 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
         for seen, result, rendered in results:
             accounting.seen += seen
             apply_result(result, writer, accounting, rendered)
-
-
-@dataclass
-class ChunkResult:
-    """What became of a chunk's rows: the blocks to write (in row order),
-    warnings as (line, note) and bad rows as (line, message), in line order."""
-
-    blocks: list[Block]
-    rows: int
-    warnings: list[tuple[int, kinds.Note]]
-    bad: list[tuple[int, str]]
-    lines: np.ndarray  # of the rows in ``blocks``
-
-
-def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error: str) -> ChunkResult:
-    """Run ``step`` on the good rows of a chunk and decide, without any I/O,
-    what is written, warned and reported. Pure, so a worker process can do it."""
-    n = len(chunk.lines)
-    bad = dict(chunk.errors)
-    ok = np.ones(n, dtype=bool)
-    ok[list(bad)] = False
-    while True:
-        good = np.flatnonzero(ok)
-        try:
-            processed = step(layout, chunk.values[good]) if len(good) else ([], [])
-            blocks, warnings = processed[0], processed[1]
-            # A step may leave rows out that it reported itself (distance
-            # --match-time: no partner in time); they are counted, not written.
-            left_out = processed[2] if len(processed) > 2 else None
-            if left_out is not None and left_out.any():
-                blocks = [Block(b.kind, b.names, b.values[~left_out], b.seq) for b in blocks]
-            check_finite(blocks)
-            break
-        except InvalidRotationError as exc:  # names every bad row: retry without them
-            for row, reason in zip(exc.rows, exc.reasons):
-                bad[int(good[row])] = reason
-            ok[good[exc.rows]] = False
-    warned: dict[int, list[kinds.Note]] = {}
-    if left_out is not None and left_out.any():
-        kept = ~left_out
-        for note in warnings:
-            if left_out[note.row]:
-                if strict:
-                    bad.setdefault(int(good[note.row]), note.message + " (--strict makes warnings errors)")
-                else:
-                    warned.setdefault(int(good[note.row]), []).append(note)
-        index = np.cumsum(kept) - 1
-        warnings = [n._replace(row=int(index[n.row])) for n in warnings if kept[n.row]]
-        good = good[kept]
-    keep = np.ones(len(good), dtype=bool)
-    for note in sorted(warnings, key=lambda n: n.row):
-        if strict:
-            for row in (note.row,) + (note.rows or ()):  # an aggregate fails every row it stands for
-                bad.setdefault(int(good[row]), note.message + " (--strict makes warnings errors)")
-                keep[row] = False
-        else:
-            warned.setdefault(int(good[note.row]), []).append(note)
-    # Everything up to the first bad row is written before that row is
-    # reported, so a failure loses nothing good.
-    first_bad = min(bad) if bad else None
-    if on_error == "fail" and first_bad is not None:
-        keep &= good < first_bad
-    notes = [(int(chunk.lines[i]), m) for i in sorted(warned) if first_bad is None or on_error != "fail"
-             or i < first_bad for m in warned[i]]
-    if not keep.all():
-        blocks = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
-                        [v for v, k in zip(b.values, keep) if k], b.seq) for b in blocks]
-    out = text_blocks(layout, chunk.text, good[keep], blocks) if keep.any() else []
-    return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)],
-                       chunk.lines[good[keep]])
 
 
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:

@@ -1,0 +1,107 @@
+"""What becomes of a chunk of rows, decided without any I/O (so a worker
+process can decide it): which rows a command's step wrote, which it warned
+about, which were bad, and the passed-through columns put back in place."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.quaternion import InvalidRotationError
+from ..io import kinds
+from ..io.layout import Layout
+from ..io.rows import Chunk, TextSlots
+from ..io.table import Block
+from .runtime import check_finite
+
+
+def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.ndarray, out: list[Block]) -> list[Block]:
+    """The output blocks with the passthrough columns in their places."""
+    if not layout.passthrough or chunk_text is None:
+        return out
+    names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
+    at = layout.insert_at
+    end = len(names) - 1 if layout.trailer else len(names)
+    if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
+        picked = chunk_text.take(rows)
+        before = Block("text", names[:at], picked.select(0, at))
+        after = Block("text", names[at:end], picked.select(at, end))
+        return [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+    picked = [chunk_text[i] for i in rows]
+    before = Block("text", names[:at], [r[:at] for r in picked])
+    after = Block("text", names[at:end], [r[at:end] for r in picked])
+    blocks = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+    if layout.trailer:  # on its own line after the row (COLMAP's POINTS2D)
+        blocks.append(Block("trailer", names[-1:], [r[-1:] for r in picked]))
+    return blocks
+
+
+@dataclass
+class ChunkResult:
+    """What became of a chunk's rows: the blocks to write (in row order),
+    warnings as (line, note) and bad rows as (line, message), in line order."""
+
+    blocks: list[Block]
+    rows: int
+    warnings: list[tuple[int, kinds.Note]]
+    bad: list[tuple[int, str]]
+    lines: np.ndarray  # of the rows in ``blocks``
+
+
+def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error: str) -> ChunkResult:
+    """Run ``step`` on the good rows of a chunk and decide, without any I/O,
+    what is written, warned and reported. Pure, so a worker process can do it."""
+    n = len(chunk.lines)
+    bad = dict(chunk.errors)
+    ok = np.ones(n, dtype=bool)
+    ok[list(bad)] = False
+    while True:
+        good = np.flatnonzero(ok)
+        try:
+            processed = step(layout, chunk.values[good]) if len(good) else ([], [])
+            blocks, warnings = processed[0], processed[1]
+            # A step may leave rows out that it reported itself (distance
+            # --match-time: no partner in time); they are counted, not written.
+            left_out = processed[2] if len(processed) > 2 else None
+            if left_out is not None and left_out.any():
+                blocks = [Block(b.kind, b.names, b.values[~left_out], b.seq) for b in blocks]
+            check_finite(blocks)
+            break
+        except InvalidRotationError as exc:  # names every bad row: retry without them
+            for row, reason in zip(exc.rows, exc.reasons):
+                bad[int(good[row])] = reason
+            ok[good[exc.rows]] = False
+    warned: dict[int, list[kinds.Note]] = {}
+    if left_out is not None and left_out.any():
+        kept = ~left_out
+        for note in warnings:
+            if left_out[note.row]:
+                if strict:
+                    bad.setdefault(int(good[note.row]), note.message + " (--strict makes warnings errors)")
+                else:
+                    warned.setdefault(int(good[note.row]), []).append(note)
+        index = np.cumsum(kept) - 1
+        warnings = [n._replace(row=int(index[n.row])) for n in warnings if kept[n.row]]
+        good = good[kept]
+    keep = np.ones(len(good), dtype=bool)
+    for note in sorted(warnings, key=lambda n: n.row):
+        if strict:
+            for row in (note.row,) + (note.rows or ()):  # an aggregate fails every row it stands for
+                bad.setdefault(int(good[row]), note.message + " (--strict makes warnings errors)")
+                keep[row] = False
+        else:
+            warned.setdefault(int(good[note.row]), []).append(note)
+    # Everything up to the first bad row is written before that row is
+    # reported, so a failure loses nothing good.
+    first_bad = min(bad) if bad else None
+    if on_error == "fail" and first_bad is not None:
+        keep &= good < first_bad
+    notes = [(int(chunk.lines[i]), m) for i in sorted(warned) if first_bad is None or on_error != "fail"
+             or i < first_bad for m in warned[i]]
+    if not keep.all():
+        blocks = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
+                        [v for v, k in zip(b.values, keep) if k], b.seq) for b in blocks]
+    out = text_blocks(layout, chunk.text, good[keep], blocks) if keep.any() else []
+    return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)],
+                       chunk.lines[good[keep]])

@@ -1,0 +1,96 @@
+"""Writing a stream's output a chunk at a time, as bytes, in any format
+(SPEC §5): rows of the stateless formats render anywhere (in a worker) and
+concatenate; JSON and terminal tables keep what they need between chunks."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import numpy as np
+
+from .numbers import format_lines
+from .table import AlignedColumns, Block, block_precision, delimited_lines, json_objects, quote, slot_lines
+
+
+#: Formats whose rows render without knowing the rows around them, so that
+#: chunks can be rendered anywhere (in a worker process) and concatenated.
+STATELESS_FORMATS = ("csv", "tsv", "plain", "jsonl")
+
+
+_DELIMITERS = {"csv": ",", "tsv": "\t", "plain": " "}
+
+
+def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter: str | None = None) -> bytes:
+    """Rows of a stateless format as bytes (``delimiter`` overrides the format's)."""
+    if not blocks or not len(blocks[0]):
+        return b""
+    if fmt == "jsonl":
+        return ("\n".join(json_objects(blocks, precision)) + "\n").encode()
+    delimiter = delimiter or _DELIMITERS[fmt]
+    if all(b.kind not in ("text", "trailer") for b in blocks):
+        groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
+        return format_lines(np.hstack([b.values for b in blocks]), precision, delimiter, groups=groups)
+    fast = slot_lines(blocks, precision, delimiter)
+    if fast is not None:
+        return fast
+    return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode()
+
+
+class Writer:
+    """Writes stream output in the chosen format, a chunk at a time, as bytes."""
+
+    def __init__(self, fmt: str, precision: int | None, names: list[str], *, with_header: bool, flush_each: bool,
+                 delimiter: str | None = None, header_prefix: str = "", header_lines=None):
+        self.fmt = fmt
+        self.precision = precision
+        self.out = sys.stdout.buffer
+        self.flush_each = flush_each
+        self.first_json = True
+        self.delimiter = delimiter or _DELIMITERS.get(self.fmt)
+        self.names = names
+        # Escapes only for a terminal, and not under NO_COLOR (SPEC §5).
+        bold = "NO_COLOR" not in os.environ and sys.stdout.isatty()
+        self.aligned = AlignedColumns(names, bold=bold) if self.fmt == "table" else None
+        if self.delimiter and with_header and self.fmt != "plain":
+            if header_lines is not None:  # the input format's own header form (COLMAP)
+                self.out.write(header_lines(names, self.delimiter).encode())
+            else:
+                line = self.delimiter.join(quote(n, self.delimiter) for n in names)
+                self.out.write((header_prefix + line + "\n").encode())
+        if self.fmt == "json":
+            self.out.write(b"[")
+        self._flush()
+
+    def _flush(self) -> None:
+        if self.flush_each:
+            self.out.flush()
+
+    def write(self, blocks: list[Block]) -> None:
+        n = len(blocks[0]) if blocks else 0
+        if n == 0:
+            return
+        if self.fmt in STATELESS_FORMATS:
+            self.write_rendered(render_rows(blocks, self.fmt, self.precision, self.delimiter))
+            return
+        if self.fmt == "json":
+            objects = json_objects(blocks, self.precision)
+            self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode())
+            self.first_json = False
+        else:  # a table on a terminal: each block as it comes, in aligned columns
+            sys.stderr.flush()
+            self.out.write(self.aligned.render(blocks, self.precision))
+            self.out.flush()
+        self._flush()
+
+    def write_rendered(self, data: bytes) -> None:
+        """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""
+        self.out.write(data)
+        self._flush()
+
+    def close(self) -> None:
+        if self.aligned is not None and not self.aligned.header_written:
+            self.out.write(self.aligned.render([], self.precision))
+        if self.fmt == "json":
+            self.out.write(b"]\n" if self.first_json else b"\n]\n")
+        self.out.flush()
