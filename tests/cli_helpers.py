@@ -27,3 +27,17 @@ def process(*args: str, input: str | bytes | None = None, **kwargs) -> subproces
     data = input.encode() if isinstance(input, str) else input
     return subprocess.run([sys.executable, "-m", "quatcli", *args], input=data, capture_output=True, timeout=120,
                           **kwargs)
+
+
+def named(text: str, names: list[str] | str, delimiter: str = ",") -> np.ndarray:
+    """The columns called ``names`` (a list, or comma-separated) of csv
+    output with a header, as floats: rows are records, so tests pick the
+    columns they mean by name (SPEC §11)."""
+    import csv
+
+    wanted = names.split(",") if isinstance(names, str) else names
+    rows = list(csv.reader(text.strip().splitlines(), delimiter=delimiter))
+    header = [h.lstrip("# ") if i == 0 else h for i, h in enumerate(rows[0])]
+    missing = [n for n in wanted if n not in header]
+    assert not missing, f"no column {missing} in {header}"
+    return np.array([[float(row[header.index(n)]) for n in wanted] for row in rows[1:]], dtype=float)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
-from tests.cli_helpers import numbers, process, run
+from tests.cli_helpers import named, numbers, process, run
 from tests.rotations import assert_same_rotation, random_quats
 
 S = np.sqrt(0.5)
@@ -64,7 +64,12 @@ def test_own_output_reads_back():
     everything = ok("convert", "--to", "all", "--precision", "exact", input=data).stdout
     for source in ("quat", "matrix", "axis-angle", "rotvec", "euler"):
         back = ok("convert", "--from", source, "--precision", "exact", input=everything).stdout
-        assert_same_rotation(numbers(back.split("\n", 1)[1]), q, atol=4e-15)
+        # Read from the --from group's columns, written in their place; every other group passes
+        # through, and the new quaternion, whose names the old one holds, is marked as pandas marks a repeat.
+        new = "qw,qx,qy,qz" if source == "quat" else "qw.1,qx.1,qy.1,qz.1"
+        assert_same_rotation(named(back, new), q, atol=4e-15)
+        replaced = {"quat": 4, "matrix": 9, "axis-angle": 4, "rotvec": 3, "euler": 3}[source]
+        assert len(back.splitlines()[0].split(",")) == len(everything.splitlines()[0].split(",")) - replaced + 4
 
 
 def test_header_only_order_of_output_follows_switches():
@@ -262,7 +267,9 @@ def test_pipe_into_itself():
     first = process("convert", "--to", "all", "--header", input="1,0,0,0\n0,0,0,1\n")
     second = process("convert", "--from", "euler", "--to", "quat", input=first.stdout)
     assert second.returncode == 0, second.stderr
-    assert second.stdout == b"qw,qx,qy,qz\n1,0,0,0\n0,0,0,1\n"
+    # The Euler columns become a quaternion in their place; the others pass through (SPEC §11).
+    assert second.stdout.decode().splitlines()[0].endswith("rx,ry,rz,qw.1,qx.1,qy.1,qz.1")
+    np.testing.assert_array_equal(named(second.stdout.decode(), "qw.1,qx.1,qy.1,qz.1"), [[1, 0, 0, 0], [0, 0, 0, 1]])
 
 
 def test_pipe_exit_status_and_good_rows():

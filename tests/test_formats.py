@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import numbers, process, run
+from tests.cli_helpers import named, numbers, process, run
 from tests.rotations import assert_same_rotation, random_quats
 
 
@@ -108,7 +108,9 @@ def test_rostopic_csv_reads_the_orientation_and_keeps_everything_else():
     text, rows = rostopic_imu(q)
     out = ok("euler", input=text).stdout.splitlines()
     header = out[0].split(",")
-    assert header[4:7] == ["Z1", "Y2", "X3"] and header[:4] == text.split(",")[:4]
+    # SPEC §11: the group's columns are replaced in place, named with its prefix.
+    assert header[4:7] == ["field.orientation.Z1", "field.orientation.Y2", "field.orientation.X3"]
+    assert header[:4] == text.split(",")[:4]
     got = [line.split(",") for line in out[1:]]
     same_euler(np.array([[float(v) for v in g[4:7]] for g in got]), q)
     assert [g[:4] for g in got] == [row[:4] for row in rows]           # stamps byte for byte
@@ -136,16 +138,18 @@ def test_prefixed_names_are_read_as_the_rest_says(names):
     same_euler(numbers("\n".join(line.split(",", 1)[1] for line in out[1:])), q)
 
 
-def test_of_two_groups_the_orientation_wins_and_a_true_tie_asks():
+def test_of_two_groups_the_orientation_wins_and_without_one_the_first_with_a_warning():
     q = random_quats(2, seed=65)
     other = random_quats(2, seed=66)
     header = "imu.orientation.w,imu.orientation.x,imu.orientation.y,imu.orientation.z,ref.w,ref.x,ref.y,ref.z"
     text = header + "\n" + "".join(",".join(map(r, [*a, *b])) + "\n" for a, b in zip(q, other))
     out = ok("convert", "--to", "euler", input=text).stdout.splitlines()
-    assert out[0] == "Z1,Y2,X3,ref.w,ref.x,ref.y,ref.z"
+    assert out[0] == "imu.orientation.Z1,imu.orientation.Y2,imu.orientation.X3,ref.w,ref.x,ref.y,ref.z"
     same_euler(numbers("\n".join(line.split(",")[0] + "," + ",".join(line.split(",")[1:3]) for line in out[1:])), q)
-    tie = run("convert", input="a.w,a.x,a.y,a.z,b.w,b.x,b.y,b.z\n1,0,0,0,1,0,0,0\n")
-    assert tie.exit_code == 2 and "--columns" in tie.stderr
+    # SPEC §11: no preferred name, so the first group is read, one warning names the others and --group.
+    tie = run("convert", input="a.w,a.x,a.y,a.z,b.w,b.x,b.y,b.z\n1,0,0,0,0,0,0,1\n")
+    assert tie.exit_code == 0 and tie.stdout == "a.qw,a.qx,a.qy,a.qz,b.w,b.x,b.y,b.z\n1,0,0,0,0,0,0,1\n"
+    assert tie.stderr.count("warning") == 1 and "--group" in tie.stderr and "b (quat)" in tie.stderr
 
 
 def test_px4_vehicle_attitude_reads_q_not_delta_q_reset():
@@ -199,9 +203,10 @@ def test_quatcli_reads_its_own_json(fmt, to):
     q = random_quats(5, seed=71)
     text = "t,qw,qx,qy,qz\n" + "".join(f"{i * 0.5},{','.join(map(r, row))}\n" for i, row in enumerate(q))
     written = ok("convert", "--to", to, "--format", fmt, "--precision", "exact", input=text).stdout
-    back = ok("convert", "--precision", "exact", input=written).stdout.splitlines()
-    assert back[0] == "t,qw,qx,qy,qz"
-    got = numbers("\n".join(back[1:]))
+    back = ok("convert", "--precision", "exact", "--quiet", input=written).stdout
+    # The quaternion is read and written in place; every other key passes through (SPEC §11).
+    assert back.splitlines()[0].startswith("t,qw,qx,qy,qz")
+    got = named(back, "t,qw,qx,qy,qz")
     np.testing.assert_array_equal(got[:, 0], np.arange(5) * 0.5)
     assert_same_rotation(got[:, 1:], q, atol=1e-14)
 

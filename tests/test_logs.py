@@ -37,7 +37,7 @@ def euroc(n=40, seed=80):
 def test_euroc_ground_truth_is_read_by_its_comment_header_with_units():
     text, stamps, q, rows = euroc()
     out = ok("euler", "--quiet", input=text).stdout.splitlines()
-    assert out[0].startswith("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],Z1,Y2,X3,v_RS_R_x [m s^-1]")
+    assert out[0].startswith("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_Z1,q_RS_Y2,q_RS_X3,v_RS_R_x [m s^-1]")
     fields = [line.split(",") for line in out[1:]]
     assert [f[0] for f in fields] == stamps                        # ns timestamps byte for byte
     assert [f[1:4] + f[7:] for f in fields] == [r.split(",")[1:4] + r.split(",")[8:] for r in rows]

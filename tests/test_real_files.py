@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import numbers, process, run
+from tests.cli_helpers import named, numbers, process, run
 from tests.rotations import assert_same_rotation, random_quats
 
 S = np.sqrt(0.5)
@@ -152,7 +152,9 @@ def test_radians_survive_a_pipe(angles, to):
     q = ok("convert", "--quiet", input=rows).stdout
     out = ok("convert", "--to", to, "--radians", "--precision", "exact", "--quiet", input=q).stdout
     back = ok("convert", "--precision", "exact", "--quiet", input=out).stdout
-    assert_same_rotation(numbers(back.split("\n", 1)[1]), numbers(q.split("\n", 1)[1]), atol=1e-12)
+    # The first group of the output is read back, in its place; the others pass through (SPEC §11).
+    got = named(back, [n for n in back.splitlines()[0].split(",") if n.startswith("q")][:4])
+    assert_same_rotation(got, numbers(q.split("\n", 1)[1]), atol=1e-12)
     assert "[rad]" in out.splitlines()[0]
 
 

@@ -4,7 +4,7 @@ about, which were bad, and the passed-through columns put back in place."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -17,21 +17,23 @@ from .runtime import check_finite
 
 
 def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.ndarray, out: list[Block]) -> list[Block]:
-    """The output blocks with the passthrough columns in their places."""
+    """The output blocks with the passthrough columns in their places, and
+    each of the command's blocks at its ``anchor`` (SPEC §11: nothing moves)."""
     if not layout.passthrough or chunk_text is None:
         return out
     names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
-    at = layout.insert_at
-    end = len(names) - 1 if layout.trailer else len(names)
     if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
         picked = chunk_text.take(rows)
-        before = Block("text", names[:at], picked.select(0, at))
-        after = Block("text", names[at:end], picked.select(at, end))
-        return [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
-    picked = [chunk_text[i] for i in rows]
-    before = Block("text", names[:at], [r[:at] for r in picked])
-    after = Block("text", names[at:end], [r[at:end] for r in picked])
-    blocks = [b for b in (before,) if b.names] + out + [b for b in (after,) if b.names]
+
+        def cut(a, b):
+            return picked.select(a, b)
+    else:
+        picked = [chunk_text[i] for i in rows]
+
+        def cut(a, b):
+            return [r[a:b] for r in picked]
+    blocks = [out[i] if what == "own" else Block("text", names[i:j], cut(i, j))
+              for what, i, j in layout.arrange([b.anchor for b in out])]
     if layout.trailer:  # on its own line after the row (COLMAP's POINTS2D)
         blocks.append(Block("trailer", names[-1:], [r[-1:] for r in picked]))
     return blocks
@@ -65,7 +67,7 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
             # --match-time: no partner in time); they are counted, not written.
             left_out = processed[2] if len(processed) > 2 else None
             if left_out is not None and left_out.any():
-                blocks = [Block(b.kind, b.names, b.values[~left_out], b.seq) for b in blocks]
+                blocks = [replace(b, values=b.values[~left_out]) for b in blocks]
             check_finite(blocks)
             break
         except InvalidRotationError as exc:  # names every bad row: retry without them
@@ -100,8 +102,8 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
     notes = [(int(chunk.lines[i]), m) for i in sorted(warned) if first_bad is None or on_error != "fail"
              or i < first_bad for m in warned[i]]
     if not keep.all():
-        blocks = [Block(b.kind, b.names, b.values[keep] if b.kind != "text" else
-                        [v for v, k in zip(b.values, keep) if k], b.seq) for b in blocks]
+        blocks = [replace(b, values=b.values[keep] if b.kind != "text" else [v for v, k in zip(b.values, keep) if k])
+                  for b in blocks]
     out = text_blocks(layout, chunk.text, good[keep], blocks) if keep.any() else []
     return ChunkResult(out, int(keep.sum()), notes, [(int(chunk.lines[i]), bad[i]) for i in sorted(bad)],
                        chunk.lines[good[keep]])

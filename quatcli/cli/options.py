@@ -264,10 +264,18 @@ def stream_options(func=None, *, holds: str = "the rotation"):
     @click.option("--on-error", type=click.Choice(("fail", "skip")), default="fail", show_default=True,
                   help="A bad row stops the stream (exit 1, after the good rows before it), or is reported and skipped.")
     @click.option("--line-buffered", is_flag=True, help="Process and flush each line as it arrives (live pipes).")
+    @click.option("--group", metavar="NAME|all",
+                  help="The rotation group to act on, by its prefix (a, Hips, RB1), or all of them, each under its "
+                       "own prefix [default: the one named orientation, rotation, quat or q, else the first].")
+    @click.option("--time-unit", type=click.Choice(("s", "ms", "us", "ns")),
+                  help="The time column's unit [default: from its name (TimeUS, t_ns, time [ms]) or its values "
+                       "(integers above 1e17 are ns, 1e14 µs, 1e11 ms), else s].")
+    @click.option("--explain", is_flag=True,
+                  help="Say on stderr how each column is read (role, group, unit), then stop.")
     @functools.wraps(func)
-    def wrapper(*args, columns, no_header, delimiter, on_error, line_buffered, **kwargs):
+    def wrapper(*args, columns, no_header, delimiter, on_error, line_buffered, group, time_unit, explain, **kwargs):
         options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
-                                delimiter)
+                                delimiter, group=group, time_unit=time_unit, explain=explain)
         return func(*args, stream=options, **kwargs)
 
     return wrapper

@@ -70,6 +70,11 @@ class StreamOptions:
     extra_time: bool = False
     #: Also read this column (a name or 1-based index) as the last value (mean --weights).
     extra_column: str | None = None
+    #: The rotation group to act on (a label, or "all"); the time column's unit.
+    group: str | None = None
+    time_unit: str | None = None
+    #: State each column's role on stderr and stop (SPEC §11).
+    explain: bool = False
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
@@ -131,6 +136,13 @@ class Reporter:
         ctx = click.get_current_context(silent=True)
         if ctx is not None:
             ctx.call_on_close(self.summarise)
+
+    def notice(self, message: str) -> None:
+        """What quatcli decided where the input left it open (the time
+        column's unit): ``quatcli: note: …``, silenced by --quiet, never an
+        error under --strict, since nothing is wrong."""
+        if not self.quiet:
+            click.echo(f"quatcli: note: {message}", file=sys.stderr)
 
     def warn(self, message: str, *, strict_applies: bool = True, always: bool = False) -> None:
         """``strict_applies=False`` for the reports of --on-error skip, which
@@ -281,14 +293,16 @@ def check_pose_target(targets: Sequence[str], has_translation: bool) -> None:
 
 def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Conventions,
                           hemisphere: Hemisphere | None = None, translation: FloatArray | None = None, *,
-                          translation_names: list[str] | None = None) -> tuple[list[Block], kinds.Warnings]:
+                          translation_names: list[str] | None = None,
+                          translation_anchor: int | None = None) -> tuple[list[Block], kinds.Warnings]:
     """The output blocks of unit quaternions in the asked representations,
     and the warnings writing them deserves (Euler angles near gimbal lock).
     A ``translation`` goes out as tx, ty, tz before the rotation, or inside
     the pose for ``pose``."""
     blocks, notes = [], []
     if translation is not None and "pose" not in targets:
-        blocks.append(Block("translation", translation_names or kinds.TRANSLATION_NAMES, translation))
+        blocks.append(Block("translation", translation_names or kinds.TRANSLATION_NAMES, translation,
+                            anchor=translation_anchor))
     for kind in targets:
         if kind == "pose":
             check_pose_target(targets, translation is not None)

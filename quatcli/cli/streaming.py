@@ -63,7 +63,7 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
                        source_kind=settings.source_kind, columns=options.columns, time_column=options.time_column,
                        wants_translation=options.wants_translation,
                        extra="time" if options.extra_time else options.extra_column,
-                       trailer=getattr(reader, "trailer", None))
+                       trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit)
 
 
 def header_only_names(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
@@ -85,15 +85,31 @@ def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
     return None
 
 
-def output_names(layout: Layout, own: list[str]) -> list[str]:
+def output_names(layout: Layout, own: list[str] | list[tuple[int | None, list[str]]]) -> list[str]:
     """The output header: the passthrough columns in their places around
-    the command's own (a trailer, written on its own line, has none)."""
-    if not layout.passthrough:
-        return own
+    the command's own parts, names or (anchor, names) pairs (a trailer,
+    written on its own line, has none). No name is written twice: an own
+    column that would repeat a passed-through name takes pandas' mark of a
+    repeat, ``qw.1`` (the original stays as it is)."""
+    parts = own if own and isinstance(own[0], tuple) else [(None, list(own))]
     columns = layout.passthrough[:-1] if layout.trailer else layout.passthrough
-    names = [layout.header[c] if layout.header else f"column{c + 1}" for c in columns]
-    at = layout.insert_at
-    return names[:at] + own + names[at:]
+    text = [layout.header[c] if layout.header else f"column{c + 1}" for c in columns]
+    taken = set(text)
+    renamed = []
+    for _, names in parts:
+        fresh = []
+        for name in names:
+            unique, k = name, 0
+            while unique in taken:
+                k += 1
+                unique = f"{name}.{k}"
+            taken.add(unique)
+            fresh.append(unique)
+        renamed.append(fresh)
+    out: list[str] = []
+    for what, i, j in layout.arrange([a for a, _ in parts]):
+        out += renamed[i] if what == "own" else text[i:j]
+    return out
 
 
 class RowAccounting:
@@ -156,6 +172,9 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     continue
                 for message in layout.warnings:
                     reporter.warn(f"{label}{message}")
+                if options.explain:
+                    explain(layout, label)
+                    continue
                 if not writes_rows:
                     yield reader, layout, None, accounting
                     continue
@@ -169,7 +188,7 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
                                     f"file's gave {','.join(writer.names)}: convert them separately")
                 yield reader, layout, writer, accounting
-        if writer is None and writes_rows:
+        if writer is None and writes_rows and not options.explain:
             if header_only is not None:
                 reader, names = header_only
                 Writer(settings.output_format, settings.precision, names, with_header=True, flush_each=False,
@@ -179,6 +198,24 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
     finally:
         if writer is not None:
             writer.close()
+
+
+def explain(layout: Layout, label: str = "") -> None:
+    """--explain: one line a column on stderr, how it is read (SPEC §11)."""
+    schema = layout.schema
+    click.echo(f"quatcli: {label}how the columns are read:", file=sys.stderr)
+    for line in schema.explain() if schema is not None else []:
+        click.echo(f"  {line}", file=sys.stderr)
+    if layout.kind is not None:
+        cols = layout.value_columns[1:] if layout.has_time else layout.value_columns
+        cols = cols[:layout.rotation_width]
+        seq = f" {layout.seq}" if layout.kind == "euler" else ""
+        click.echo(f"  acts on: {', '.join(layout.header[c] if layout.header else f'column{c + 1}' for c in cols)} "
+                   f"({layout.kind}{seq})" + "".join(f"; and {g.label or g.kind} ({g.kind})" for g in layout.also),
+                   file=sys.stderr)
+    if schema is not None and schema.time is not None:
+        source = schema.time_unit_from or "assumed: no name or value says"
+        click.echo(f"  time: {schema.names[schema.time]!r} in {schema.time_unit} ({source})", file=sys.stderr)
 
 
 class Spool:
@@ -298,7 +335,8 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
         if transform is not None:
             q, translation = transform(q, translation)
         blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation,
-                                              translation_names=layout.translation_names)
+                                              translation_names=layout.translation_names,
+                                              translation_anchor=translation_anchor(layout))
         return blocks, warnings + notes
 
     run_rows(settings, reporter, options, role="rotation",
@@ -322,13 +360,21 @@ def translation_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) 
     return kinds.reframe_points(values[:, layout.translation_at], conv)
 
 
-def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[str]:
-    """The output's own column names for rows read with ``layout``."""
+def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[tuple[int | None, list[str]]]:
+    """The output's own parts for rows read with ``layout``: (anchor, names)
+    of the rotation (named with its group's prefix: ``a.Z1``) and of a
+    translation (a pose's position stays in its place, under its own names)."""
     check_pose_target(targets, layout.translation_at is not None)
-    names = representation_names(targets, conv)
+    names = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
     if layout.translation_at is not None and "pose" not in targets:
-        names = (layout.translation_names or kinds.TRANSLATION_NAMES) + names
-    return names
+        return [(translation_anchor(layout), layout.translation_names or kinds.TRANSLATION_NAMES), (None, names)]
+    return [(None, names)]
+
+
+def translation_anchor(layout: Layout) -> int | None:
+    """Where a translation goes: in its columns' place when it was read from
+    named ones, before the rotation otherwise (a KITTI row's tx, ty, tz)."""
+    return min(layout.position) if layout.translation_names and layout.position else None
 
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,

@@ -4,12 +4,11 @@ line (``--columns``, ``--time-column``)."""
 
 from __future__ import annotations
 
-import re
 
 from ..core import names as _names
-from ..core.euler import SEQUENCES
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
+from .schema import Group, preferred, rotation_groups
 
 
 _NAMES = {
@@ -19,67 +18,52 @@ _NAMES = {
 }
 
 
-_EULER_NAME = re.compile(r"^([XYZxyz])([123])$")
-
-
 #: Which columns of each kind hold angles, whose unit a header may name.
 _ANGLE_COLUMNS = {"euler": (0, 1, 2), "axis-angle": (3,), "rotvec": (0, 1, 2)}
 
 
-def find_euler(names: list[str]) -> tuple[list[int], str] | None:
-    by_position: dict[int, tuple[int, str]] = {}
-    for i, name in enumerate(names):
-        m = _EULER_NAME.match(_names.split_unit(name)[0])
-        if m:
-            by_position.setdefault(int(m.group(2)), (i, m.group(1)))
-    if len(by_position) == 3:
-        cols, letters = zip(*(by_position[p] for p in (1, 2, 3)))
-        seq = "".join(letters)
-        if seq in SEQUENCES:
-            return list(cols), seq
-    found = _names.find(names, ("yaw", "pitch", "roll"))
-    if found:
-        return found, "ZYX"
-    return None
+def in_reading_order(group: Group, conv: Conventions) -> list[int]:
+    """A group's columns in the order the readers take them: a quaternion's
+    as --scalar-last expects (reading follows the output's order switch)."""
+    cols = group.columns
+    return cols[1:] + cols[:1] if group.kind == "quat" and conv.inp.scalar_last else list(cols)
 
 
-def as_named(named: tuple[str, list[int], str | None], conv: Conventions) -> tuple[str, list[int], str | None]:
-    """Columns a header names: their kind, indices and Euler sequence, which
-    --in-seq overrides."""
-    kind, picked, seq = named
-    return kind, picked, (conv.in_seq if kind == "euler" and conv.in_seq else seq)
+def group_seq(group: Group, names: list[str], conv: Conventions) -> tuple[list[int], str | None]:
+    """The columns and Euler sequence a group is read with (SPEC §11):
+    numbered names (``Z1,X2,Y3``) tell the sequence, and --in-seq that
+    contradicts their letters is bad usage; columns named by axis letter
+    (``Zrotation``, ``yaw``) are matched to --in-seq's axes by their letters."""
+    cols = in_reading_order(group, conv)
+    if group.kind != "euler":
+        return cols, None
+    wanted = conv.in_seq
+    if not wanted or wanted == group.seq:
+        return cols, group.seq
+    if not group.by_letters:
+        if wanted.lower() != group.seq.lower():
+            raise StreamError(f"the header names the Euler sequence {group.seq} "
+                              f"({', '.join(names[c] for c in cols)}) but --in-seq says {wanted}: drop --in-seq, "
+                              "or fix the header", usage=True)
+        return cols, wanted
+    letters = group.seq.upper()
+    if len(set(wanted.upper())) != 3:
+        raise StreamError(f"the columns {', '.join(names[c] for c in cols)} name their axes, so they take a "
+                          f"sequence of three different axes; --in-seq {wanted} repeats one", usage=True)
+    return [cols[letters.index(c)] for c in wanted.upper()], wanted
 
 
 def rotation_from_header(names: list[str], kind: str | None, conv: Conventions) -> tuple[str, list[int], str | None] | None:
-    """The first rotation the header names (quat, matrix, axis-angle,
-    rotvec, Euler), or the one of ``kind`` when --from says which."""
-    for candidate in ("quat", "matrix", "axis-angle", "rotvec", "euler"):
-        if kind not in (None, candidate):
-            continue
-        if candidate == "quat":
-            cols = _names.quat_columns(names)
-            if cols:
-                # Reading follows the output's order switch, so hand the
-                # columns over in the order --scalar-last expects.
-                return "quat", cols[1:] + cols[:1] if conv.inp.scalar_last else cols, None
-        elif candidate == "euler":
-            found = find_euler(names)
-            if found:
-                return "euler", found[0], found[1]
-        else:
-            cols = _names.find(names, _NAMES[candidate])
-            if cols:
-                return candidate, cols, None
-    return None
-
-
-def all_rotation_columns(names: list[str], conv: Conventions) -> list[int]:
-    found = []
-    for kind in ("quat", "matrix", "axis-angle", "rotvec", "euler"):
-        named = rotation_from_header(names, kind, conv)
-        if named:
-            found += named[1]
-    return found
+    """The rotation a header names when nothing says which group (the one
+    named orientation, rotation, quat or q, else the unprefixed one, else
+    the first), or the one of ``kind`` when --from says which: its kind,
+    columns in reading order, and Euler sequence."""
+    groups = rotation_groups(names, source_kind=kind)
+    if not groups:
+        return None
+    group = preferred(groups)[0]
+    cols, seq = group_seq(group, names, conv)
+    return group.kind, cols, seq
 
 
 def kind_by_count(n: int, source_kind: str | None) -> str:

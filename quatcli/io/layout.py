@@ -8,8 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..core import names as _names
-from .columns import (all_rotation_columns, as_named, header_unit, kind_by_count, named_columns, resolve_columns,
-                      rotation_from_header, find_time_column)
+from .columns import find_time_column, group_seq, header_unit, kind_by_count, named_columns, resolve_columns
+from .schema import Group, Schema, decide, position_groups, preferred
 from .kinds import Conventions, count
 from .lines import StreamError, is_number
 
@@ -54,6 +54,16 @@ class Layout:
     #: picked in the sequence's own order: a preset's written order (Unity's
     #: x, y, z) no longer applies to them.
     in_sequence_order: bool = False
+    #: The roles of every column (a stream with a header), for --explain
+    #: and for the commands that treat each role its own way (slerp).
+    schema: Schema | None = None
+    #: The acted-on group's prefix (its output columns carry it: ``a.Z1``)
+    #: and the position bound to it (a pose), when the header names them.
+    prefix: str = ""
+    suffix: str = ""
+    position: list[int] | None = None
+    #: More groups acted on, each as the first (--group all).
+    also: list[Group] = field(default_factory=list)
 
     @property
     def insert_at(self) -> int:
@@ -62,6 +72,30 @@ class Layout:
             self.value_columns[1:] if self.has_time else self.value_columns)
         first = min(own, default=0)
         return sum(1 for c in self.passthrough if c < first)
+
+    @property
+    def default_anchor(self) -> int:
+        """The input column the output's own columns stand in place of, when
+        they do not say (the first column the command reads and replaces)."""
+        own = self.written if self.written is not None else (
+            self.value_columns[1:] if self.has_time else self.value_columns)
+        return min(own, default=0)
+
+    def arrange(self, anchors: list[int | None]) -> list[tuple[str, int, int]]:
+        """The output's order, nothing moved (SPEC §11): ``("own", i, i)`` for
+        the command's i-th part, which stands at the input column
+        ``anchors[i]`` (None: :attr:`default_anchor`), and ``("text", a, b)``
+        for the passthrough columns ``passthrough[a:b]`` (the trailer left out)."""
+        columns = self.passthrough[:-1] if self.trailer else self.passthrough
+        items = [((c, 1, k), ("text", k)) for k, c in enumerate(columns)]
+        items += [((self.default_anchor if a is None else a, 0, i), ("own", i)) for i, a in enumerate(anchors)]
+        out: list[tuple[str, int, int]] = []
+        for _, (what, k) in sorted(items):
+            if what == "text" and out and out[-1][0] == "text" and out[-1][2] == k:
+                out[-1] = ("text", out[-1][1], k + 1)
+            else:
+                out.append((what, k, k + 1) if what == "text" else (what, k, k))
+        return out
 
     def column_name(self, index: int) -> str:
         """How a message names a column: its header name, or its position."""
@@ -95,26 +129,15 @@ def make_layout(*args, wants_translation: bool | str = False, extra: str | None 
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
     if layout.kind == "pose":
         layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
-    elif wants_translation and header and layout.kind is not None:
-        found = _names.find(header, ("tx", "ty", "tz"), "translation")
-        if not found and wants_translation == "positions":
-            # Axes change: a position x, y, z beside the rotation turns with them
-            # too, under its own names (a camera path's x,y,z, position.x…).
-            found = _names.find(header, _names.POINT_NAMES, "position")
-            if found:
-                layout.translation_names = [header[c] for c in found]
-        if found and not set(found) & set(layout.value_columns):
-            layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
-            layout.value_columns = layout.value_columns + found
-            layout.passthrough = [c for c in layout.passthrough if c not in found]
-        else:
-            layout.translation_names = None
-    if header and layout.kind == "quat" and _names.quat_columns(header, with_spelling=True)[1] == "mavlink":
-        if set(layout.value_columns) >= set(_names.quat_columns(header)):
-            layout.warnings.append(
-                "read the columns " + ", ".join(header[c] for c in _names.quat_columns(header)) +
-                " as MAVLink's q1…q4 = w, x, y, z; for x, y, z, w data, name the columns by position "
-                "(--columns) with --scalar-last")
+    elif wants_translation and layout.position is not None and not set(layout.position) & set(layout.value_columns):
+        # A pose's position is read (and written back in its place, under its
+        # own names) by the commands that move poses: --inverse, --after,
+        # --delta, --to pose, axes (SPEC §11).
+        found = layout.position
+        layout.translation_names = [header[c] for c in found]
+        layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
+        layout.value_columns = layout.value_columns + found
+        layout.passthrough = [c for c in layout.passthrough if c not in found]
     if extra is not None:
         _read_extra(layout, extra, kwargs.get("time_column"))
     return layout
@@ -186,17 +209,28 @@ def _make_layout(
     source_kind: str | None,
     columns: str | None,
     time_column: str | None = None,
+    group: str | None = None,
+    time_unit: str | None = None,
 ) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags. ``role`` is ``"rotation"``, ``"keyframes"`` (a time, then a
-    rotation) or ``"points"`` (x, y, z)."""
+    rotation) or ``"points"`` (x, y, z). With a header, the roles of every
+    column are decided once (:func:`~quatcli.io.schema.decide`): the group
+    the command acts on (``group``: --group, a label or ``all``) is read,
+    and every other column passes through."""
     n = len(header) if header else len(first)
     time_col: list[int] = []
     degrees = None
     by_names = False
+    chosen: Group | None = None
+    schema: Schema | None = None
+    also: list[Group] = []
+    notes: list[str] = []
     if role == "vectors":
         return _vectors(first, header, delimiter, n, columns)
     if columns:
+        if group is not None:
+            raise StreamError("--columns and --group both say which columns to read: give one", usage=True)
         picked = resolve_columns(columns, header, n)
         if role == "points":
             if len(picked) != 3:
@@ -206,7 +240,7 @@ def _make_layout(
             named = named_columns(columns, picked, header, source_kind, conv)
             by_names = bool(named)
             if named:
-                kind, picked, seq = as_named(named, conv)
+                kind, picked, seq = named
             else:
                 kind = kind_by_count(len(picked), source_kind)
                 seq = conv.input_seq if kind == "euler" else None
@@ -220,12 +254,21 @@ def _make_layout(
                               "(a header naming x, y, z, or --columns)")
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
-        named = rotation_from_header(header, source_kind, conv) if header else None
-        by_names = bool(named)
-        if named:
-            kind, picked, seq = as_named(named, conv)
+        schema = _schema(header, first, n, source_kind, time_column, time_unit, None) if header else None
+        groups = schema.groups if schema is not None else []
+        if groups:
+            chosen, also, notes = _choose(groups, group, header, role)
+            picked, seq = group_seq(chosen, header, conv)
+            kind, by_names = chosen.kind, True
+            if chosen.spelling == "mavlink":
+                notes.append("read the columns " + ", ".join(header[c] for c in chosen.columns) +
+                             " as MAVLink's q1…q4 = w, x, y, z; for x, y, z, w data, name the columns by "
+                             "position (--columns) with --scalar-last")
         else:
-            if header and _names.groups(header, _names.POINT_NAMES):
+            if group is not None:
+                raise StreamError(f"--group {group}: the header names no rotation group ({', '.join(header or [])})",
+                                  usage=True)
+            if header and position_groups(header, set()):
                 raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
                                   "point's (to turn points, use quatcli rotate ROT), or name the rotation's "
                                   "columns with --columns")
@@ -243,17 +286,23 @@ def _make_layout(
                 raise StreamError(f"{kind} needs {' or '.join(map(str, count(kind)))} numbers a row, "
                                   f"the rows have {len(rest)} (name the columns with --columns)")
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
+    if role != "points" and chosen is None:
+        if header:
+            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked)
+        else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
+            schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
+                            time_unit=time_unit, acted=picked)
     if role == "keyframes" and not time_col:
-        time_col = [find_time_column(header, n, picked, time_column)]
+        if schema is not None and schema.time is not None and time_column is None:
+            time_col = [schema.time]
+        else:
+            time_col = [find_time_column(header, n, picked, time_column)]
         if time_col[0] in picked:
             raise StreamError(f"--time-column: column {time_col[0] + 1} is one of the rotation's", usage=True)
     if role != "points":
         degrees = header_unit(header, kind, picked, conv)
     value_columns = time_col + picked
-    # Other representations of the same rotation (quatcli's own --to all
-    # output read back) would repeat stale column names: they are dropped.
-    dropped = set(all_rotation_columns(header, conv)) if header and role == "rotation" else set()
-    passthrough = [i for i in range(n) if i not in value_columns and i not in dropped]
+    passthrough = [i for i in range(n) if i not in value_columns]
     extras: list[int] = []
     if role == "keyframes":
         # SPEC §8: every other column of a keyframe comes out at each sample;
@@ -263,4 +312,45 @@ def _make_layout(
     layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
     layout.extras = extras
     layout.in_sequence_order = kind == "euler" and by_names
+    layout.warnings += notes
+    layout.schema = schema
+    if chosen is not None:
+        layout.prefix, layout.suffix = chosen.prefix, chosen.suffix
+        layout.position = chosen.position
+    layout.also = also
     return layout
+
+
+def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Schema:
+    given = resolve_columns(time_column, header, n, "--time-column") if time_column is not None else None
+    if given is not None and len(given) != 1:
+        raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
+    return decide(header, first, source_kind=source_kind, time_column=given[0] if given else None,
+                  time_unit=time_unit, acted=acted)
+
+
+def _describe(group: Group, names: list[str]) -> str:
+    return f"{group.label} ({group.kind})" if group.label else f"{','.join(names[c] for c in group.columns)}"
+
+
+def _choose(groups: list[Group], wanted: str | None, names: list[str], role: str) -> tuple[Group, list[Group], list[str]]:
+    """The group a command acts on, the others it acts on too (--group
+    all), and what to say about it: with several groups and no choice, the
+    preferred one (SPEC §4) and one warning naming the others."""
+    if wanted is not None and wanted.lower() == "all":
+        return groups[0], groups[1:], []
+    if wanted is not None:
+        found = [g for g in groups if g.label.lower() == wanted.strip().rstrip("._/ ").lower()] or \
+            [g for g in groups if g.body.lower() == wanted.strip().rstrip("._/ ").lower()]
+        if not found:
+            raise StreamError(f"--group {wanted}: no rotation group of that name; the header has "
+                              f"{'; '.join(_describe(g, names) for g in groups)}", usage=True)
+        return found[0], [], []
+    chosen, others = preferred(groups)
+    notes = []
+    if others:
+        notes.append(f"the rows hold {len(groups)} rotation groups: read {_describe(chosen, names)}; "
+                     f"{'; '.join(_describe(g, names) for g in others)} "
+                     f"{'pass' if len(others) > 1 else 'passes'} through unchanged "
+                     "(--group NAME picks one, --group all acts on each; --columns names columns)")
+    return chosen, [], notes

@@ -36,6 +36,9 @@ class Block:
     #: Euler angles written in another order than the sequence's (Unity's
     #: x, y, z of z-x-y): where each column's angle comes in the sequence.
     order: list[int] | None = None
+    #: The input column this block stands in place of (None: where the
+    #: command's columns go); see :meth:`quatcli.io.layout.Layout.arrange`.
+    anchor: int | None = None
 
     def __len__(self) -> int:
         return len(self.values)

@@ -1,0 +1,432 @@
+"""The roles of a stream's columns (SPEC §11), decided once per stream from
+the header (or the first row) and the flags, and stated by ``--explain``.
+
+A row is a record: a **time** (with its unit) and **time copies**,
+**rotation groups** (columns of one kind under one prefix: ``qw…``,
+``Hips.Zrotation Hips.Xrotation Hips.Yrotation``, ``RB1 Rotation X…W``),
+**positions** bound to a rotation group of the same body (together a pose),
+single **angle** columns (a heading), **counters**, other **numbers** and
+**text**. Every command reads the roles from here; none inspects names
+itself. The schema is data: a list of :class:`Role` records.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from ..core import names as _names
+from ..core.euler import SEQUENCES
+from .lines import StreamError, is_number
+
+ROTATION_KINDS = ("quat", "matrix", "axis-angle", "rotvec", "euler")
+_COMPONENTS = {
+    "matrix": _names.MATRIX_NAMES,
+    "axis-angle": _names.AXIS_ANGLE_NAMES,
+    "rotvec": _names.ROTVEC_NAMES,
+}
+_NUMBERED = re.compile(r"^([xyz])([123])$")
+#: Euler angles named by their axis letter: BVH's channels (``Zrotation``),
+#: and names of meaning, whose sequence is fixed (yaw about Z, …: ZYX).
+_BY_LETTER = {"xrotation": "X", "yrotation": "Y", "zrotation": "Z"}
+_YAW_PITCH_ROLL = {"yaw": "Z", "pitch": "Y", "roll": "X"}
+#: Single angles that are no full rotation: a heading, a course.
+_ANGLE_WORDS = frozenset(("yaw", "pitch", "roll", "heading", "azimuth", "course", "bearing"))
+_COUNTER_WORDS = frozenset(("seq", "frame", "index", "id", "count", "frame_number", "framenumber", "idx"))
+#: Words that say a prefix is a rotation's or a position's, not a body's.
+_ROTATION_WORDS = frozenset(("orientation", "rotation", "rot", "quat", "quaternion", "q", "attitude", "att"))
+_POSITION_WORDS = frozenset(("position", "pos", "p", "translation", "trans", "t", "location", "loc"))
+_POSITION_NAMES = (("x", "y", "z"), ("tx", "ty", "tz"), ("xposition", "yposition", "zposition"))
+_TIME_WORDS = ("time", "t", "timestamp", "stamp", "%time", "timestamps", "datetime", "seconds_elapsed",
+               "elapsed", "time_elapsed")
+_TIME_NAME = re.compile(r"^(%?time|t|timestamp|stamp|seconds_elapsed|elapsed)(?:_?(s|sec|secs|seconds|ms|msec|us|usec|"
+                        r"µs|ns|nsec))?$")
+TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+_UNIT_WORDS = {"s": "s", "sec": "s", "secs": "s", "seconds": "s", "second": "s", "ms": "ms", "msec": "ms",
+               "us": "us", "usec": "us", "µs": "us", "μs": "us", "ns": "ns", "nsec": "ns"}
+
+
+@dataclass
+class Group:
+    """Columns of one rotation kind under one prefix. ``columns`` are in the
+    kind's component order (w, x, y, z for a quaternion; an Euler group's in
+    its sequence's order); ``position`` the x, y, z bound to it (a pose)."""
+
+    prefix: str
+    kind: str
+    columns: list[int]
+    seq: str | None = None
+    #: Euler columns matched by their axis letters (sequence order).
+    by_letters: bool = False
+    #: How the quaternion's columns were spelled: named, indexed, mavlink.
+    spelling: str = "named"
+    position: list[int] | None = None
+    #: pandas' mark of a repeated name (``qw.1``): part of the group's name.
+    suffix: str = ""
+    #: The base of indexed names (``q`` of ``q[0]…q[3]``), which names the group.
+    base: str = ""
+
+    @property
+    def label(self) -> str:
+        """The group's name for --group and messages: its prefix, bare."""
+        return self.base or _bare(self.prefix) + self.suffix
+
+    @property
+    def body(self) -> str:
+        """The prefix without its rotation word (``RB1 Rotation`` is RB1's):
+        --group takes either."""
+        return _body(self.prefix, _ROTATION_WORDS)
+
+
+@dataclass
+class Role:
+    """One column's role: ``role`` is time, time copy, rotation, position,
+    angle, counter, number or text; ``group`` the label of the rotation
+    group it belongs to or is bound to; ``unit`` what its name or values say."""
+
+    index: int
+    name: str
+    role: str
+    group: str | None = None
+    unit: str | None = None
+
+
+@dataclass
+class Schema:
+    """The roles of every column of a stream (:func:`decide`)."""
+
+    names: list[str]
+    groups: list[Group]
+    roles: list[Role]
+    time: int | None = None
+    time_unit: str = "s"
+    #: Where the time unit came from: "--time-unit", "its name", "its values", "the file's shape", or None (assumed).
+    time_unit_from: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+    def of(self, role: str) -> list[int]:
+        return [r.index for r in self.roles if r.role == role]
+
+    def group_named(self, label: str) -> list[Group]:
+        wanted = _bare(label).lower()
+        return [g for g in self.groups if g.label.lower() == wanted]
+
+    def explain(self) -> list[str]:
+        """One line per column: its name, role, group and unit (``--explain``)."""
+        width = max((len(r.name) for r in self.roles), default=0)
+        lines = []
+        for r in self.roles:
+            text = f"{r.index + 1:>3}  {r.name:<{width}}  {r.role}"
+            if r.group is not None:
+                text += f", group {r.group or '(no prefix)'}"
+            if r.unit:
+                text += f", {r.unit}"
+            lines.append(text)
+        return lines
+
+
+def _bare(prefix: str) -> str:
+    return prefix.strip().rstrip("._/ ").strip()
+
+
+_DUPLICATE = re.compile(r"^(.*\D)\.(\d+)$")
+
+
+def _splits(name: str) -> list[tuple[str, str, str]]:
+    """(prefix, rest, suffix) for every way a name splits into a prefix
+    ending in ``.``, ``_``, ``/`` or a space (or at a camel-case step,
+    ``DesRoll``) and the rest, the whole name first; rest in lower case,
+    unit dropped. ``suffix`` is pandas' mark of a repeated name (``qw.1``),
+    which quatcli writes too when an output column would repeat a name."""
+    base = _names.split_unit(name)[0]
+    suffix = ""
+    m = _DUPLICATE.match(base)
+    if m:
+        base, suffix = m.group(1), "." + m.group(2)
+    low = base.lower()
+    out = [("", low, suffix)]
+    for j, ch in enumerate(base):
+        if ch in "._/ " and j + 1 < len(base):
+            out.append((base[:j + 1], low[j + 1:].strip(), suffix))
+        elif j and ch.isupper() and base[j - 1].islower():
+            out.append((base[:j], low[j:], suffix))
+    return out
+
+
+def _by_prefix(names: list[str], wanted: tuple[str, ...], taken: set[int]) -> list[tuple[str, str, list[int]]]:
+    """Every complete group ``prefix + wanted[i]`` (in ``wanted``'s order),
+    as (prefix, suffix, columns) by prefix (compared without case), in the
+    order of their first column."""
+    found: dict[str, tuple[str, dict[str, int]]] = {}
+    for i, name in enumerate(names):
+        if i in taken:
+            continue
+        for prefix, rest, suffix in _splits(name):
+            if rest in wanted:
+                entry = found.setdefault((prefix.lower(), suffix), (prefix, suffix, {}))
+                entry[2].setdefault(rest, i)
+    groups = [(p, x, [m[w] for w in wanted]) for p, x, m in found.values() if len(m) == len(wanted)]
+    return sorted(groups, key=lambda g: min(g[2]))
+
+
+def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> list[Group]:
+    """Euler groups: numbered names (``Z1,Y2,X3``, the header telling the
+    sequence), BVH's ``Zrotation Xrotation Yrotation`` (the file's order is
+    the intrinsic sequence) and ``yaw, pitch, roll`` (ZYX) under any prefix;
+    bare ``x, y, z`` too where ``letters_xyz`` (--from euler)."""
+    by: dict[tuple[str, str], dict] = {}
+    for i, name in enumerate(names):
+        if i in taken:
+            continue
+        for prefix, rest, suffix in _splits(name):
+            key = (prefix.lower(), suffix)
+            m = _NUMBERED.match(rest)
+            original = _names.split_unit(name)[0][len(prefix):]
+            if m:
+                by.setdefault((key, "numbered"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(
+                    int(m.group(2)), (i, original[0]))
+            elif rest in _BY_LETTER or (letters_xyz and rest in ("x", "y", "z")):
+                letter = _BY_LETTER.get(rest, rest.upper())
+                by.setdefault((key, "letters"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(letter, i)
+            elif rest in _YAW_PITCH_ROLL:
+                by.setdefault((key, "ypr"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(rest, i)
+    groups = []
+    for (_, how), entry in by.items():
+        suffix = entry["suffix"]
+        cols = entry["cols"]
+        if len(cols) != 3:
+            continue
+        if how == "numbered":
+            picked, letters = zip(*(cols[p] for p in (1, 2, 3)))
+            seq = "".join(letters)
+            if seq not in SEQUENCES:
+                continue
+            groups.append(Group(entry["prefix"], "euler", list(picked), seq, suffix=suffix))
+        elif how == "letters":
+            order = sorted(cols, key=lambda letter: cols[letter])
+            groups.append(Group(entry["prefix"], "euler", [cols[c] for c in order], "".join(order), by_letters=True,
+                                suffix=suffix))
+        else:
+            groups.append(Group(entry["prefix"], "euler", [cols["yaw"], cols["pitch"], cols["roll"]], "ZYX",
+                                by_letters=True, suffix=suffix))
+    return groups
+
+
+def rotation_groups(names: list[str], *, source_kind: str | None = None) -> list[Group]:
+    """Every rotation group a header names, each column in one group at
+    most; in order of kind (quat, matrix, axis-angle, rotvec, euler), then of
+    first column. ``source_kind`` (--from) keeps only that kind."""
+    taken: set[int] = set()
+    groups: list[Group] = []
+
+    def add(group: Group) -> None:
+        if not taken & set(group.columns):
+            taken.update(group.columns)
+            groups.append(group)
+
+    for kind in ROTATION_KINDS:
+        if source_kind not in (None, kind):
+            continue
+        if kind == "quat":
+            found: list[tuple[str, str, list[int], str]] = []
+            for spelling in _names.QUAT_NAMES:
+                found += [(p, x, c, "named") for p, x, c in _by_prefix(names, spelling, taken)]
+            if not found:
+                found = [(p.rstrip("["), "", c, "indexed") for p, c in _names.indexed(names, 0).items()]
+            if not found:
+                found = [(p.rstrip("["), "", c, "mavlink") for p, c in _names.indexed(names, 1).items()]
+            for prefix, suffix, cols, spelling in sorted(found, key=lambda g: min(g[2])):
+                # q[0]…q[3]: the base names the group; it is no prefix of the output's names.
+                base = prefix if spelling != "named" else ""
+                add(Group("" if base else prefix, "quat", cols, spelling=spelling, suffix=suffix, base=base))
+        elif kind == "euler":
+            for group in _euler_groups(names, taken, letters_xyz=source_kind == "euler"):
+                add(group)
+        else:
+            for prefix, suffix, cols in _by_prefix(names, _COMPONENTS[kind], taken):
+                add(Group(prefix, kind, cols, suffix=suffix))
+    return groups
+
+
+def preferred(groups: list[Group]) -> tuple[Group, list[Group]]:
+    """The group a command acts on when nothing says which, and the others:
+    the only one named orientation, rotation, quat or q (SPEC §4), else the first."""
+    named = [g for g in groups if _last_word(g.base or g.prefix) in _names.PREFERRED]
+    bare = [g for g in groups if not g.prefix and not g.base]
+    chosen = named[0] if len(named) == 1 else bare[0] if bare and not named else groups[0]
+    return chosen, [g for g in groups if g is not chosen]
+
+
+def _words(prefix: str) -> list[str]:
+    return [w for w in re.split(r"[._/\s\[]+", prefix.lower()) if w]
+
+
+def _last_word(prefix: str) -> str:
+    words = _words(prefix)
+    return words[-1] if words else ""
+
+
+def _body(prefix: str, role_words: frozenset[str]) -> str:
+    words = _words(prefix)
+    if words and words[-1] in role_words:
+        words = words[:-1]
+    elif words and words[0] in role_words:
+        words = words[1:]
+    return ".".join(words)
+
+
+def position_groups(names: list[str], taken: set[int]) -> list[tuple[str, list[int]]]:
+    """x, y, z groups that are positions: ``tx,ty,tz``, bare ``x,y,z``, BVH's
+    ``Xposition``, or under a prefix that says position (``p_RS_R_``,
+    ``position.``, ``pos_``, ``RB1 Position``); a velocity's or a bias's
+    x, y, z are numbers."""
+    out = []
+    for wanted in _POSITION_NAMES:
+        for prefix, _, cols in _by_prefix(names, wanted, taken):
+            words = _words(prefix)
+            if wanted != ("x", "y", "z") or not words or words[0] in _POSITION_WORDS or \
+                    words[-1] in _POSITION_WORDS:
+                out.append((prefix, cols))
+                taken |= set(cols)
+    return sorted(out, key=lambda g: min(g[1]))
+
+
+def bind_positions(groups: list[Group], positions: list[tuple[str, list[int]]]) -> None:
+    """Each position joins the rotation group of the same body (the prefix
+    without its rotation or position word: ``field.pose.position`` and
+    ``field.pose.orientation``; BVH's ``Hips.Xposition`` and
+    ``Hips.Zrotation``); one rotation and one position always pair (EuRoC's
+    ``p_RS_R_`` and ``q_RS_``)."""
+    unbound = list(positions)
+    for group in groups:
+        body = _body(group.prefix, _ROTATION_WORDS)
+        match = [p for p in unbound if _body(p[0], _POSITION_WORDS) == body]
+        if len(match) == 1:
+            group.position = match[0][1]
+            unbound.remove(match[0])
+    free = [g for g in groups if g.position is None]
+    if len(free) == 1 and len(unbound) == 1 and len(groups) == 1:
+        free[0].position = unbound[0][1]
+
+
+def _is_time_name(name: str) -> tuple[bool, str | None]:
+    """Whether a name is a time's, and the unit it names (``TimeUS``,
+    ``t_ns``, ``time [ns]``, ``Time (Seconds)``)."""
+    base, unit = _names.split_unit(name)
+    low = base.lower()
+    for prefix, rest in [("", low)] + [(p, r) for p, r, _ in _splits(base) if p.lower().rstrip("._/ ") in
+                                        ("field.header", "header")]:
+        m = _TIME_NAME.match(rest)
+        if m:
+            word = _UNIT_WORDS.get(m.group(2) or "") or _UNIT_WORDS.get(unit or "")
+            return True, word
+    if low.endswith(("timestamp", "time")) or low.startswith(("timestamp", "time_")):
+        return True, _UNIT_WORDS.get(unit or "")
+    return False, None
+
+
+def _unit_of_values(text: str) -> str | None:
+    """The unit integer stamps imply: ns since 1970 above 1e17, µs above
+    1e14, ms above 1e11 (SPEC §11)."""
+    t = text.strip()
+    if not re.fullmatch(r"[+-]?\d+", t):
+        return None
+    v = abs(int(t))
+    return "ns" if v > 1e17 else "us" if v > 1e14 else "ms" if v > 1e11 else None
+
+
+def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
+           time_unit: str | None = None, acted: list[int] | None = None) -> Schema:
+    """The schema of a stream whose header is ``names`` and whose first data
+    row is ``first``. ``time_column`` (from --time-column) and ``time_unit``
+    (--time-unit) win over names and values; ``acted`` are columns named by
+    --columns, which are then the one rotation group."""
+    groups = rotation_groups(names, source_kind=source_kind)
+    if acted is not None:
+        groups = [g for g in groups if not set(g.columns) & set(acted)]
+    taken = {c for g in groups for c in g.columns} | set(acted or [])
+    positions = position_groups(names, set(taken))
+    bind_positions(groups, positions)
+    taken |= {c for _, cols in positions for c in cols}
+    roles: dict[int, Role] = {}
+    for g in groups:
+        for c in g.columns:
+            roles[c] = Role(c, names[c], "rotation", g.label, _angle_unit(names[c], g.kind))
+        for c in g.position or []:
+            roles[c] = Role(c, names[c], "position", g.label, _names.split_unit(names[c])[1])
+    for prefix, cols in positions:
+        for c in cols:
+            roles.setdefault(c, Role(c, names[c], "position", None, _names.split_unit(names[c])[1]))
+    for c in acted or []:
+        roles[c] = Role(c, names[c], "rotation", "--columns")
+    time_like = [(i, _is_time_name(n)) for i, n in enumerate(names) if i not in roles]
+    time_like = [(i, unit) for i, (yes, unit) in time_like if yes and i < len(first) and is_number(first[i])]
+    time = time_column
+    if time is None:
+        for word in _names.TIME_NAMES + ("timestamp",):
+            hit = [i for i, _ in time_like if _names.split_unit(names[i])[0].lower().split(".")[-1] == word]
+            if hit:
+                time = hit[0]
+                break
+        else:
+            time = time_like[0][0] if time_like else None
+    schema = Schema(names, groups, [], time)
+    if time is not None:
+        named_unit = dict(time_like).get(time) if time_column is None else _is_time_name(names[time])[1]
+        if time_unit is not None:
+            schema.time_unit, schema.time_unit_from = time_unit, "--time-unit"
+        elif named_unit:
+            schema.time_unit, schema.time_unit_from = named_unit, "its name"
+        elif time < len(first) and _unit_of_values(first[time]):
+            schema.time_unit, schema.time_unit_from = _unit_of_values(first[time]), "its values"
+        elif _px4_shape(names, groups, time):
+            schema.time_unit, schema.time_unit_from = "us", "the file's shape (PX4's ulog CSV stamps µs)"
+        roles[time] = Role(time, names[time], "time", None, schema.time_unit)
+    for i, unit in time_like:
+        roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (_unit_of_values(first[i]) or "")))
+    for i, name in enumerate(names):
+        if i in roles:
+            continue
+        value = first[i] if i < len(first) else ""
+        rest = _splits(name)[-1][1] if name else ""
+        key = _names.key(name)
+        if not is_number(value):
+            roles[i] = Role(i, name, "text")
+        elif rest in _ANGLE_WORDS or key in _ANGLE_WORDS or _NUMBERED.match(rest):
+            roles[i] = Role(i, name, "angle", None, _angle_unit(name, "euler") or "deg")
+        elif (rest in _COUNTER_WORDS or key in _COUNTER_WORDS or key.endswith((".seq", "_seq"))) \
+                and _is_integer_text(value):
+            roles[i] = Role(i, name, "counter")
+        else:
+            roles[i] = Role(i, name, "number", None, _names.split_unit(name)[1])
+    schema.roles = [roles[i] for i in range(len(names))]
+    return schema
+
+
+def _is_integer_text(text: str) -> bool:
+    return bool(re.fullmatch(r"\s*[+-]?\d+\s*", text))
+
+
+def _angle_unit(name: str, kind: str) -> str | None:
+    unit = _names.split_unit(name)[1]
+    if unit in ("deg", "degree", "degrees", "°"):
+        return "deg"
+    if unit in ("rad", "radian", "radians"):
+        return "rad"
+    return None
+
+
+def _px4_shape(names: list[str], groups: list[Group], time: int) -> bool:
+    """PX4's ulog2csv writes ``timestamp`` (µs since boot) beside indexed
+    ``q[0]…q[3]``: its stamps are µs whatever their size."""
+    return _names.key(names[time]) == "timestamp" and any(g.spelling == "indexed" for g in groups)
+
+
+def check_time_unit(text: str | None) -> str | None:
+    """--time-unit's value: s, ms, us (µs) or ns."""
+    if text is None:
+        return None
+    unit = _UNIT_WORDS.get(text.strip().lower())
+    if unit is None:
+        raise StreamError(f"--time-unit takes s, ms, us or ns, given {text!r}", usage=True)
+    return unit
