@@ -1,10 +1,9 @@
 import click
 
-from ..core import measures
-from ..core.matrix import rotate_points
+from ..core import measures, poses
 from ..core.quaternion import multiply
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
+from .runtime import Hemisphere, Reporter, emit_rotations, read_poses, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -18,8 +17,10 @@ Examples:
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @click.option("--body", is_flag=True, help="Each next rotation is about the moving (body) axes: A·B·C.")
-@click.option("--before", "before_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied before each row (row·B).")
-@click.option("--after", "after_text", metavar="ROT", type=ROTATION, help="On stdin rows: applied after each row (A·row).")
+@click.option("--before", "before_text", metavar="ROT", type=ROTATION,
+              help="On stdin rows: applied before each row (row·B); a 4×4 m: of 16 numbers is a pose [R|t].")
+@click.option("--after", "after_text", metavar="ROT", type=ROTATION,
+              help="On stdin rows: applied after each row (A·row); a 4×4 m: of 16 numbers is a pose [R|t].")
 @click.option("--cumulative", is_flag=True,
               help="On rows: the running composition, r_k·…·r_1 (--body: r_1·…·r_k), one row out per row in.")
 @click.option("--delta", is_flag=True,
@@ -42,18 +43,23 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     wrappers = [t for t in (before_text, after_text) if t is not None]
-    fixed = read_rotations(wrappers, settings, reporter) if wrappers else None
-    before = fixed[0] if before_text is not None else None
-    after = fixed[-1] if after_text is not None else None
+    fixed = read_poses(wrappers, settings, reporter) if wrappers else None
+    before = (fixed[0][0], fixed[1][0]) if before_text is not None else None
+    after = (fixed[0][-1], fixed[1][-1]) if after_text is not None else None
 
     def wrap(q, translation=None):
-        # A·[R|t]·B = [A·R·B | A·t]: a change of frame turns positions too.
+        # A·P·B with poses: a row's position moves with it (SPEC §11); rows of
+        # rotations alone take the rotations of A and B.
+        if translation is None:
+            if before is not None:
+                q = multiply(q, before[0], canonical=False)
+            if after is not None:
+                q = multiply(after[0], q, canonical=False)
+            return q, None
         if before is not None:
-            q = multiply(q, before, canonical=False)
+            q, translation = poses.compose_poses(q, translation, *before, canonical=False)
         if after is not None:
-            q = multiply(after, q, canonical=False)
-            if translation is not None:
-                translation = rotate_points(after, translation)
+            q, translation = poses.compose_poses(*after, q, translation, canonical=False)
         return q, translation
 
     if wants_stream(rotations, stream):
@@ -70,7 +76,7 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
                                    "is composed with, or --cumulative or --delta, which compose the rows with each "
                                    "other; to compose rotations, give them as arguments: compose A B C")
         run_rotation_rows(settings, reporter, stream, targets, hemisphere,
-                          Series(body, delta) if series else wrap, stateless=not series)
+                          Series(body, delta) if series else wrap, stateless=not series, moves_poses=True)
         return
     if cumulative or delta:
         raise click.UsageError("--cumulative and --delta compose rows of a stream; with ROTATIONS as arguments, "
@@ -98,6 +104,8 @@ class Series:
         self.previous = None
 
     def __call__(self, q, translation=None):
+        if translation is not None:
+            return self._poses(q, translation)
         if self.delta:
             out = measures.delta(q, body=self.body, previous=self.previous, canonical=False)
             carry = q[-1] if len(q) else self.previous
@@ -106,3 +114,15 @@ class Series:
             carry = out[-1] if len(out) else self.previous
         self.previous = carry
         return out, translation
+
+    def _poses(self, q, translation):
+        """Rows with a position: the series of poses (P_{k−1}⁻¹·P_k with
+        --body, evo's relative pose), positions moving with the rotations."""
+        if self.delta:
+            out = poses.delta_poses(q, translation, body=self.body, previous=self.previous, canonical=False)
+            carry = (q[-1], translation[-1]) if len(q) else self.previous
+        else:
+            out = poses.cumulative_poses(q, translation, body=self.body, previous=self.previous, canonical=False)
+            carry = (out[0][-1], out[1][-1]) if len(q) else self.previous
+        self.previous = carry
+        return out

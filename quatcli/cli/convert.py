@@ -34,7 +34,8 @@ def convert(rotations, targets, inverse, continuous, stream, settings):
     if wants_stream(rotations, stream):
         from .streaming import run_rotation_rows  # only streams pay for the reader
 
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere, inverted if inverse else None)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, inverted if inverse else None,
+                          moves_poses=inverse)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")

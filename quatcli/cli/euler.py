@@ -50,7 +50,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
     if wants_stream(rotations, stream):
-        from .streaming import (output_columns, quats_of, run_rows, translation_of,  # only streams pay for the reader
+        from .streaming import (output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
                                 wanted_translation)
 
         if all_seqs:
@@ -66,14 +66,15 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
                 rotation = values[:, 1:] if layout.has_time else values
                 warnings += input_gimbal_notes(rotation, layout.seq, conv)
             blocks, notes = representation_blocks(q, targets, conv, translation=translation,
-                                                  translation_names=layout.translation_names)
+                                                  translation_names=layout.translation_names,
+                                                  translation_anchor=translation_anchor(layout))
             if unwrapper is not None:
                 for block in blocks:
                     if block.kind == "euler":
                         block.values = unwrapper(block.values)
             return blocks, warnings + notes
 
-        stream.wants_translation = wanted_translation(targets, conv)
+        stream.wants_translation = wanted_translation(targets, conv, moves_poses=inverse)
         run_rows(settings, reporter, stream, role="rotation",
                  names_for=lambda layout: output_columns(layout, targets, conv), step=step,
                  stateless=unwrapper is None)

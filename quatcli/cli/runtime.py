@@ -258,12 +258,30 @@ def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
 def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[FloatArray, FloatArray | None]:
     """--inverse: each rotation inverted, and with a translation the inverse
     pose [Rᵀ | −Rᵀ·t] (camera-to-world into world-to-camera, and back)."""
-    from ..core.matrix import rotate_points
+    if translation is None:
+        return q * np.array([1.0, -1.0, -1.0, -1.0]), None
+    from ..core.poses import inverse_pose
 
-    inverse = q * np.array([1.0, -1.0, -1.0, -1.0])
-    if translation is not None:
-        translation = -rotate_points(inverse, translation)
-    return inverse, translation
+    return inverse_pose(q, translation, canonical=False)
+
+
+def read_poses(texts: Sequence[str], settings: Settings, reporter: Reporter) -> tuple[FloatArray, FloatArray]:
+    """Rotation arguments as poses: a 4×4 ``m:`` of 16 numbers is [R|t] with
+    its translation (SPEC §11, compose --after/--before), any other rotation
+    a pose that moves nothing."""
+    translations = np.zeros((len(texts), 3))
+    plain = list(texts)
+    for i, text in enumerate(texts):
+        try:
+            lit = parse_rotation(text)
+        except LiteralError:
+            continue  # read_rotations names it
+        if (lit.kind or settings.source_kind) == "matrix" and len(lit.numbers) == 16:
+            m = np.array(lit.numbers, dtype=np.float64).reshape(4, 4)
+            if np.all(m[3] == (0.0, 0.0, 0.0, 1.0)):
+                translations[i] = m[:3, 3]
+                plain[i] = "m:" + ",".join(repr(float(v)) for v in m[:3, :3].reshape(-1))
+    return read_rotations(plain, settings, reporter), translations
 
 
 class Hemisphere:

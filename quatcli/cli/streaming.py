@@ -5,6 +5,7 @@ or warnings (``skip``), always with their line numbers."""
 
 from __future__ import annotations
 
+import copy
 import itertools
 import sys
 from collections.abc import Callable
@@ -322,35 +323,46 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
 
 
 def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
-                      transform: Callable | None = None, *, stateless: bool = True) -> None:
+                      transform: Callable | None = None, *, stateless: bool = True, moves_poses: bool = False) -> None:
     """Rows of rotations in, each ``transform``-ed (or as it is), out in the
     asked representations: the stream form of convert and compose.
     ``transform(q, translation)`` returns both (translation None when the
-    rows carry none)."""
-    options.wants_translation = wanted_translation(targets, settings.conv)
+    rows carry none). ``moves_poses``: the transform moves a pose's position
+    with its rotation (--inverse, --after, --delta: SPEC §11)."""
+    options.wants_translation = wanted_translation(targets, settings.conv, moves_poses)
+
+    transforms: dict[int, Callable | None] = {}
 
     def step(layout, values):
-        q, warnings = quats_of(layout, values, settings.conv)
-        translation = translation_of(layout, values, settings.conv)
-        if transform is not None:
-            q, translation = transform(q, translation)
-        blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, translation,
-                                              translation_names=layout.translation_names,
-                                              translation_anchor=translation_anchor(layout))
-        return blocks, warnings + notes
+        blocks, warnings = [], []
+        for k, group in enumerate([layout, *layout.subs]):
+            q, notes = quats_of(group, values, settings.conv)
+            translation = translation_of(group, values, settings.conv)
+            if transform is not None:
+                # A series (--cumulative) carries each group's own state.
+                own = transforms.setdefault(k, transform if k == 0 else copy.deepcopy(transform))
+                q, translation = own(q, translation)
+            out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
+                                              translation_names=group.translation_names,
+                                              translation_anchor=translation_anchor(group))
+            if k:
+                for block in out:
+                    if block.kind != "translation":
+                        block.anchor = group.default_anchor
+            blocks += out
+            warnings += notes + more
+        return blocks, warnings
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
              stateless=stateless and hemisphere is None)
 
 
-def wanted_translation(targets, conv: kinds.Conventions) -> bool | str:
-    """What rows' translations are read for (not passed through as text):
-    a pose, and whenever axes change, when tx,ty,tz and a position x,y,z
-    turn with the rotation (SPEC §9)."""
-    if conv.frame is not None:
-        return "positions"
-    return "pose" in targets
+def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:
+    """Whether rows' positions are read (not passed through as text): for a
+    pose (--to pose), for a command that moves poses, and whenever axes
+    change, when positions turn with the rotation (SPEC §9, §11)."""
+    return moves_poses or conv.frame is not None or "pose" in targets
 
 
 def translation_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> FloatArray | None:
@@ -365,10 +377,13 @@ def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[tup
     of the rotation (named with its group's prefix: ``a.Z1``) and of a
     translation (a pose's position stays in its place, under its own names)."""
     check_pose_target(targets, layout.translation_at is not None)
-    names = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
-    if layout.translation_at is not None and "pose" not in targets:
-        return [(translation_anchor(layout), layout.translation_names or kinds.TRANSLATION_NAMES), (None, names)]
-    return [(None, names)]
+    parts: list[tuple[int | None, list[str]]] = []
+    for k, group in enumerate([layout, *layout.subs]):
+        names = [f"{group.prefix}{n}{group.suffix}" for n in representation_names(targets, conv)]
+        if group.translation_at is not None and "pose" not in targets:
+            parts.append((translation_anchor(group), group.translation_names or kinds.TRANSLATION_NAMES))
+        parts.append((group.default_anchor if k else None, names))
+    return parts
 
 
 def translation_anchor(layout: Layout) -> int | None:
@@ -420,8 +435,7 @@ def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, write
 def quats_of(layout: Layout, values: FloatArray, conv: kinds.Conventions) -> tuple[FloatArray, kinds.Warnings]:
     """The rotation columns of good rows as unit quaternions, through the
     same conversion the argument path uses."""
-    first = 1 if layout.has_time else 0
-    rotation = values[:, first:first + layout.rotation_width]
+    rotation = values[:, layout.rotation_at:layout.rotation_at + layout.rotation_width]
     reading = conv.inp
     if layout.degrees is not None and layout.degrees != reading.degrees:
         reading = replace(reading, degrees=layout.degrees)  # the header names the unit (Z1[rad])

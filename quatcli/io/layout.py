@@ -5,7 +5,7 @@ flags."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..core import names as _names
 from .columns import find_time_column, group_seq, header_unit, kind_by_count, named_columns, resolve_columns
@@ -62,8 +62,12 @@ class Layout:
     prefix: str = ""
     suffix: str = ""
     position: list[int] | None = None
-    #: More groups acted on, each as the first (--group all).
+    #: More groups acted on, each as the first (--group all): their layouts
+    #: share the rows' values, each reading its own slice (``rotation_at``).
     also: list[Group] = field(default_factory=list)
+    subs: list["Layout"] = field(default_factory=list)
+    #: Where in the values the rotation starts (after the time, if any).
+    rotation_at: int = 0
 
     @property
     def insert_at(self) -> int:
@@ -74,10 +78,15 @@ class Layout:
         return sum(1 for c in self.passthrough if c < first)
 
     @property
+    def rotation_columns(self) -> list[int]:
+        return self.value_columns[self.rotation_at:self.rotation_at + self.rotation_width]
+
+    @property
     def default_anchor(self) -> int:
         """The input column the output's own columns stand in place of, when
         they do not say (the first column the command reads and replaces)."""
         own = self.written if self.written is not None else (
+            self.rotation_columns if self.rotation_width else
             self.value_columns[1:] if self.has_time else self.value_columns)
         return min(own, default=0)
 
@@ -125,7 +134,7 @@ def make_layout(*args, wants_translation: bool | str = False, extra: str | None 
     header = layout.header
     if trailer and header and header[-1] == trailer and layout.passthrough[-1:] == [layout.n_fields - 1]:
         layout.trailer = True
-    first_rotation = 1 if layout.has_time else 0
+    first_rotation = layout.rotation_at = 1 if layout.has_time else 0
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
     if layout.kind == "pose":
         layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
@@ -138,9 +147,33 @@ def make_layout(*args, wants_translation: bool | str = False, extra: str | None 
         layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
         layout.value_columns = layout.value_columns + found
         layout.passthrough = [c for c in layout.passthrough if c not in found]
+    for group in layout.also:
+        _add_sub(layout, group, kwargs["conv"], wants_translation)
     if extra is not None:
         _read_extra(layout, extra, kwargs.get("time_column"))
     return layout
+
+
+def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation: bool) -> None:
+    """One more acted-on group (--group all): its columns are read after the
+    others' and written back in their place, under its own prefix."""
+    cols, seq = group_seq(group, layout.header, conv)
+    at = len(layout.value_columns)
+    layout.value_columns = layout.value_columns + cols
+    moved = set(cols)
+    sub = replace(layout, kind=group.kind, seq=seq, prefix=group.prefix, suffix=group.suffix, position=group.position,
+                  degrees=header_unit(layout.header, group.kind, cols, conv), rotation_at=at, rotation_width=len(cols),
+                  translation_at=None, translation_names=None, also=[], subs=[], warnings=[], written=None,
+                  in_sequence_order=group.kind == "euler")
+    if wants_translation and group.position is not None:
+        sub.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
+        sub.translation_names = [layout.header[c] for c in group.position]
+        layout.value_columns = layout.value_columns + group.position
+        moved |= set(group.position)
+    layout.passthrough = [c for c in layout.passthrough if c not in moved]
+    layout.subs.append(sub)
+    for s in layout.subs:
+        s.value_columns, s.passthrough = layout.value_columns, layout.passthrough
 
 
 def _read_extra(layout: Layout, extra: str, time_column: str | None) -> None:
@@ -330,7 +363,7 @@ def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Sch
 
 
 def _describe(group: Group, names: list[str]) -> str:
-    return f"{group.label} ({group.kind})" if group.label else f"{','.join(names[c] for c in group.columns)}"
+    return f"{group.label} ({group.kind})" if group.label else ",".join(names[c] for c in sorted(group.columns))
 
 
 def _choose(groups: list[Group], wanted: str | None, names: list[str], role: str) -> tuple[Group, list[Group], list[str]]:

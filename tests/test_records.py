@@ -1,0 +1,360 @@
+"""Rows are records (SPEC §11): every column has a role, nothing is deleted,
+poses move as poses. Files are shaped like the ones users brought (BVH
+channel tables, OptiTrack Motive's multi-body CSV, PX4's ulog CSV, ArduPilot's
+ATT, Sensor Logger's Orientation.csv, EuRoC, rostopic -p, TUM, KITTI);
+figures are checked against scipy and numpy's 4×4 pose algebra."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from tests.cli_helpers import named, process, run
+from tests.rotations import assert_same_rotation
+
+
+def ok(*args, input=None):
+    result = run(*args, input=input)
+    assert result.exit_code == 0, (result.stdout, result.stderr)
+    return result
+
+
+def r(v: float) -> str:
+    return repr(float(v))
+
+
+def table(text: str) -> list[list[str]]:
+    return list(csv.reader(text.strip().splitlines()))
+
+
+def column(rows: list[list[str]], name: str) -> list[str]:
+    i = rows[0].index(name)
+    return [row[i] for row in rows[1:]]
+
+
+# --- files shaped like the real ones ------------------------------------------------
+
+def bvh_channels(n=8, seed=1):
+    """A BVH take as a channel table: each joint's channels in its CHANNELS
+    order (Zrotation Xrotation Yrotation: intrinsic ZXY, degrees)."""
+    rng = np.random.default_rng(seed)
+    joints = ["Hips", "Chest", "LeftArm"]
+    names = ["Time", "Hips.Xposition", "Hips.Yposition", "Hips.Zposition"]
+    for j in joints:
+        names += [f"{j}.Zrotation", f"{j}.Xrotation", f"{j}.Yrotation"]
+    rows = []
+    angles = {j: rng.uniform(-80, 80, size=(n, 3)) for j in joints}
+    pos = rng.normal(size=(n, 3)) * 50
+    for i in range(n):
+        row = [r(i / 30), *map(r, pos[i])]
+        for j in joints:
+            row += list(map(r, angles[j][i]))
+        rows.append(row)
+    return ",".join(names) + "\n" + "".join(",".join(row) + "\n" for row in rows), angles, pos
+
+
+def motive(n=6, seed=2):
+    """OptiTrack Motive's export, its header rows flattened into one
+    (``RB1 Rotation X`` …): two rigid bodies, each a quaternion x,y,z,w and a position."""
+    rng = np.random.default_rng(seed)
+    bodies = {b: Rotation.random(n, random_state=seed + k) for k, b in enumerate(("RB1", "RB2"))}
+    pos = {b: rng.normal(size=(n, 3)) for b in bodies}
+    names = ["Frame", "Time (Seconds)"]
+    for b in bodies:
+        names += [f"{b} Rotation {a}" for a in "XYZW"] + [f"{b} Position {a}" for a in "XYZ"]
+    rows = []
+    for i in range(n):
+        row = [str(i), f"{i / 120:.6f}"]
+        for b in bodies:
+            row += [f"{v:.6f}" for v in bodies[b][i].as_quat()] + [f"{v:.6f}" for v in pos[b][i]]
+        rows.append(row)
+    return ",".join(names) + "\n" + "".join(",".join(row) + "\n" for row in rows), bodies
+
+
+def ardupilot_att(n=10, seed=3):
+    rng = np.random.default_rng(seed)
+    des = rng.uniform(-60, 60, size=(n, 3))
+    att = des + rng.normal(size=(n, 3))
+    names = "TimeUS,DesRoll,Roll,DesPitch,Pitch,DesYaw,Yaw,ErrRP,ErrYaw,AEKF"
+    rows = [",".join([str(1_000_000 + 100_000 * i), f"{des[i, 0]:.2f}", f"{att[i, 0]:.2f}", f"{des[i, 1]:.2f}",
+                      f"{att[i, 1]:.2f}", f"{des[i, 2]:.2f}", f"{att[i, 2]:.2f}", "0.01", "0.02", "3"])
+            for i in range(n)]
+    return names + "\n" + "\n".join(rows) + "\n"
+
+
+def sensor_logger(n=8, seed=4):
+    """Sensor Logger's Orientation.csv: ns epoch time, seconds elapsed, the
+    quaternion as qz,qy,qx,qw and CoreMotion's own roll, pitch, yaw (radians)."""
+    q = Rotation.random(n, random_state=seed)
+    names = "time,seconds_elapsed,qz,qy,qx,qw,roll,pitch,yaw"
+    rows = []
+    for i in range(n):
+        x, y, z, w = q[i].as_quat()
+        rows.append(",".join([str(1700000000000000000 + 10_000_000 * i), f"{i * 0.01:.3f}", r(z), r(y), r(x), r(w),
+                              "0.1", "0.2", "0.3"]))
+    return names + "\n" + "\n".join(rows) + "\n", q
+
+
+EUROC_NAMES = ("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],"
+               "v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1]")
+
+
+def poses(n=7, seed=5):
+    q = Rotation.random(n, random_state=seed)
+    t = np.random.default_rng(seed).normal(size=(n, 3)) * 3
+    return q, t
+
+
+def matrices(q: Rotation, t: np.ndarray) -> np.ndarray:
+    out = np.tile(np.eye(4), (len(t), 1, 1))
+    out[:, :3, :3] = q.as_matrix()
+    out[:, :3, 3] = t
+    return out
+
+
+def tum(q, t):
+    return "# timestamp tx ty tz qx qy qz qw\n" + "".join(
+        " ".join(r(v) for v in [1305031102.175304 + 0.03 * i, *t[i], *q[i].as_quat()]) + "\n" for i in range(len(t)))
+
+
+def euroc(q, t):
+    return EUROC_NAMES + "\n" + "".join(",".join([str(1403715273262142976 + 5_000_000 * i), *map(r, t[i]),
+                                                  *map(r, q[i].as_quat(scalar_first=True)), "0.1", "0.2", "0.3"]) + "\n"
+                                        for i in range(len(t)))
+
+
+def camera_path(q, t):
+    """A camera path with its position named x, y, z after the quaternion."""
+    return "frame,qw,qx,qy,qz,x,y,z,fov\n" + "".join(
+        ",".join([str(i), *map(r, q[i].as_quat(scalar_first=True)), *map(r, t[i]), "45"]) + "\n"
+        for i in range(len(t)))
+
+
+# --- 1. nothing is deleted ------------------------------------------------------------
+
+def test_a_second_rotation_beside_the_one_converted_is_kept():
+    q = Rotation.random(5, random_state=10)
+    ypr = np.random.default_rng(10).uniform(-70, 70, size=(5, 3))
+    text = "t,qw,qx,qy,qz,yaw,pitch,roll\n" + "".join(
+        ",".join([str(i), *map(r, q[i].as_quat(scalar_first=True)), *map(r, ypr[i])]) + "\n" for i in range(5))
+    out = ok("convert", "--columns", "yaw,pitch,roll", "--to", "quat", "--precision", "exact", input=text).stdout
+    rows = table(out)
+    # The file's own quaternion byte for byte; the new one beside it under pandas' mark of a repeated name.
+    assert rows[0] == ["t", "qw", "qx", "qy", "qz", "qw.1", "qx.1", "qy.1", "qz.1"]
+    assert [row[:5] for row in rows[1:]] == [line.split(",")[:5] for line in text.splitlines()[1:]]
+    assert_same_rotation(named(out, "qw.1,qx.1,qy.1,qz.1"),
+                         Rotation.from_euler("ZYX", ypr, degrees=True).as_quat(scalar_first=True), atol=1e-12)
+
+
+def test_motive_two_bodies_converting_one_keeps_the_other():
+    text, bodies = motive()
+    out = ok("convert", "--group", "RB2", "--to", "euler", input=text).stdout
+    rows, before = table(out), table(text)
+    names = rows[0]
+    assert names[:9] == before[0][:9]                       # RB1 and its position untouched, in place
+    assert [row[:9] for row in rows[1:]] == [row[:9] for row in before[1:]]
+    assert names[9:12] == ["RB2 Rotation Z1", "RB2 Rotation Y2", "RB2 Rotation X3"]
+    assert column(rows, "RB2 Position X") == column(before, "RB2 Position X")
+    angles = named(out, names[9:12])
+    np.testing.assert_allclose(Rotation.from_euler("ZYX", angles, degrees=True).as_matrix(),
+                               bodies["RB2"].as_matrix(), atol=2e-5)       # 6 printed decimals
+
+
+def test_ardupilot_desired_angles_convert_and_the_attitude_stays():
+    text = ardupilot_att()
+    out = ok("convert", "--columns", "DesRoll,DesPitch,DesYaw", "--to", "quat", input=text).stdout
+    rows, before = table(out), table(text)
+    for name in ("TimeUS", "Roll", "Pitch", "Yaw", "ErrRP", "ErrYaw", "AEKF"):
+        assert column(rows, name) == column(before, name)
+    # DesRoll, DesPitch, DesYaw are matched to X, Y, Z by their names, whatever order --columns gives.
+    des = np.array([[float(column(before, n)[i]) for n in ("DesYaw", "DesPitch", "DesRoll")] for i in range(10)])
+    assert_same_rotation(named(out, "qw,qx,qy,qz"), Rotation.from_euler("ZYX", des, degrees=True)
+                         .as_quat(scalar_first=True), atol=1e-8)
+
+
+def test_sensor_logger_keeps_coremotions_angles_and_its_time_names():
+    text, q = sensor_logger()
+    result = ok("convert", "--to", "euler", input=text)
+    rows, before = table(result.stdout), table(text)
+    assert rows[0][:2] == ["time", "seconds_elapsed"] and rows[0][-3:] == ["roll", "pitch", "yaw"]
+    for name in ("time", "seconds_elapsed", "roll", "pitch", "yaw"):
+        assert column(rows, name) == column(before, name)
+    assert "roll,pitch,yaw" in result.stderr and "--group" in result.stderr   # the other group is named
+    angles = named(result.stdout, "Z1,Y2,X3")
+    np.testing.assert_allclose(Rotation.from_euler("ZYX", angles, degrees=True).as_matrix(), q.as_matrix(), atol=1e-8)
+
+
+def test_bvh_joints_converted_one_at_a_time_keep_each_other():
+    text, angles, pos = bvh_channels()
+    first = ok("convert", "--group", "Hips", "--to", "quat", "--precision", "exact", input=text).stdout
+    second = ok("convert", "--group", "Chest", "--to", "quat", "--precision", "exact", input=first).stdout
+    names = table(second)[0]
+    assert names[:4] == ["Time", "Hips.Xposition", "Hips.Yposition", "Hips.Zposition"]
+    assert names[4:8] == ["Hips.qw", "Hips.qx", "Hips.qy", "Hips.qz"]
+    assert names[8:12] == ["Chest.qw", "Chest.qx", "Chest.qy", "Chest.qz"]
+    assert names[12:] == ["LeftArm.Zrotation", "LeftArm.Xrotation", "LeftArm.Yrotation"]
+    for joint in ("Hips", "Chest"):
+        # BVH: the channels' order is the intrinsic sequence, here Z, X, Y.
+        want = Rotation.from_euler("ZXY", angles[joint], degrees=True).as_quat(scalar_first=True)
+        assert_same_rotation(named(second, [f"{joint}.q{c}" for c in "wxyz"]), want, atol=1e-12)
+    np.testing.assert_array_equal(named(second, "Hips.Xposition,Hips.Yposition,Hips.Zposition"), pos)
+
+
+def test_group_all_converts_every_joint_under_its_own_prefix():
+    text, angles, _ = bvh_channels()
+    out = ok("convert", "--group", "all", "--to", "rotvec", "--precision", "exact", input=text).stdout
+    for joint in ("Hips", "Chest", "LeftArm"):
+        got = named(out, [f"{joint}.r{c}" for c in "xyz"])
+        np.testing.assert_allclose(got, Rotation.from_euler("ZXY", angles[joint], degrees=True)
+                                   .as_rotvec(degrees=True), atol=1e-9)
+
+
+# --- 2. several groups, and ambiguity, are messages -------------------------------------
+
+def test_prefixed_groups_read_by_columns_in_slerp_and_by_axes_in_euroc():
+    text = "t,a.qw,a.qx,a.qy,a.qz,b.qw,b.qx,b.qy,b.qz\n0,1,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0,1\n"
+    out = ok("slerp", "--columns", "a.qw,a.qx,a.qy,a.qz", "--at", "0.5", input=text).stdout
+    assert "internal error" not in out
+    q, t = poses(3)
+    euroc_out = ok("convert", "--in-axes", "FLU", "--out-axes", "FRD", input=euroc(q, t)).stdout
+    # The position turns with the axes (FLU → FRD: y and z change sign); the velocity is a number, unchanged.
+    np.testing.assert_allclose(named(euroc_out, "p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m]"), t * [1, -1, -1],
+                               atol=1e-12)
+    assert column(table(euroc_out), "v_RS_R_x [m s^-1]") == ["0.1"] * 3
+
+
+def test_a_group_that_is_not_there_is_bad_usage_naming_the_groups():
+    result = run("convert", "--group", "c", input="a.qw,a.qx,a.qy,a.qz,b.qw,b.qx,b.qy,b.qz\n1,0,0,0,1,0,0,0\n")
+    assert result.exit_code == 2 and "a (quat)" in result.stderr and "b (quat)" in result.stderr
+    assert "Traceback" not in result.stderr and "internal error" not in result.stderr
+
+
+def test_explain_states_each_columns_role_and_stops():
+    text, _ = sensor_logger()
+    result = ok("convert", "--explain", input=text)
+    assert result.stdout == ""
+    lines = result.stderr.splitlines()
+    assert any("time" in line and "ns" in line and "time," in line for line in lines)
+    assert any("seconds_elapsed" in line and "time copy" in line for line in lines)
+    assert sum("rotation, group" in line for line in lines) == 7
+    assert any(line.strip().startswith("acts on: qw, qx, qy, qz") or "acts on:" in line for line in lines)
+
+
+# --- 6. Euler columns by their axis letters -------------------------------------------
+
+def test_bvh_channels_are_read_by_their_letters_and_in_seq_reorders_them():
+    text, angles, _ = bvh_channels(n=4)
+    out = ok("convert", "--group", "LeftArm", "--to", "quat", "--precision", "exact", input=text).stdout
+    want = Rotation.from_euler("ZXY", angles["LeftArm"], degrees=True).as_quat(scalar_first=True)
+    assert_same_rotation(named(out, "LeftArm.qw,LeftArm.qx,LeftArm.qy,LeftArm.qz"), want, atol=1e-12)
+    # --in-seq names another order of the same axes: each column still holds its own axis's angle.
+    other = ok("convert", "--group", "LeftArm", "--in-seq", "YXZ", "--precision", "exact", input=text).stdout
+    yxz = angles["LeftArm"][:, [2, 1, 0]]
+    assert_same_rotation(named(other, "LeftArm.qw,LeftArm.qx,LeftArm.qy,LeftArm.qz"),
+                         Rotation.from_euler("YXZ", yxz, degrees=True).as_quat(scalar_first=True), atol=1e-12)
+
+
+def test_numbered_names_that_contradict_in_seq_are_bad_usage():
+    result = run("convert", "--in-seq", "ZYX", input="Z1,X2,Y3\n10,20,30\n")
+    assert result.exit_code == 2 and "ZXY" in result.stderr and "--in-seq" in result.stderr
+
+
+# --- 3. poses move as poses -------------------------------------------------------------
+
+A = np.array([[0.0, -1, 0, 1], [1, 0, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]])
+B = np.array([[1.0, 0, 0, 0.5], [0, 0, -1, 0], [0, 1, 0, -0.25], [0, 0, 0, 1]])
+
+
+def literal(m):
+    return "m:" + ",".join(r(v) for v in m.reshape(-1))
+
+
+POSE_OPERATIONS = {
+    "inverse": (("convert", "--inverse"), lambda P: np.linalg.inv(P)),
+    "after-before": (("compose", "--after", literal(A), "--before", literal(B)), lambda P: A @ P @ B),
+    "delta-body": (("compose", "--delta", "--body"),
+                   lambda P: np.array([P[0]] + [np.linalg.inv(P[k - 1]) @ P[k] for k in range(1, len(P))])),
+    "delta-world": (("compose", "--delta"),
+                    lambda P: np.array([P[0]] + [P[k] @ np.linalg.inv(P[k - 1]) for k in range(1, len(P))])),
+    "cumulative-body": (("compose", "--cumulative", "--body"),
+                        lambda P: np.array([np.linalg.multi_dot([np.eye(4), *P[:k + 1]]) for k in range(len(P))])),
+}
+
+
+def read_tum(text):
+    rows = np.array([[float(v) for v in line.split()] for line in text.splitlines() if not line.startswith("#")])
+    return matrices(Rotation.from_quat(rows[:, 4:8]), rows[:, 1:4])
+
+
+def read_euroc(text):
+    p = named(text, "p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m]")
+    q = [n for n in table(text)[0] if n.startswith("q_RS_")]
+    return matrices(Rotation.from_quat(named(text, q), scalar_first=True), p)
+
+
+def read_camera(text):
+    return matrices(Rotation.from_quat(named(text, "qw,qx,qy,qz"), scalar_first=True), named(text, "x,y,z"))
+
+
+@pytest.mark.parametrize("operation", POSE_OPERATIONS)
+@pytest.mark.parametrize("shape", ["tum", "euroc", "camera"])
+def test_poses_move_as_poses(shape, operation):
+    q, t = poses()
+    P = matrices(q, t)
+    write, read = {"tum": (tum, read_tum), "euroc": (euroc, read_euroc), "camera": (camera_path, read_camera)}[shape]
+    args, expected = POSE_OPERATIONS[operation]
+    scalar = ("--scalar-last",) if shape == "tum" else ()
+    out = ok(*args, *scalar, "--precision", "exact", input=write(q, t)).stdout
+    np.testing.assert_allclose(read(out), expected(P), atol=1e-12)
+    # Every other column stays as it was, in its place.
+    if shape == "camera":
+        assert column(table(out), "fov") == ["45"] * len(t) and table(out)[0][0] == "frame"
+
+
+def test_cumulative_undoes_delta_on_poses_across_blocks():
+    q, t = poses(n=50, seed=9)
+    text = tum(q, t)
+    code = ("import sys, quatcli.io.reader as s; s.RowReader.BLOCK_BYTES = 1024; "
+            "from quatcli.cli import main; main(sys.argv[1:])")
+    import subprocess
+    import sys
+
+    def piped(data, *args):
+        done = subprocess.run([sys.executable, "-c", code, *args, "--scalar-last", "--precision", "exact"],
+                              input=data, capture_output=True, text=True, timeout=60)
+        assert done.returncode == 0, done.stderr
+        return done.stdout
+
+    for body in ((), ("--body",)):
+        back = piped(piped(text, "compose", "--delta", *body), "compose", "--cumulative", *body)
+        np.testing.assert_allclose(read_tum(back), matrices(q, t), atol=1e-11)
+
+
+def test_kitti_relative_poses_are_evos_relative_poses():
+    q, t = poses(n=6, seed=12)
+    P = matrices(q, t)
+    text = "".join(" ".join(r(v) for v in m[:3].reshape(-1)) + "\n" for m in P)
+    out = ok("compose", "--delta", "--body", "--to", "pose", "--precision", "exact", input=text).stdout
+    got = np.array([[float(v) for v in line.split()] for line in out.splitlines()])   # KITTI's spaces kept
+    want = np.array([P[0]] + [np.linalg.inv(P[k - 1]) @ P[k] for k in range(1, len(P))])[:, :3].reshape(-1, 12)
+    np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+def test_to_pose_works_from_named_positions():
+    q, t = poses(n=4)
+    out = ok("convert", "--to", "pose", "--precision", "exact", input=camera_path(q, t)).stdout
+    rows = table(out)
+    assert rows[0][0] == "frame" and rows[0][-1] == "fov"
+    got = named(out, ["r11", "r12", "r13", "tx", "r21", "r22", "r23", "ty", "r31", "r32", "r33", "tz"])
+    np.testing.assert_allclose(got, matrices(q, t)[:, :3].reshape(-1, 12), atol=1e-12)
+
+
+def test_a_pipe_of_pose_operations_through_real_processes():
+    q, t = poses(n=5, seed=14)
+    inverse = process("convert", "--inverse", "--scalar-last", "--precision", "exact", input=tum(q, t))
+    back = process("convert", "--inverse", "--scalar-last", "--precision", "exact", input=inverse.stdout)
+    assert back.returncode == 0, back.stderr
+    np.testing.assert_allclose(read_tum(back.stdout.decode()), matrices(q, t), atol=1e-12)
