@@ -382,10 +382,10 @@ def test_json_streams_are_valid_with_times_as_numbers():
     assert rows == [{"time": 0, "euler": {"seq": "ZYX", "angles": [0, 0, 0]}, "name": "a"},
                     {"time": 0.5, "euler": {"seq": "ZYX", "angles": [180, 0, 0]}, "name": "007"}]
     lines = ok("slerp", "--at", "0.25", "--format", "jsonl", input=KEYS).stdout.splitlines()
-    assert json.loads(lines[0])["time"] == 0.25
+    assert json.loads(lines[0])[KEYS.split(",", 1)[0]] == 0.25      # the time keeps its own name (SPEC §11)
     assert ok("convert", "--format", "json", input="qw,qx,qy,qz\n").stdout == "[]\n"
 
 
 def test_keyframe_header_alone_gives_the_output_header():
-    assert ok("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n").stdout == "time,qw,qx,qy,qz\n"
-    assert ok("slerp", "--fps", "2", "--to", "euler", input="t,qw,qx,qy,qz\n").stdout == "time,Z1,Y2,X3\n"
+    assert ok("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n").stdout == "t,qw,qx,qy,qz\n"
+    assert ok("slerp", "--fps", "2", "--to", "euler", input="t,qw,qx,qy,qz\n").stdout == "t,Z1,Y2,X3\n"

@@ -121,9 +121,14 @@ def test_rostopic_keyframes_use_the_header_stamp_as_time():
     q = random_quats(5, seed=63)
     text, _ = rostopic_imu(q)
     out = ok("slerp", "--at", "1700000000020000000", "--to", "quat", input=text).stdout.splitlines()
-    assert out[0].startswith("time,qw,qx,qy,qz,%time,field.header.seq,") and out[0].endswith(",field.header.frame_id")
-    assert_same_rotation(numbers(",".join(out[1].split(",")[1:5])), q[2], atol=1e-8)
-    assert out[1].endswith(",imu_link")  # text columns held from the key
+    names = out[0].split(",")
+    # Every column in its place under its own name; the stamp is the time, %time a copy of it (SPEC §11).
+    assert names[:8] == ["%time", "field.header.seq", "field.header.stamp", "field.header.frame_id",
+                         "field.orientation.qw", "field.orientation.qx", "field.orientation.qy", "field.orientation.qz"]
+    row = out[1].split(",")
+    assert row[2] == "1700000000020000000" and row[0] == "1700000000020001234"   # exact, the copy's offset kept
+    assert row[1] == "2" and row[3] == "imu_link"                                 # counter and text held
+    assert_same_rotation(numbers(",".join(row[4:8])), q[2], atol=1e-8)
 
 
 @pytest.mark.parametrize("names", [

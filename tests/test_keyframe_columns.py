@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
-from tests.cli_helpers import numbers, run
+from tests.cli_helpers import named, numbers, run
 from tests.rotations import assert_same_rotation, random_quats
 
 
@@ -42,25 +42,24 @@ def test_numbers_interpolate_and_text_holds(seed, n):
     at = np.sort(np.random.default_rng(seed).uniform(t[0], t[-1], 7))
     out = ok("slerp", "--at", ",".join(map(repr, at.tolist())), "--precision", "exact", input=text).stdout
     lines = out.splitlines()
-    assert lines[0] == "shot,time,qw,qx,qy,qz,x,y,z,fov"
+    # Every column in its place under its own name (SPEC §11).
+    assert lines[0] == "shot,t,x,y,z,qw,qx,qy,qz,fov"
     rows = [line.split(",") for line in lines[1:]]
-    got = np.array([[float(v) for v in r[1:]] for r in rows])
-    np.testing.assert_array_equal(got[:, 0], at)
-    for j in range(3):
-        np.testing.assert_allclose(got[:, 5 + j], np.interp(at, t, pos[:, j]), rtol=1e-12, atol=1e-9)
-    np.testing.assert_allclose(got[:, 8], np.interp(at, t, fov), rtol=1e-12)
+    np.testing.assert_array_equal(named(out, "t")[:, 0], at)
+    for j, axis in enumerate("xyz"):
+        np.testing.assert_allclose(named(out, axis)[:, 0], np.interp(at, t, pos[:, j]), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(named(out, "fov")[:, 0], np.interp(at, t, fov), rtol=1e-12)
     latest = np.searchsorted(t, at, side="right") - 1
     assert [r[0] for r in rows] == [shot[i] for i in latest]
     ref = Slerp(t, Rotation.from_quat(q, scalar_first=True))
-    assert_same_rotation(got[:, 1:5], ref(at).as_quat(scalar_first=True), atol=1e-12)
+    assert_same_rotation(named(out, "qw,qx,qy,qz"), ref(at).as_quat(scalar_first=True), atol=1e-12)
 
 
 def test_the_interpolant_passes_through_every_key_exactly():
     text, t, q, pos, fov, shot = keyframes(6, 1)
     out = ok("slerp", "--at", ",".join(map(repr, t.tolist())), "--precision", "exact", input=text).stdout
-    got = numbers("\n".join(line.split(",", 1)[1] for line in out.splitlines()[1:]))
-    np.testing.assert_array_equal(got[:, 5:8], pos)
-    np.testing.assert_array_equal(got[:, 8], fov)
+    np.testing.assert_array_equal(named(out, "x,y,z"), pos)
+    np.testing.assert_array_equal(named(out, "fov")[:, 0], fov)
 
 
 def test_a_grid_across_many_blocks_keeps_every_column():
@@ -70,11 +69,11 @@ def test_a_grid_across_many_blocks_keeps_every_column():
     out = subprocess.run([sys.executable, "-c", code, "slerp", "--fps", "3", "--precision", "exact", "-q"],
                          input=text.encode(), capture_output=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    rows = [line.split(",") for line in out.stdout.decode().splitlines()[1:]]
-    s = np.array([float(r[1]) for r in rows])
-    got = np.array([[float(v) for v in r[6:]] for r in rows])
-    np.testing.assert_allclose(got[:, 0], np.interp(s, t, pos[:, 0]), rtol=1e-11, atol=1e-8)
-    np.testing.assert_allclose(got[:, 3], np.interp(s, t, fov), rtol=1e-11)
+    text_out = out.stdout.decode()
+    rows = [line.split(",") for line in text_out.splitlines()[1:]]
+    s = named(text_out, "t")[:, 0]
+    np.testing.assert_allclose(named(text_out, "x")[:, 0], np.interp(s, t, pos[:, 0]), rtol=1e-11, atol=1e-8)
+    np.testing.assert_allclose(named(text_out, "fov")[:, 0], np.interp(s, t, fov), rtol=1e-11)
     latest = np.searchsorted(t, s, side="right") - 1
     assert [r[0] for r in rows] == [shot[i] for i in latest]
 
@@ -128,8 +127,9 @@ def test_rates_are_the_derivative_of_the_interpolant(seed, frame):
     out = ok("slerp", "--at", ",".join(map(repr, inside.tolist())), "--rates", frame, "--radians",
              "--precision", "exact", input=text).stdout
     head = out.splitlines()[0].split(",")
-    assert head[6:9] == ["wx[rad]", "wy[rad]", "wz[rad]"]
-    rates = numbers("\n".join(line.split(",", 1)[1] for line in out.splitlines()[1:]))[:, 5:8]
+    # Rates follow the rotation, per second (the time column's unit is seconds here).
+    assert head[9:12] == ["wx[rad/s]", "wy[rad/s]", "wz[rad/s]"]
+    rates = named(out, "wx[rad/s],wy[rad/s],wz[rad/s]")
     ref = Slerp(t, Rotation.from_quat(q, scalar_first=True))
     h = 1e-6
     a, b = ref(inside), ref(inside + h)

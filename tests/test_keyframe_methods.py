@@ -19,7 +19,7 @@ import quatcli
 from quatcli.core._spline_calculus import solve_block_tridiagonal
 from quatcli.core.keyframes import METHODS, Keyframes
 from quatcli.core.quaternion import hamilton
-from tests.cli_helpers import numbers, run
+from tests.cli_helpers import named, numbers, run
 from tests.rotations import assert_same_rotation
 
 CONJ = np.array([1.0, -1.0, -1.0, -1.0])
@@ -286,9 +286,11 @@ def test_cli_method_columns_and_body_rates_against_the_oracles(method):
                  "--precision", "exact", input=keyframe_csv(t, q, pos))
     assert result.exit_code == 0, result.stderr
     lines = result.stdout.splitlines()
-    # Read as x,y,z,w by the names; written in quatcli's own w,x,y,z.
-    assert lines[0] == "time,qw,qx,qy,qz,wx[rad],wy[rad],wz[rad],x,y,z,shot"
-    got = np.array([[float(v) for v in line.split(",")[:-1]] for line in lines[1:]])
+    # Read as x,y,z,w by the names; written in quatcli's own w,x,y,z, in the rotation's place;
+    # rates after it, per second (SPEC §11).
+    assert lines[0] == "t,x,y,z,qw,qx,qy,qz,wx[rad/s],wy[rad/s],wz[rad/s],shot"
+    got = np.column_stack([named(result.stdout, "t"), named(result.stdout, "qw,qx,qy,qz"),
+                           named(result.stdout, "wx[rad/s],wy[rad/s],wz[rad/s]"), named(result.stdout, "x,y,z")])
     s = got[:, 0]
     np.testing.assert_allclose(s, t[0] + 0.25 * np.arange(len(s)), atol=1e-12)
     assert s[-1] <= t[-1] < s[-1] + 0.25
@@ -313,11 +315,11 @@ def test_cli_world_rates_in_degrees():
     out = run("slerp", "--fps", "10", "--method", "spline", "--rates", "world", "--precision", "exact",
               input=keyframe_csv(t, q, np.zeros((8, 3)), label=False))
     assert out.exit_code == 0, out.stderr
-    assert out.stdout.splitlines()[0] == "time,qw,qx,qy,qz,wx,wy,wz,x,y,z"
-    got = rows(out.stdout)
-    s = got[:, 0]
+    assert out.stdout.splitlines()[0] == "t,x,y,z,qw,qx,qy,qz,wx[deg/s],wy[deg/s],wz[deg/s]"
+    s = named(out.stdout, "t")[:, 0]
     spline = RotationSpline(t, r)
-    np.testing.assert_allclose(got[:, 5:8], np.rad2deg(spline(s).apply(spline(s, 1))), atol=1e-7)
+    np.testing.assert_allclose(named(out.stdout, "wx[deg/s],wy[deg/s],wz[deg/s]"),
+                               np.rad2deg(spline(s).apply(spline(s, 1))), atol=1e-7)
 
 
 def test_cli_between_two_rotations_squad_and_spline_are_slerp():
@@ -404,13 +406,14 @@ def test_keys_read_a_few_at_a_time_give_the_same_samples(method, monkeypatch):
 def test_start_end_and_hold_for_the_smooth_methods(method):
     t, q, _ = path_keys(6, 3)
     text = keyframe_csv(t, q, np.zeros((6, 3)), label=False)
-    out = rows(ok("slerp", "--step", "0.5", "--method", method, "--start", repr(float(t[0] - 1)), "--end",
+    text_out = ok("slerp", "--step", "0.5", "--method", method, "--start", repr(float(t[0] - 1)), "--end",
                   repr(float(t[-1] + 1)), "--extrapolate", "hold", "--rates", "body", "--precision", "exact",
-                  input=text).stdout)
-    before, after = out[:, 0] < t[0], out[:, 0] > t[-1]
+                  input=text).stdout
+    s = named(text_out, "t")[:, 0]
+    before, after = s < t[0], s > t[-1]
     assert before.sum() == 2 and after.sum() >= 1
-    assert_same_rotation(out[before, 1:5], np.repeat(q[:1], 2, axis=0), atol=0)
-    np.testing.assert_array_equal(out[before | after, 5:8], 0)
+    assert_same_rotation(named(text_out, "qw,qx,qy,qz")[before], np.repeat(q[:1], 2, axis=0), atol=0)
+    np.testing.assert_array_equal(named(text_out, "wx[deg/s],wy[deg/s],wz[deg/s]")[before | after], 0)
     refused = run("slerp", "--step", "0.5", "--method", method, "--end", repr(float(t[-1] + 1)), input=text)
     assert refused.exit_code == 1 and "--extrapolate hold" in refused.stderr
 

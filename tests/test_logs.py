@@ -56,9 +56,23 @@ def test_euroc_out_is_euroc_in():
 
 def test_euroc_keyframes_resample_on_nanosecond_stamps():
     text, stamps, q, _ = euroc(n=3, seed=82)
-    out = ok("slerp", "--at", stamps[1], "--quiet", input=text).stdout.splitlines()
-    assert out[0].startswith("#time,qw,qx,qy,qz,p_RS_R_x [m]")  # still a comment header, as it came
-    assert_same_rotation(numbers(out[1])[:, 1:5], q[1], atol=1e-8)
+    result = ok("slerp", "--at", stamps[1], "--quiet", input=text).stdout
+    out = result.splitlines()
+    # Still a comment header, as it came, every column in its place (SPEC §11).
+    assert out[0].startswith("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_qw,q_RS_qx,q_RS_qy,q_RS_qz")
+    assert out[1].split(",")[0] == stamps[1]                 # the ns stamp exact, an integer
+    assert_same_rotation(numbers(out[1])[:, 4:8], q[1], atol=1e-8)
+
+
+def test_euroc_resampled_at_200_hz_has_exact_distinct_nanosecond_stamps():
+    text, stamps, q, _ = euroc(n=5, seed=84)
+    result = run("slerp", "--fps", "400", input=text)
+    assert result.exit_code == 0, result.stderr
+    assert "in ns (from its values)" in result.stderr               # the unit found, said once
+    got = [line.split(",")[0] for line in result.stdout.splitlines()[1:]]
+    first = int(stamps[0])
+    assert got == [str(first + 2_500_000 * k) for k in range(9)]    # every 2.5 ms, exact, keys included
+    assert got[::2] == stamps
 
 
 def colmap(n=6, seed=83):

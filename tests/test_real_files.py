@@ -195,7 +195,9 @@ def keyframes(header, time_at=0, extra="x"):
 ])
 def test_the_time_column_is_found_by_name_or_as_the_first_other_column(header, time_at):
     out = ok("slerp", "--at", "1", "--to", "rotvec", input=keyframes(header, time_at)).stdout
-    np.testing.assert_allclose(numbers(out.splitlines()[1]), [[1, 0, 0, 45]], atol=1e-9)
+    time = header.split(",")[time_at]
+    assert out.splitlines()[0].split(",").index(time) == (0 if time_at == 0 else 3)   # in its place, by its name
+    np.testing.assert_allclose(named(out, [time, "rx", "ry", "rz"]), [[1, 0, 0, 45]], atol=1e-9)
 
 
 def test_time_column_option_and_errors_name_the_column():
@@ -203,8 +205,8 @@ def test_time_column_option_and_errors_name_the_column():
     result = run("slerp", "--at", "0.5", "--time-column", "sec", input=data)
     assert result.exit_code == 1 and "column 'sec'" in result.stderr and "found 4 after 5" in result.stderr
     out = ok("slerp", "--at", "0.5", "--time-column", "frame", "--to", "rotvec", input=data).stdout
-    assert out.splitlines()[0] == "time,rx,ry,rz,sec"
-    np.testing.assert_allclose(numbers(out.splitlines()[1]), [[0.5, 0, 0, 45, 4.5]], atol=1e-9)
+    assert out.splitlines()[0] == "rx,ry,rz,frame,sec"
+    np.testing.assert_allclose(numbers(out.splitlines()[1]), [[0, 0, 45, 0.5, 4.5]], atol=1e-9)
     assert run("slerp", "--at", "0.5", "--time-column", "qw", input=data).exit_code == 2
 
 

@@ -358,3 +358,133 @@ def test_a_pipe_of_pose_operations_through_real_processes():
     back = process("convert", "--inverse", "--scalar-last", "--precision", "exact", input=inverse.stdout)
     assert back.returncode == 0, back.stderr
     np.testing.assert_allclose(read_tum(back.stdout.decode()), matrices(q, t), atol=1e-12)
+
+
+# --- 4. time has a unit ------------------------------------------------------------------
+
+def px4_attitude(n=6, seed=20):
+    """PX4's ulog2csv vehicle_attitude: µs since boot, q[0..3] w first."""
+    q = Rotation.random(n, random_state=seed)
+    names = "timestamp,q[0],q[1],q[2],q[3],delta_q_reset[0],delta_q_reset[1],delta_q_reset[2],delta_q_reset[3]," \
+            "quat_reset_counter"
+    stamps = [8_574_396 + 20_000 * i for i in range(n)]          # 50 Hz, µs
+    rows = [",".join([str(s), *map(r, q[i].as_quat(scalar_first=True)), "1", "0", "0", "0", "0"])
+            for i, s in enumerate(stamps)]
+    return names + "\n" + "\n".join(rows) + "\n", stamps, q
+
+
+def test_px4_microseconds_are_read_as_microseconds():
+    text, stamps, q = px4_attitude()
+    result = run("slerp", "--fps", "100", "--rates", "body", input=text)
+    assert result.exit_code == 0, result.stderr
+    assert "in µs" in result.stderr and "PX4" in result.stderr
+    times = [int(v) for v in column(table(result.stdout), "timestamp")]
+    assert times == [stamps[0] + 10_000 * k for k in range(11)]   # 100 samples a second, not 100 a µs
+    # Rates per second: against scipy's RotationSpline's slerp-equivalent, finite differences per second.
+    rates = named(result.stdout, "wx[deg/s],wy[deg/s],wz[deg/s]")
+    seconds = (np.array(stamps) - stamps[0]) / 1e6
+    step = (q[:-1].inv() * q[1:]).as_rotvec(degrees=True) / np.diff(seconds)[:, None]
+    np.testing.assert_allclose(rates[:-1:2], step, atol=1e-6)
+    # The other quaternion group is interpolated as a rotation; the counter is held, as written.
+    assert column(table(result.stdout), "quat_reset_counter") == ["0"] * 11
+
+
+@pytest.mark.parametrize("name, unit, tick", [("TimeUS", "us", 1e-6), ("timestamp_us", "us", 1e-6),
+                                              ("t_ns", "ns", 1e-9), ("time [ms]", "ms", 1e-3),
+                                              ("time (ms)", "ms", 1e-3)])
+def test_the_time_unit_comes_from_the_name(name, unit, tick):
+    text = f"{name},qw,qx,qy,qz\n1000,1,0,0,0\n{1000 + round(1 / tick)},0.7071067811865476,0,0,0.7071067811865476\n"
+    result = run("slerp", "--fps", "4", input=text)
+    assert result.exit_code == 0, result.stderr
+    assert f"in {'µs' if unit == 'us' else unit} (from its name)" in result.stderr
+    assert len(result.stdout.splitlines()) == 1 + 5           # one second of keys at 4 a second, both ends
+    assert "quatcli: note:" in result.stderr and run("slerp", "--fps", "4", "--strict", input=text).exit_code == 0
+
+
+def test_step_takes_a_unit_and_a_step_below_one_tick_is_bad_usage():
+    text = "TimeUS,qw,qx,qy,qz\n0,1,0,0,0\n1000000,0,0,0,1\n"
+    out = ok("slerp", "--step", "250ms", "--quiet", input=text).stdout
+    assert column(table(out), "TimeUS") == ["0", "250000", "500000", "750000", "1000000"]
+    assert column(table(ok("slerp", "--step", "500000", "--quiet", input=text).stdout), "TimeUS") == \
+        ["0", "500000", "1000000"]
+    small = run("slerp", "--step", "100ns", input=text)
+    assert small.exit_code == 2 and "below one tick" in small.stderr
+
+
+def test_time_unit_overrides_and_explain_says_where_the_unit_came_from():
+    text = "stamp,qw,qx,qy,qz\n100,1,0,0,0\n200,0,0,0,1\n"
+    assert column(table(ok("slerp", "--fps", "20", "--time-unit", "ms", input=text).stdout), "stamp") == \
+        ["100", "150", "200"]
+    explained = ok("slerp", "--fps", "20", "--explain", input=text).stderr
+    assert "'stamp' in s (assumed" in explained
+
+
+# --- 5. resampling treats each role by its kind -----------------------------------------
+
+def test_a_heading_is_blended_the_short_way_round_in_the_inputs_range():
+    text = "t,qw,qx,qy,qz,heading\n0,1,0,0,0,359.99\n1,1,0,0,0,0.01\n2,1,0,0,0,20\n"
+    out = ok("slerp", "--at", "0.5,0.75,1.5", input=text).stdout
+    np.testing.assert_allclose(named(out, "heading")[:, 0], [0, 0.005, 10.005], atol=1e-9)
+    signed = "t,qw,qx,qy,qz,yaw\n0,1,0,0,0,179\n1,1,0,0,0,-179\n"
+    got = named(ok("slerp", "--at", "0.25,0.5,0.75", input=signed).stdout, "yaw")[:, 0]
+    np.testing.assert_allclose(got, [179.5, 180, -179.5], atol=1e-9)    # through ±180, in (−180, 180]
+
+
+def test_a_second_quaternion_group_is_interpolated_as_a_rotation():
+    a = Rotation.random(4, random_state=30)
+    b = Rotation.random(4, random_state=31)
+    t = np.array([0.0, 1.0, 2.5, 3.0])
+    text = "t,a.qw,a.qx,a.qy,a.qz,b.x,b.y,b.z,b.w\n" + "".join(
+        ",".join([r(t[i]), *map(r, a[i].as_quat(scalar_first=True)), *map(r, b[i].as_quat())]) + "\n"
+        for i in range(4))
+    at = np.array([0.3, 1.7, 2.9])
+    for method in ("slerp", "spline"):
+        out = ok("slerp", "--at", ",".join(map(r, at)), "--method", method, "--precision", "exact", "--quiet",
+                 input=text).stdout
+        assert table(out)[0] == ["t", "a.qw", "a.qx", "a.qy", "a.qz", "b.x", "b.y", "b.z", "b.w"]
+        got = named(out, "b.x,b.y,b.z,b.w")
+        np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1, atol=1e-12)        # a rotation, not a blend
+        from scipy.spatial.transform import RotationSpline, Slerp
+        ref = Slerp(t, b) if method == "slerp" else RotationSpline(t, b)
+        assert_same_rotation(got[:, [3, 0, 1, 2]], ref(at).as_quat(scalar_first=True), atol=1e-9)
+
+
+def test_time_copies_move_with_the_grid_and_counters_hold():
+    text = ("%time,field.header.seq,field.header.stamp,field.orientation.x,field.orientation.y,"
+            "field.orientation.z,field.orientation.w,seconds_elapsed\n"
+            "1700000000000001234,7,1700000000000000000,0,0,0,1,0.500\n"
+            "1700000000100001234,8,1700000000100000000,0,0,0.7071067811865476,0.7071067811865476,0.600\n")
+    out = ok("slerp", "--fps", "20", "--quiet", input=text).stdout
+    rows = table(out)
+    assert column(rows, "field.header.stamp") == ["1700000000000000000", "1700000000050000000", "1700000000100000000"]
+    assert column(rows, "%time") == ["1700000000000001234", "1700000000050001234", "1700000000100001234"]
+    assert column(rows, "field.header.seq") == ["7", "7", "8"]
+    assert column(rows, "seconds_elapsed") == ["0.5", "0.55", "0.6"]
+
+
+def test_a_dense_grid_read_slowly_stays_in_flat_memory():
+    """SPEC §11: a slow consumer keeps quatcli's memory at what a fast one does."""
+    import subprocess
+    import sys
+    import time
+
+    code = ("import resource, sys\n"
+            "from quatcli.cli import main\n"
+            "try:\n    main(sys.argv[1:])\n"
+            "finally:\n    sys.stderr.write('peak %d\\n' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+    keys = "t,qw,qx,qy,qz\n0,1,0,0,0\n1,0,0,0,1\n"
+
+    def peak(slow: bool) -> int:
+        proc = subprocess.Popen([sys.executable, "-c", code, "slerp", "--fps", "400000"], stdin=subprocess.PIPE,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        proc.stdin.write(keys.encode())
+        proc.stdin.close()
+        while proc.stdout.read(1 << 16 if not slow else 1 << 12):
+            if slow:
+                time.sleep(0.0005)
+        err = proc.stderr.read().decode()
+        proc.wait()
+        return int(err.rsplit("peak ", 1)[1].split()[0])
+
+    fast, slow = peak(False), peak(True)
+    assert slow <= 1.5 * fast, (slow, fast)

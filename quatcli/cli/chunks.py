@@ -36,6 +36,8 @@ def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.nda
               for what, i, j in layout.arrange([b.anchor for b in out])]
     if layout.trailer:  # on its own line after the row (COLMAP's POINTS2D)
         blocks.append(Block("trailer", names[-1:], [r[-1:] for r in picked]))
+    if layout.exact:  # keyframes' integer stamps, exact (the command writes its own times)
+        blocks.append(Block("exact", names[-len(layout.exact):], cut(len(names) - len(layout.exact), len(names))))
     return blocks
 
 

@@ -93,8 +93,7 @@ def output_names(layout: Layout, own: list[str] | list[tuple[int | None, list[st
     column that would repeat a passed-through name takes pandas' mark of a
     repeat, ``qw.1`` (the original stays as it is)."""
     parts = own if own and isinstance(own[0], tuple) else [(None, list(own))]
-    columns = layout.passthrough[:-1] if layout.trailer else layout.passthrough
-    text = [layout.header[c] if layout.header else f"column{c + 1}" for c in columns]
+    text = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.shown]
     taken = set(text)
     renamed = []
     for _, names in parts:

@@ -68,6 +68,13 @@ class Layout:
     subs: list["Layout"] = field(default_factory=list)
     #: Where in the values the rotation starts (after the time, if any).
     rotation_at: int = 0
+    #: Keyframes: columns also read as text, exact (integer stamps): the
+    #: last passthrough columns, which are not written as passed through.
+    exact: list[int] = field(default_factory=list)
+    #: Keyframes: each extra's role (number, position, angle, time copy),
+    #: and its form in the first row (None: an integer; else its decimals).
+    extra_roles: list[str] = field(default_factory=list)
+    extra_forms: list[int | None] = field(default_factory=list)
 
     @property
     def insert_at(self) -> int:
@@ -76,6 +83,14 @@ class Layout:
             self.value_columns[1:] if self.has_time else self.value_columns)
         first = min(own, default=0)
         return sum(1 for c in self.passthrough if c < first)
+
+    @property
+    def shown(self) -> list[int]:
+        """The passthrough columns written beside the row: not the trailer
+        (on its own line), not the time read as text (keyframes' integer
+        stamps, written by the command itself)."""
+        hidden = int(self.trailer) + len(self.exact)
+        return self.passthrough[:len(self.passthrough) - hidden]
 
     @property
     def rotation_columns(self) -> list[int]:
@@ -95,8 +110,7 @@ class Layout:
         the command's i-th part, which stands at the input column
         ``anchors[i]`` (None: :attr:`default_anchor`), and ``("text", a, b)``
         for the passthrough columns ``passthrough[a:b]`` (the trailer left out)."""
-        columns = self.passthrough[:-1] if self.trailer else self.passthrough
-        items = [((c, 1, k), ("text", k)) for k, c in enumerate(columns)]
+        items = [((c, 1, k), ("text", k)) for k, c in enumerate(self.shown)]
         items += [((self.default_anchor if a is None else a, 0, i), ("own", i)) for i, a in enumerate(anchors)]
         out: list[tuple[str, int, int]] = []
         for _, (what, k) in sorted(items):
@@ -337,13 +351,32 @@ def _make_layout(
     value_columns = time_col + picked
     passthrough = [i for i in range(n) if i not in value_columns]
     extras: list[int] = []
+    keyframe_roles: dict[int, str] = {}
+    exact: list[int] = []
     if role == "keyframes":
-        # SPEC §8: every other column of a keyframe comes out at each sample;
-        # one whose first value is a number is interpolated, the others held.
-        extras = [i for i in passthrough if i < len(first) and is_number(first[i])]
-        passthrough = [i for i in passthrough if i not in extras]
+        # SPEC §8, §11: every other column of a keyframe comes out at each
+        # sample, each as its role says: other rotation groups as rotations,
+        # numbers, positions, angles and time copies interpolated (angles on
+        # the circle, copies regenerated), counters and text held.
+        roles = {r.index: r.role for r in schema.roles} if schema is not None else {}
+        also = [g for g in schema.groups if g is not chosen] if schema is not None else []
+        in_groups = {c for g in also for c in g.columns}
+        extras = [i for i in passthrough if i < len(first) and is_number(first[i]) and i not in in_groups
+                  and roles.get(i) != "counter"]
+        passthrough = [i for i in passthrough if i not in extras and i not in in_groups]
+        keyframe_roles = {i: roles.get(i, "number") for i in extras}
+        ticks = schema is not None and schema.time == time_col[0] and schema.time_unit != "s"
+        # Integer stamps (ns since 1970) are exact as text, never as a float:
+        # the time and its integer copies are read as text too (last of the
+        # passthrough, not written there), and written back as integers.
+        exact = (time_col if ticks and _integer(first[time_col[0]]) else []) + \
+            [i for i in extras if keyframe_roles[i] == "time copy" and _integer(first[i])]
+        passthrough = passthrough + exact
     layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
     layout.extras = extras
+    layout.exact = exact
+    layout.extra_roles = [keyframe_roles.get(i, "number") for i in extras]
+    layout.extra_forms = [None if _integer(first[i]) else _decimals(first[i]) for i in extras]
     layout.in_sequence_order = kind == "euler" and by_names
     layout.warnings += notes
     layout.schema = schema
@@ -352,6 +385,19 @@ def _make_layout(
         layout.position = chosen.position
     layout.also = also
     return layout
+
+
+def _integer(text: str) -> bool:
+    t = text.strip()
+    return bool(t) and t.lstrip("+-").isdigit()
+
+
+def _decimals(text: str) -> int | None:
+    """The decimals a number is written with (``0.003`` → 3), None with an exponent."""
+    t = text.strip().lower()
+    if "e" in t or "." not in t:
+        return None if "e" in t else 0
+    return len(t.split(".", 1)[1])
 
 
 def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Schema:

@@ -240,3 +240,32 @@ def right_justified(slots: NDArray[np.uint8]) -> NDArray[np.uint8]:
     used = np.flatnonzero((packed != ZERO).any(axis=0))
     packed = packed[:, used[0]:] if used.size else packed[:, :0]
     return np.where(packed == ZERO, np.uint8(ord(" ")), packed)
+
+
+def integer_slots(values: NDArray[np.int64]) -> NDArray[np.uint8]:
+    """Integers (m,) spelled exactly, vectorised: an (m, W) uint8 array,
+    each row's digits left-aligned and padded with 0. For stamps that no
+    float holds exactly (ns since 1970: 1403715273262142976).
+
+    >>> bytes(integer_slots(np.array([1403715273262142976, -5, 0]))[0]).rstrip(b"\\0")
+    b'1403715273262142976'
+    """
+    values = np.asarray(values, dtype=np.int64)
+    negative = values < 0
+    magnitude = np.abs(values).astype(np.uint64)
+    digits = np.zeros((len(values), 20), dtype=np.uint8)
+    rest = magnitude.copy()
+    for j in range(19, -1, -1):  # least significant digit last
+        digits[:, j] = (rest % 10).astype(np.uint8) + 48
+        rest //= 10
+    first = np.argmax(digits != 48, axis=1)
+    width = np.where(magnitude > 0, 20 - first, 1)
+    count = width + negative
+    out = np.zeros((len(values), int(count.max(initial=1))), dtype=np.uint8)
+    index = np.arange(out.shape[1])
+    start = 20 - width
+    source = start[:, None] + index[None, :] - negative[:, None]
+    take = (index[None, :] >= negative[:, None]) & (index[None, :] < count[:, None])
+    out[take] = digits[np.nonzero(take)[0], source[take]]
+    out[negative, 0] = ord("-")
+    return out

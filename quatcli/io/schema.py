@@ -319,6 +319,8 @@ def _is_time_name(name: str) -> tuple[bool, str | None]:
         m = _TIME_NAME.match(rest)
         if m:
             word = _UNIT_WORDS.get(m.group(2) or "") or _UNIT_WORDS.get(unit or "")
+            if word is None and rest in ("seconds_elapsed", "elapsed", "time_elapsed"):
+                word = "s"  # Sensor Logger's seconds since the recording began
             return True, word
     if low.endswith(("timestamp", "time")) or low.startswith(("timestamp", "time_")):
         return True, _UNIT_WORDS.get(unit or "")

@@ -1,0 +1,558 @@
+"""Keyframes in, samples out (``slerp`` on rows, SPEC §8 and §11): the
+grid streams in flat memory a chunk of keys at a time, and each column of a
+keyframe comes out as its role says — the rotation by ``--method``, other
+rotation groups the same way, numbers and positions interpolated, angles the
+short way round the circle, time copies regenerated, counters and text held.
+
+Time has a unit (s, ms, µs, ns): ``--fps`` is per second, ``--step`` in the
+time's unit unless it names one, rates per second. Integer stamps stay
+integers, exact: times are kept as offsets from the first key's own stamp,
+so a nanosecond stamp never passes through a float whole.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from contextlib import closing
+from dataclasses import replace
+
+import click
+import numpy as np
+
+from ..core.interpolate import Grid, ambiguous, opposite
+from ..core.keyframes import Keyframes
+from ..core.quaternion import InvalidRotationError
+from ..io import kinds
+from ..io.kinds import Note
+from ..io.numbers import integer_slots
+from ..io.rows import TextSlots
+from ..io.schema import TIME_UNITS
+from ..io.table import Block
+from .runtime import DataError, Reporter, representation_blocks, representation_names
+
+#: The most samples computed and written at once: the grid streams in
+#: blocks this size, so memory is flat however many samples lie between keys.
+SAMPLE_BLOCK = 16384
+
+#: Grids of at least this many blocks are computed and rendered by worker
+#: processes (rendering text is most of the cost), written in order.
+PARALLEL_FROM = 4
+
+_STEP = re.compile(r"^\s*([0-9.eE+-]+)\s*(s|ms|us|µs|μs|ns)?\s*$")
+_UNIT_NAMES = {"s": "s", "ms": "ms", "us": "µs", "ns": "ns"}
+
+
+def time_text(t: float) -> str:
+    """A time in a message, in its shortest round-trip form."""
+    return repr(float(t) + 0.0).removesuffix(".0")
+
+
+def parse_step(text: str | None, unit: str) -> float | None:
+    """--step's value in ticks of the time column: a bare number is in its
+    unit, one with a suffix (``20ms``) in that unit."""
+    if text is None:
+        return None
+    m = _STEP.match(text)
+    try:
+        value = float(m.group(1)) if m else float("nan")
+    except ValueError:
+        value = float("nan")
+    if not m or not np.isfinite(value) or value <= 0:
+        raise click.BadParameter(f"expected a positive time step, optionally with a unit (20ms, 0.5s), found {text!r}",
+                                 param_hint="--step")
+    given = {"µs": "us", "μs": "us"}.get(m.group(2), m.group(2))
+    return value if given is None else value * TIME_UNITS[given] / TIME_UNITS[unit]
+
+
+class Clock:
+    """The time column of one stream: its unit, whether its stamps are
+    integers, and the origin (the first key's own stamp) that times are
+    kept relative to."""
+
+    def __init__(self, layout, *, step_text: str | None, fps: float | None):
+        schema = layout.schema
+        self.unit = schema.time_unit if schema is not None else "s"
+        self.per_second = 1.0 / TIME_UNITS[self.unit]   # ticks a second
+        self.name = layout.header[layout.value_columns[0]] if layout.header else "time"
+        self.integer = bool(layout.exact) and layout.exact[0] == layout.value_columns[0]
+        self.origin: int | float | None = None
+        self.step = parse_step(step_text, self.unit) if step_text is not None else \
+            (self.per_second / fps if fps is not None else None)
+        if self.integer and self.step is not None and self.step < 1:
+            raise click.UsageError(
+                f"the time column {self.name!r} holds integer stamps in {_UNIT_NAMES[self.unit]}: a step of "
+                f"{self.step:g} {_UNIT_NAMES[self.unit]} is below one tick, and samples would share a time "
+                "(give a longer --step or a lower --fps)")
+
+    def offsets(self, floats: np.ndarray, texts: list[str] | None) -> np.ndarray:
+        """Key times as offsets from the origin, exact for integer stamps."""
+        if self.integer:
+            exact = np.array([int(t) for t in texts], dtype=np.int64)
+            if self.origin is None:
+                self.origin = int(exact[0])
+            return (exact - np.int64(self.origin)).astype(np.float64)
+        if self.origin is None:
+            self.origin = 0.0
+        return floats
+
+    def offset(self, t: float) -> float:
+        """A time given on the command line (--start, --end, --at) as an offset."""
+        return float(t) - (self.origin or 0)
+
+    def block(self, offsets: np.ndarray, anchor: int | None) -> Block:
+        if self.integer:
+            stamps = np.int64(self.origin) + np.round(offsets).astype(np.int64)
+            return Block("text", [self.name], TextSlots([integer_slots(stamps)]), anchor=anchor)
+        return Block("time", [self.name], offsets[:, None], anchor=anchor)
+
+    def text(self, offset: float) -> str:
+        return str(int(self.origin + round(offset))) if self.integer else time_text(offset)
+
+
+def rate_names(rates: str | None, conv) -> list[str]:
+    """Angular rates are per second whatever the time's unit (SPEC §11)."""
+    if not rates:
+        return []
+    unit = "deg/s" if conv.degrees else "rad/s"
+    return [f"wx[{unit}]", f"wy[{unit}]", f"wz[{unit}]"]
+
+
+def _sub_conventions(sub, conv):
+    """How another rotation group is read and written back: as it came, in
+    the input's own conventions and order."""
+    own = replace(conv.inp, reading=None, frame=None, angle_order=None)
+    return replace(own, degrees=sub.degrees) if sub.degrees is not None else own
+
+
+class Extras:
+    """The keyframes' other numeric columns by role: angles unwrapped across
+    keys (and chunks) and written back in the range the input uses; time
+    copies regenerated as the same offset from their first key."""
+
+    def __init__(self, layout, conv, clock: Clock):
+        self.roles = layout.extra_roles
+        self.columns = layout.extras
+        schema = layout.schema
+        units = {r.index: r.unit for r in schema.roles} if schema is not None else {}
+        default = "deg" if conv.inp.degrees else "rad"
+        self.angles = [i for i, r in enumerate(self.roles) if r == "angle"]
+        self.period = np.array([360.0 if (units.get(self.columns[i]) or default) == "deg" else 2 * np.pi
+                                for i in self.angles])
+        self.last: np.ndarray | None = None  # the last key's unwrapped angles
+        self.positive: np.ndarray | None = None  # per angle: written in [0, period) rather than (−½, ½]
+        self.copies = [i for i, r in enumerate(self.roles) if r == "time copy"]
+        # Ticks of the copy per tick of the time; a copy whose unit nothing says has the time's.
+        self.ratio = np.array([1.0 / (TIME_UNITS[units[self.columns[i]]] * clock.per_second)
+                               if units.get(self.columns[i]) in TIME_UNITS else 1.0 for i in self.copies])
+        #: How each copy is written: None for integers, else its decimals as the input writes them.
+        self.forms = [layout.extra_forms[i] for i in self.copies]
+        self.copy_first: np.ndarray | None = None
+        self.first_offset: float | None = None
+        self.exact: dict[int, int] = {}
+        self.exact_offsets: np.ndarray | None = None
+
+    def read(self, extra: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+        """A chunk of keys' extras as they are interpolated."""
+        if self.angles and len(extra):
+            raw = extra[:, self.angles]
+            if self.positive is None:
+                half = self.period / 2
+                self.positive = (raw > half).any(axis=0) & (raw >= 0).all(axis=0)
+            before = raw[:1] if self.last is None else self.last[None]
+            joined = np.concatenate((before, raw))
+            # Unwrapped from the last key before this chunk on: one path across chunks.
+            unwrapped = np.unwrap(joined, axis=0, period=self.period)[1:]
+            extra = extra.copy()
+            extra[:, self.angles] = unwrapped
+            self.last = unwrapped[-1]
+        if self.copies and self.copy_first is None and len(extra):
+            self.copy_first, self.first_offset = extra[0, self.copies].copy(), float(offsets[0])
+        return extra
+
+    def exact_first(self, texts: dict[int, str]) -> None:
+        """The first key's integer copies as written: kept exact (a ns stamp
+        is no float), their offsets added to them as integers."""
+        self.exact = {k: int(texts[self.columns[j]]) for k, j in enumerate(self.copies)
+                      if self.columns[j] in texts}
+
+    def write(self, numbers: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+        """Interpolated extras as written: angles wrapped, copies regenerated."""
+        if not (self.angles or self.copies) or not len(numbers):
+            return numbers
+        out = numbers.copy()
+        if self.angles:
+            a, p = out[:, self.angles], self.period
+            wrapped = np.where(self.positive, np.mod(a, p), -(np.mod(-a + p / 2, p) - p / 2))
+            out[:, self.angles] = np.where(wrapped == -p / 2, p / 2, wrapped) + 0.0
+        if self.copies:
+            moved = (offsets[:, None] - self.first_offset) * self.ratio
+            self.exact_offsets = moved
+            copies = self.copy_first + moved
+            out[:, self.copies] = np.column_stack([np.round(copies[:, k], d) if d is not None else copies[:, k]
+                                                   for k, d in enumerate(self.forms)])
+        return out
+
+    def block(self, j: int, column: int, name: str, values: np.ndarray) -> Block:
+        """The block of extra j: a time copy keeps its own form (an integer
+        stamp stays an integer), every other extra is a number."""
+        if self.roles[j] != "time copy":
+            return Block("extras", [name], values, anchor=column)
+        k = self.copies.index(j)
+        if self.forms[k] is None:
+            stamps = (np.int64(self.exact[k]) + np.round(self.exact_offsets[:, k]).astype(np.int64)) if k in self.exact \
+                else np.round(values[:, 0]).astype(np.int64)
+            return Block("text", [name], TextSlots([integer_slots(stamps)]), anchor=column)
+        return Block("time", [name], values, anchor=column)
+
+
+class KeyframeSteps:
+    """The row step for keyframes: unit quaternions of the rotation and of
+    every other group, and times that must be finite and increase strictly,
+    across chunks (``last_time``)."""
+
+    def __init__(self, conv):
+        from .streaming import quats_of
+
+        self.conv = conv
+        self.quats_of = quats_of
+        self.last_time = -np.inf
+
+    def __call__(self, layout, values):
+        times = values[:, 0]
+        before = np.maximum.accumulate(np.concatenate(([self.last_time], times)))[:-1]
+        bad = ~np.isfinite(times) | (times <= before)
+        if bad.any():
+            where = f" ({layout.time_name})"
+
+            def describe(i):
+                if not np.isfinite(times[i]):
+                    return f"a keyframe time{where} must be finite, found {times[i]}"
+                return f"keyframe times{where} must increase strictly, found {time_text(times[i])} after " \
+                       f"{time_text(before[i])}"
+
+            raise InvalidRotationError.where(bad, describe)
+        q, warnings = self.quats_of(layout, values, self.conv)
+        at = layout.rotation_at + layout.rotation_width
+        extras = values[:, at:at + len(layout.extras)]
+        if self.conv.frame is not None and layout.position is not None:
+            # A keyframe's position lives in the world axes: it turns with them (SPEC §9).
+            place = [layout.extras.index(c) for c in layout.position if c in layout.extras]
+            if len(place) == 3:
+                extras = extras.copy()
+                extras[:, place] = self.conv.frame.points(extras[:, place])
+        blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
+        for k, sub in enumerate(layout.subs):
+            q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=_sub_conventions(sub, self.conv),
+                                                               frame=None))
+            blocks.append(Block(f"group{k}", [], q_sub))
+            warnings += more
+        return blocks, warnings
+
+
+class Keys:
+    """Keyframes as arrays: time offsets (K,), quaternions (K, 4), the other
+    numeric columns (K, M), each other group's quaternions, and the text
+    columns (K lists), with their lines."""
+
+    def __init__(self, t, q, extra, text, lines, others=()):
+        self.t, self.q, self.extra, self.text, self.lines = t, q, extra, text, lines
+        self.others = list(others)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @classmethod
+    def join(cls, parts: list["Keys"]) -> "Keys":
+        return cls(np.concatenate([p.t for p in parts]), np.concatenate([p.q for p in parts]),
+                   np.concatenate([p.extra for p in parts]), [r for p in parts for r in p.text],
+                   np.concatenate([p.lines for p in parts]),
+                   [np.concatenate(g) for g in zip(*(p.others for p in parts))])
+
+    def _slice(self, s: slice) -> "Keys":
+        return Keys(self.t[s], self.q[s], self.extra[s], self.text[s], self.lines[s], [g[s] for g in self.others])
+
+    def last(self, n: int = 1) -> "Keys":
+        return self._slice(slice(-n, None))
+
+    def first(self) -> "Keys":
+        return self._slice(slice(0, 1))
+
+    def path(self, method: str, long_path: bool, reporter: Reporter | None = None, prefix: str = "") -> "Path":
+        """The core interpolants through these keys: rotation, numbers and
+        rates, and each other group. squad's corners (SPEC §8 promises C1)
+        are reported."""
+        main = Keyframes(self.t, self.q, self.extra, method=method, shortest=not long_path)
+        if method == "squad" and reporter is not None:
+            for i in main.corners():
+                reporter.note(f"{prefix}line {self.lines[i]}", Note(
+                    int(i), "squad's angular rate jumps at this keyframe: the times around it are too uneven for "
+                            "the turns (--method spline stays smooth)", "squad keyframes had a corner"))
+        return Path(main, [Keyframes(self.t, g, method=method) for g in self.others])
+
+    def text_at(self, times: np.ndarray) -> list[list[str]]:
+        """Text columns from the latest key at or before each time (SPEC §8)."""
+        held = np.clip(np.searchsorted(self.t, times, side="right") - 1, 0, len(self.t) - 1)
+        return [self.text[j] for j in held] if self.text and self.text[0] else [[] for _ in held]
+
+
+class Path:
+    """The rotation's interpolant and those of the other groups, sampled together."""
+
+    def __init__(self, main: Keyframes, others: list[Keyframes]):
+        self.main, self.others = main, others
+
+    def sample(self, times):
+        q, numbers = self.main.sample(times)
+        return q, numbers, [o.sample(times) for o in self.others]
+
+    def rates(self, times, frame):
+        return self.main.rates(times, frame=frame)
+
+
+def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[str]]]:
+    """The output's own parts, each in its input column's place (SPEC §11):
+    the time under its own name, the rotation (and rates) under the group's
+    prefix, each extra, each other group under its own names."""
+    time = layout.value_columns[0]
+    names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
+    own = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
+    parts = [(time, [names[time] if layout.header else "time"]), (None, own)]
+    if rates:
+        parts.append((None, rate_names(rates, conv)))
+    parts += [(c, [names[c]]) for c in layout.extras]
+    parts += [(min(sub.rotation_columns), [names[c] for c in sorted(sub.rotation_columns)]) for sub in layout.subs]
+    return parts
+
+
+def write_in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
+    """``work(task)`` → (rendered bytes, [(where, note)]) for each task, on
+    forked workers, written and reported in task order: the output is what
+    one process would write."""
+    from .parallel import in_order
+
+    writer.out.flush()
+    sys.stderr.flush()
+    with closing(in_order(tasks, work, workers)) as results:
+        for rendered, notes in results:
+            for where, note in notes:
+                reporter.note(where, note)
+            writer.write_rendered(rendered)
+
+
+def parse_at(at_text) -> list[str]:
+    """--at's times as they were written (integer stamps stay exact)."""
+    tokens = [t for text in at_text for t in re.split(r"[\s,\[\]()]+", text) if t]
+    for token in tokens:
+        try:
+            if not np.isfinite(float(token)):
+                raise ValueError
+        except ValueError:
+            raise click.UsageError(f"--at: expected finite times, found {token!r}") from None
+    return tokens
+
+
+def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
+                    bounds=(None, None), rates=None, method="slerp"):
+    """Keyframes in, samples out, a chunk of keyframes at a time. --step and
+    --fps stream in flat memory, however many samples fall between two keys;
+    --at keeps the keyframes, which it may need all of."""
+    from .streaming import open_sources
+
+    conv = settings.conv
+    at = parse_at(at_text) if at_text else None
+
+    accounting = None
+    with closing(open_sources(settings, reporter, stream, "keyframes",
+                              lambda layout: keyframe_parts(layout, targets, conv, rates))) as sources:
+        for reader, layout, writer, accounting in sources:
+            _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
+                             long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
+                             rates=rates, method=method)
+    if accounting is not None:
+        accounting.finish()
+
+
+def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
+                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
+    from ..io.writer import STATELESS_FORMATS, render_rows
+    from .parallel import workers_wanted
+    from .streaming import evaluated
+
+    conv = settings.conv
+    clock = Clock(layout, step_text=step, fps=None if step is not None else fps)
+    if clock.unit != "s" and layout.schema is not None and layout.schema.time_unit_from not in (None, "--time-unit"):
+        reporter.notice(f"{accounting.prefix}the time column {clock.name!r} is in {_UNIT_NAMES[clock.unit]} "
+                        f"(from {layout.schema.time_unit_from}); --fps is per second, --step in "
+                        f"{_UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
+    extras = Extras(layout, conv, clock)
+    steps = KeyframeSteps(conv)
+    # slerp and nlerp need only the segment's two keys: the grid streams
+    # through a chunk of keys at a time. squad's tangents and the spline's
+    # solve need the neighbours (all of them, for the spline): those keep
+    # the keys, as --at does, and stream only the samples.
+    keeps_keys = at is not None or method in ("squad", "spline")
+    kept: list[Keys] = []
+    last: Keys | None = None  # the newest good keyframe
+    recent: Keys | None = None
+    grid = None
+    next_sample = 0  # index on the grid of the next sample to write
+    names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
+    text_names = [names[c] for c in layout.shown]
+    sub_conv = [_sub_conventions(sub, conv) for sub in layout.subs]
+    sub_order = [np.argsort(sub.rotation_columns) for sub in layout.subs]
+    rate_scale = clock.per_second * (180 / np.pi if conv.degrees else 1.0)
+
+    def sample_blocks(times, path: Path, keys: Keys):
+        """The output blocks of samples at ``times`` (offsets), and their
+        warnings: pure, so a worker process can make them."""
+        q, numbers, others = path.sample(times)
+        own, notes = representation_blocks(q, targets, conv, hemisphere)
+        out = [clock.block(times, layout.value_columns[0]), *own]
+        if rates:
+            out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
+        numbers = extras.write(numbers, times)
+        out += [extras.block(j, c, names[c], numbers[:, j:j + 1]) for j, c in enumerate(layout.extras)]
+        for sub, own_conv, order, (q_sub, _) in zip(layout.subs, sub_conv, sub_order, others):
+            values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)[:, order]
+            out.append(Block("group", [names[c] for c in sorted(sub.rotation_columns)], values,
+                             anchor=min(sub.rotation_columns)))
+        if text_names:
+            text = keys.text_at(times)
+            out = [out[i] if what == "own" else Block("text", text_names[i:j], [r[i:j] for r in text])
+                   for what, i, j in layout.arrange([b.anchor for b in out])]
+        else:
+            out = [out[i] for what, i, _ in layout.arrange([b.anchor for b in out]) if what == "own"]
+        return out, [(f"time {clock.text(times[n.row])}", n) for n in notes]
+
+    def emit(times, path: Path, keys: Keys):
+        if not len(times):
+            return
+        out, notes = sample_blocks(times, path, keys)
+        for where, note in notes:
+            reporter.note(where, note)
+        writer.write(out)
+
+    grid_start, grid_end = bounds
+    end_count = None  # the grid's size when --end bounds it
+
+    def emit_grid(seg: Keys, stop, path: Path | None = None):
+        nonlocal next_sample
+        if end_count is not None:
+            stop = min(stop, end_count)
+        if next_sample >= stop:
+            return
+        path = path or seg.path(method, long_path)
+
+        def grid_times(first, last):
+            times = grid.times(first, last)
+            if clock.integer:
+                times = np.round(times)
+            # A sample within rounding of the key is the key, at the key's own time
+            # (samples further past it are --extrapolate hold's, and keep theirs).
+            # Grid times lie in the segment up to rounding (the last key's own
+            # sample may sit an ulp before it): the path holds, never refuses, those.
+            return np.where(np.abs(times - seg.t[-1]) <= grid.slack(seg.t[-1]), seg.t[-1], times)
+
+        # Lazily: a grid may hold a trillion samples, and stream until the pipe closes.
+        ranges = ((first, min(first + SAMPLE_BLOCK, stop)) for first in range(next_sample, stop, SAMPLE_BLOCK))
+        if stop - next_sample >= PARALLEL_FROM * SAMPLE_BLOCK and hemisphere is None \
+                and writer.fmt in STATELESS_FORMATS and workers_wanted() > 1:
+            def work(span):
+                times = grid_times(*span)
+                out, notes = sample_blocks(times, path, seg)
+                return render_rows(out, writer.fmt, writer.precision, writer.delimiter), notes
+
+            write_in_order(ranges, work, workers_wanted(), writer, reporter)
+        else:
+            for first, last in ranges:
+                emit(grid_times(first, last), path, seg)
+        next_sample = max(next_sample, stop)
+
+    for result in evaluated(reader, layout, accounting, steps, settings):
+        if result.rows:
+            by_kind = {b.kind: b.values for b in result.blocks}
+            text = [sum(r, []) for r in zip(*(b.values for b in result.blocks if b.kind == "text"))] \
+                if layout.shown else [[] for _ in range(result.rows)]
+            exact = by_kind.get("exact")
+            stamps = [row[0] for row in exact] if clock.integer else None
+            offsets = clock.offsets(by_kind["time"][:, 0], stamps)
+            if extras.copies and extras.copy_first is None and exact is not None:
+                extras.exact_first({c: v for c, v in zip(layout.exact, exact[0])})
+            keys = Keys(offsets, by_kind["quat"], extras.read(by_kind["extras"], offsets), text, result.lines,
+                        [by_kind[f"group{k}"] for k in range(len(layout.subs))])
+            if grid is None and at is None:
+                origin = keys.t[0] if grid_start is None else clock.offset(grid_start)
+                if origin < keys.t[0] and extrapolate != "hold":
+                    raise DataError(f"--start {time_text(grid_start)} is before the first keyframe's time "
+                                    f"{clock.text(keys.t[0])} (--extrapolate hold holds it)")
+                grid = Grid(origin, step=clock.step)
+                if grid_end is not None:
+                    end_count = grid.count_until(clock.offset(grid_end))
+                # Samples before the first key hold it (--extrapolate hold).
+                emit_grid(keys.first(), grid.count_until(keys.t[0], inclusive=False))
+            seg = keys if last is None else Keys.join([last, keys])
+            warn_pairs(reporter, seg.q, seg.lines, long_path, accounting.prefix)
+            if keeps_keys:
+                kept.append(keys)
+            else:
+                # A sample at the newest key belongs to the next chunk's
+                # segment, unless the stream stops at a bad row here: then
+                # every sample up to the last good key goes out first.
+                final = bool(result.bad) and accounting.on_error == "fail"
+                if len(seg) > 1 or final:
+                    emit_grid(seg, grid.count_until(seg.t[-1], inclusive=final))
+            last = keys.last()
+            recent = seg.last(2)  # the final segment, for the samples at and past the last key
+            steps.last_time = by_kind["time"][-1, 0]
+        if result.bad and keeps_keys and at is None and accounting.on_error == "fail" and kept:
+            # The stream stops here: the samples up to the last good key go out first.
+            every = Keys.join(kept)
+            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path, reporter, accounting.prefix))
+            kept = []
+        accounting.report_bad(result)  # after the good samples before them are out
+    if last is None:
+        return
+    if at is not None:
+        every = Keys.join(kept)
+        path = every.path(method, long_path, reporter, accounting.prefix)
+        query = np.array([_at_offset(token, clock) for token in at], dtype=np.float64)
+        outside = (query < every.t[0]) | (query > every.t[-1])
+        if extrapolate == "error" and outside.any():
+            first = at[int(np.flatnonzero(outside)[0])]
+            raise DataError(f"--at: query time {first} is outside the keyframes' "
+                            f"[{clock.text(every.t[0])}, {clock.text(every.t[-1])}]")
+        emit(query, path, every)
+        return
+    if keeps_keys:
+        if not kept:
+            return
+        recent = Keys.join(kept)
+    path = recent.path(method, long_path, reporter if keeps_keys else None, accounting.prefix)
+    emit_grid(recent, grid.count_until(last.t[0]), path)
+    if grid_end is not None and grid.count_until(clock.offset(grid_end)) > grid.count_until(last.t[0]):
+        if extrapolate != "hold":
+            raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
+                            f"{clock.text(last.t[0])} (--extrapolate hold holds it)")
+        emit_grid(recent, grid.count_until(clock.offset(grid_end)), path)  # beyond the last key: held
+
+
+def _at_offset(token: str, clock: Clock) -> float:
+    if clock.integer and token.lstrip("+-").isdigit():
+        return float(int(token) - int(clock.origin))
+    return clock.offset(float(token))
+
+
+def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
+    """Neighbouring keyframes whose path is not unique: 180° apart on the
+    shortest path, or q and −q exactly on the long one."""
+    flagged = opposite(q[:-1], q[1:]) if long_path else ambiguous(q[:-1], q[1:])
+    for i in np.flatnonzero(flagged):
+        if long_path:
+            message = ("keyframes are q and −q, the same rotation: the long path is a full turn about no "
+                       "particular axis, took one about the first key's own x axis")
+            topic = "keyframe pairs were q and −q"
+        else:
+            message = "keyframes 180° apart: no unique shortest path, took the one their signs give"
+            topic = "keyframe pairs were 180° apart"
+        reporter.note(f"{prefix}lines {lines[i]}–{lines[i + 1]}", Note(int(i), message, topic))
