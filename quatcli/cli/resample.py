@@ -25,11 +25,9 @@ from ..core.keyframes import Keyframes
 from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.kinds import Note
-from ..io.numbers import integer_slots
-from ..io.rows import TextSlots
-from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from .runtime import DataError, Reporter, representation_blocks, representation_names
+from .keyframe_columns import UNIT_NAMES, Clock, Extras, keyframe_parts, rate_names, sub_conventions, time_text
+from .runtime import DataError, Reporter, representation_blocks
 
 #: The most samples computed and written at once: the grid streams in
 #: blocks this size, so memory is flat however many samples lie between keys.
@@ -38,172 +36,6 @@ SAMPLE_BLOCK = 16384
 #: Grids of at least this many blocks are computed and rendered by worker
 #: processes (rendering text is most of the cost), written in order.
 PARALLEL_FROM = 4
-
-_STEP = re.compile(r"^\s*([0-9.eE+-]+)\s*(s|ms|us|µs|μs|ns)?\s*$")
-_UNIT_NAMES = {"s": "s", "ms": "ms", "us": "µs", "ns": "ns"}
-
-
-def time_text(t: float) -> str:
-    """A time in a message, in its shortest round-trip form."""
-    return repr(float(t) + 0.0).removesuffix(".0")
-
-
-def parse_step(text: str | None, unit: str) -> float | None:
-    """--step's value in ticks of the time column: a bare number is in its
-    unit, one with a suffix (``20ms``) in that unit."""
-    if text is None:
-        return None
-    m = _STEP.match(text)
-    try:
-        value = float(m.group(1)) if m else float("nan")
-    except ValueError:
-        value = float("nan")
-    if not m or not np.isfinite(value) or value <= 0:
-        raise click.BadParameter(f"expected a positive time step, optionally with a unit (20ms, 0.5s), found {text!r}",
-                                 param_hint="--step")
-    given = {"µs": "us", "μs": "us"}.get(m.group(2), m.group(2))
-    return value if given is None else value * TIME_UNITS[given] / TIME_UNITS[unit]
-
-
-class Clock:
-    """The time column of one stream: its unit, whether its stamps are
-    integers, and the origin (the first key's own stamp) that times are
-    kept relative to."""
-
-    def __init__(self, layout, *, step_text: str | None, fps: float | None):
-        schema = layout.schema
-        self.unit = schema.time_unit if schema is not None else "s"
-        self.per_second = 1.0 / TIME_UNITS[self.unit]   # ticks a second
-        self.name = layout.header[layout.value_columns[0]] if layout.header else "time"
-        self.integer = bool(layout.exact) and layout.exact[0] == layout.value_columns[0]
-        self.origin: int | float | None = None
-        self.step = parse_step(step_text, self.unit) if step_text is not None else \
-            (self.per_second / fps if fps is not None else None)
-        if self.integer and self.step is not None and self.step < 1:
-            raise click.UsageError(
-                f"the time column {self.name!r} holds integer stamps in {_UNIT_NAMES[self.unit]}: a step of "
-                f"{self.step:g} {_UNIT_NAMES[self.unit]} is below one tick, and samples would share a time "
-                "(give a longer --step or a lower --fps)")
-
-    def offsets(self, floats: np.ndarray, texts: list[str] | None) -> np.ndarray:
-        """Key times as offsets from the origin, exact for integer stamps."""
-        if self.integer:
-            exact = np.array([int(t) for t in texts], dtype=np.int64)
-            if self.origin is None:
-                self.origin = int(exact[0])
-            return (exact - np.int64(self.origin)).astype(np.float64)
-        if self.origin is None:
-            self.origin = 0.0
-        return floats
-
-    def offset(self, t: float) -> float:
-        """A time given on the command line (--start, --end, --at) as an offset."""
-        return float(t) - (self.origin or 0)
-
-    def block(self, offsets: np.ndarray, anchor: int | None) -> Block:
-        if self.integer:
-            stamps = np.int64(self.origin) + np.round(offsets).astype(np.int64)
-            return Block("text", [self.name], TextSlots([integer_slots(stamps)]), anchor=anchor)
-        return Block("time", [self.name], offsets[:, None], anchor=anchor)
-
-    def text(self, offset: float) -> str:
-        return str(int(self.origin + round(offset))) if self.integer else time_text(offset)
-
-
-def rate_names(rates: str | None, conv) -> list[str]:
-    """Angular rates are per second whatever the time's unit (SPEC §11)."""
-    if not rates:
-        return []
-    unit = "deg/s" if conv.degrees else "rad/s"
-    return [f"wx[{unit}]", f"wy[{unit}]", f"wz[{unit}]"]
-
-
-def _sub_conventions(sub, conv):
-    """How another rotation group is read and written back: as it came, in
-    the input's own conventions and order."""
-    own = replace(conv.inp, reading=None, frame=None, angle_order=None)
-    return replace(own, degrees=sub.degrees) if sub.degrees is not None else own
-
-
-class Extras:
-    """The keyframes' other numeric columns by role: angles unwrapped across
-    keys (and chunks) and written back in the range the input uses; time
-    copies regenerated as the same offset from their first key."""
-
-    def __init__(self, layout, conv, clock: Clock):
-        self.roles = layout.extra_roles
-        self.columns = layout.extras
-        schema = layout.schema
-        units = {r.index: r.unit for r in schema.roles} if schema is not None else {}
-        default = "deg" if conv.inp.degrees else "rad"
-        self.angles = [i for i, r in enumerate(self.roles) if r == "angle"]
-        self.period = np.array([360.0 if (units.get(self.columns[i]) or default) == "deg" else 2 * np.pi
-                                for i in self.angles])
-        self.last: np.ndarray | None = None  # the last key's unwrapped angles
-        self.positive: np.ndarray | None = None  # per angle: written in [0, period) rather than (−½, ½]
-        self.copies = [i for i, r in enumerate(self.roles) if r == "time copy"]
-        # Ticks of the copy per tick of the time; a copy whose unit nothing says has the time's.
-        self.ratio = np.array([1.0 / (TIME_UNITS[units[self.columns[i]]] * clock.per_second)
-                               if units.get(self.columns[i]) in TIME_UNITS else 1.0 for i in self.copies])
-        #: How each copy is written: None for integers, else its decimals as the input writes them.
-        self.forms = [layout.extra_forms[i] for i in self.copies]
-        self.copy_first: np.ndarray | None = None
-        self.first_offset: float | None = None
-        self.exact: dict[int, int] = {}
-        self.exact_offsets: np.ndarray | None = None
-
-    def read(self, extra: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-        """A chunk of keys' extras as they are interpolated."""
-        if self.angles and len(extra):
-            raw = extra[:, self.angles]
-            if self.positive is None:
-                half = self.period / 2
-                self.positive = (raw > half).any(axis=0) & (raw >= 0).all(axis=0)
-            before = raw[:1] if self.last is None else self.last[None]
-            joined = np.concatenate((before, raw))
-            # Unwrapped from the last key before this chunk on: one path across chunks.
-            unwrapped = np.unwrap(joined, axis=0, period=self.period)[1:]
-            extra = extra.copy()
-            extra[:, self.angles] = unwrapped
-            self.last = unwrapped[-1]
-        if self.copies and self.copy_first is None and len(extra):
-            self.copy_first, self.first_offset = extra[0, self.copies].copy(), float(offsets[0])
-        return extra
-
-    def exact_first(self, texts: dict[int, str]) -> None:
-        """The first key's integer copies as written: kept exact (a ns stamp
-        is no float), their offsets added to them as integers."""
-        self.exact = {k: int(texts[self.columns[j]]) for k, j in enumerate(self.copies)
-                      if self.columns[j] in texts}
-
-    def write(self, numbers: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-        """Interpolated extras as written: angles wrapped, copies regenerated."""
-        if not (self.angles or self.copies) or not len(numbers):
-            return numbers
-        out = numbers.copy()
-        if self.angles:
-            a, p = out[:, self.angles], self.period
-            wrapped = np.where(self.positive, np.mod(a, p), -(np.mod(-a + p / 2, p) - p / 2))
-            out[:, self.angles] = np.where(wrapped == -p / 2, p / 2, wrapped) + 0.0
-        if self.copies:
-            moved = (offsets[:, None] - self.first_offset) * self.ratio
-            self.exact_offsets = moved
-            copies = self.copy_first + moved
-            out[:, self.copies] = np.column_stack([np.round(copies[:, k], d) if d is not None else copies[:, k]
-                                                   for k, d in enumerate(self.forms)])
-        return out
-
-    def block(self, j: int, column: int, name: str, values: np.ndarray) -> Block:
-        """The block of extra j: a time copy keeps its own form (an integer
-        stamp stays an integer), every other extra is a number."""
-        if self.roles[j] != "time copy":
-            return Block("extras", [name], values, anchor=column)
-        k = self.copies.index(j)
-        if self.forms[k] is None:
-            stamps = (np.int64(self.exact[k]) + np.round(self.exact_offsets[:, k]).astype(np.int64)) if k in self.exact \
-                else np.round(values[:, 0]).astype(np.int64)
-            return Block("text", [name], TextSlots([integer_slots(stamps)]), anchor=column)
-        return Block("time", [name], values, anchor=column)
 
 
 class KeyframeSteps:
@@ -243,7 +75,7 @@ class KeyframeSteps:
                 extras[:, place] = self.conv.frame.points(extras[:, place])
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
         for k, sub in enumerate(layout.subs):
-            q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=_sub_conventions(sub, self.conv),
+            q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=sub_conventions(sub, self.conv),
                                                                frame=None))
             blocks.append(Block(f"group{k}", [], q_sub))
             warnings += more
@@ -310,21 +142,6 @@ class Path:
         return self.main.rates(times, frame=frame)
 
 
-def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[str]]]:
-    """The output's own parts, each in its input column's place (SPEC §11):
-    the time under its own name, the rotation (and rates) under the group's
-    prefix, each extra, each other group under its own names."""
-    time = layout.value_columns[0]
-    names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
-    own = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
-    parts = [(time, [names[time] if layout.header else "time"]), (None, own)]
-    if rates:
-        parts.append((None, rate_names(rates, conv)))
-    parts += [(c, [names[c]]) for c in layout.extras]
-    parts += [(min(sub.rotation_columns), [names[c] for c in sorted(sub.rotation_columns)]) for sub in layout.subs]
-    return parts
-
-
 def write_in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
     """``work(task)`` → (rendered bytes, [(where, note)]) for each task, on
     forked workers, written and reported in task order: the output is what
@@ -382,9 +199,9 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     conv = settings.conv
     clock = Clock(layout, step_text=step, fps=None if step is not None else fps)
     if clock.unit != "s" and layout.schema is not None and layout.schema.time_unit_from not in (None, "--time-unit"):
-        reporter.notice(f"{accounting.prefix}the time column {clock.name!r} is in {_UNIT_NAMES[clock.unit]} "
+        reporter.notice(f"{accounting.prefix}the time column {clock.name!r} is in {UNIT_NAMES[clock.unit]} "
                         f"(from {layout.schema.time_unit_from}); --fps is per second, --step in "
-                        f"{_UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
+                        f"{UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
     extras = Extras(layout, conv, clock)
     steps = KeyframeSteps(conv)
     # slerp and nlerp need only the segment's two keys: the grid streams
@@ -399,7 +216,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     next_sample = 0  # index on the grid of the next sample to write
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
     text_names = [names[c] for c in layout.shown]
-    sub_conv = [_sub_conventions(sub, conv) for sub in layout.subs]
+    sub_conv = [sub_conventions(sub, conv) for sub in layout.subs]
     sub_order = [np.argsort(sub.rotation_columns) for sub in layout.subs]
     rate_scale = clock.per_second * (180 / np.pi if conv.degrees else 1.0)
 
@@ -411,8 +228,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         out = [clock.block(times, layout.value_columns[0]), *own]
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
-        numbers = extras.write(numbers, times)
-        out += [extras.block(j, c, names[c], numbers[:, j:j + 1]) for j, c in enumerate(layout.extras)]
+        out += extras.blocks(numbers, times, names)
         for sub, own_conv, order, (q_sub, _) in zip(layout.subs, sub_conv, sub_order, others):
             values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)[:, order]
             out.append(Block("group", [names[c] for c in sorted(sub.rotation_columns)], values,

@@ -6,7 +6,8 @@ from ..core.interpolate import ambiguous, nlerp as nlerp_core, opposite, slerp a
 from ..core.keyframes import METHODS
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .resample import resample_stream, time_text
+from .keyframe_columns import time_text
+from .resample import resample_stream
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
 @click.command(cls=QuatcliCommand, epilog="""\b
