@@ -21,6 +21,17 @@ from pathlib import Path
 
 import numpy as np
 
+#: The same job on rows that are records (SPEC §11): a time and a position
+#: beside the rotation, which the script must carry through itself.
+SCIPY_RECORDS = """
+import sys
+import numpy as np
+from scipy.spatial.transform import Rotation
+rows = np.loadtxt(sys.stdin, delimiter=",", skiprows=1)
+e = Rotation.from_quat(rows[:, 4:8], scalar_first=True).as_euler("ZYX", degrees=True)
+np.savetxt(sys.stdout, np.column_stack((rows[:, :4], e)), fmt="%.10g", delimiter=",")
+"""
+
 SCIPY_SCRIPT = """
 import sys
 import numpy as np
@@ -87,7 +98,7 @@ def main() -> None:
         print("|---|---:|---:|")
         print(f"| `quatcli convert --to euler` | {t_ours:.2f} s | {max(m for _, m in ours):.0f} MiB |")
         print(f"| scipy script (loadtxt → as_euler → savetxt) | {t_theirs:.2f} s | {max(m for _, m in theirs):.0f} MiB |")
-        print(f"\nquatcli / scipy = {t_ours / t_theirs:.2f} (target ≤ 0.33); "
+        print(f"\nquatcli / scipy = {t_ours / t_theirs:.2f} (target ≤ 0.30); "
               f"{1e6 / t_ours:,.0f} rows/s")
 
         sizes = [100_000, 1_000_000] + ([10_000_000] if args.large else [])
@@ -123,8 +134,37 @@ def main() -> None:
             t = statistics.median(run(argv, path)[0] for _ in range(args.rounds))
             print(f"| {label} | {rows_in:,} | {rows_out:,} | {t:.2f} s | {rows_out / t:,.0f} |")
         input_formats(quatcli, big, tmp, args.rounds)
+        records(quatcli, tmp, args.rounds)
     finally:
         shutil.rmtree(tmp)
+
+
+def records(quatcli: str, tmp: Path, rounds: int) -> None:
+    """Rows with a time and a position beside the rotation (TUM-like, with
+    a header ``time,tx,ty,tz,qw,qx,qy,qz``): the other columns pass through
+    on the byte path, against the script that carries them itself."""
+    rng = np.random.default_rng(3)
+    path, script = tmp / "records.csv", tmp / "scipy_records.py"
+    script.write_text(SCIPY_RECORDS)
+    with open(path, "w") as f:
+        f.write("time,tx,ty,tz,qw,qx,qy,qz\n")
+        for start in range(0, 1_000_000, 500_000):
+            q = rng.normal(size=(500_000, 4))
+            q /= np.linalg.norm(q, axis=1, keepdims=True)
+            t = 1305031102.175304 + 0.01 * np.arange(start, start + 500_000)
+            np.savetxt(f, np.column_stack((t, rng.normal(size=(500_000, 3)), q)),
+                       fmt=["%.6f", "%.4f", "%.4f", "%.4f", "%.17g", "%.17g", "%.17g", "%.17g"], delimiter=",")
+    ours, theirs = [], []
+    for _ in range(rounds):
+        ours.append(run([quatcli, "convert", "--to", "euler"], path))
+        theirs.append(run([sys.executable, str(script)], path))
+    t_ours, t_theirs = (statistics.median(t for t, _ in runs) for runs in (ours, theirs))
+    print("\n1e6 records time,tx,ty,tz,qw,qx,qy,qz through `convert --to euler`\n")
+    print("| command | wall | peak RSS |")
+    print("|---|---:|---:|")
+    print(f"| `quatcli convert --to euler` | {t_ours:.2f} s | {max(m for _, m in ours):.0f} MiB |")
+    print(f"| scipy script (loadtxt → as_euler → savetxt) | {t_theirs:.2f} s | {max(m for _, m in theirs):.0f} MiB |")
+    print(f"\nquatcli / scipy = {t_ours / t_theirs:.2f} (target ≤ 0.30)")
 
 
 def input_formats(quatcli: str, big: Path, tmp: Path, rounds: int) -> None:

@@ -207,5 +207,5 @@ def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[
     if rates:
         parts.append((None, rate_names(rates, conv)))
     parts += [(c, [names[c]]) for c in layout.extras]
-    parts += [(min(sub.rotation_columns), [names[c] for c in sorted(sub.rotation_columns)]) for sub in layout.subs]
+    parts += [(c, [names[c]]) for sub in layout.subs for c in sub.rotation_columns]
     return parts

@@ -49,6 +49,9 @@ class KeyframeSteps:
         self.conv = conv
         self.quats_of = quats_of
         self.last_time = -np.inf
+        #: Per other group's column: written in [0, 360) rather than (−180, 180],
+        #: as the first keys write it (an Euler group's headings, ArduPilot's yaw).
+        self.positive: list[np.ndarray] | None = None
 
     def __call__(self, layout, values):
         times = values[:, 0]
@@ -74,12 +77,24 @@ class KeyframeSteps:
                 extras = extras.copy()
                 extras[:, place] = self.conv.frame.points(extras[:, place])
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
+        if self.positive is None and len(values):
+            self.positive = [_positive_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
+                                             self.conv.inp.degrees) for sub in layout.subs]
         for k, sub in enumerate(layout.subs):
             q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=sub_conventions(sub, self.conv),
                                                                frame=None))
             blocks.append(Block(f"group{k}", [], q_sub))
             warnings += more
         return blocks, warnings
+
+
+def _positive_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
+    """For an Euler group's columns, whether the input writes each in
+    [0, 360) (some value past 180, none below 0); None for other kinds."""
+    if sub.kind != "euler":
+        return None
+    half = 180.0 if (sub.degrees if sub.degrees is not None else degrees) else np.pi
+    return (raw > half).any(axis=0) & (raw >= 0).all(axis=0)
 
 
 class Keys:
@@ -217,7 +232,6 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
     text_names = [names[c] for c in layout.shown]
     sub_conv = [sub_conventions(sub, conv) for sub in layout.subs]
-    sub_order = [np.argsort(sub.rotation_columns) for sub in layout.subs]
     rate_scale = clock.per_second * (180 / np.pi if conv.degrees else 1.0)
 
     def sample_blocks(times, path: Path, keys: Keys):
@@ -229,10 +243,13 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
         out += extras.blocks(numbers, times, names)
-        for sub, own_conv, order, (q_sub, _) in zip(layout.subs, sub_conv, sub_order, others):
-            values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)[:, order]
-            out.append(Block("group", [names[c] for c in sorted(sub.rotation_columns)], values,
-                             anchor=min(sub.rotation_columns)))
+        for sub, own_conv, positive, (q_sub, _) in zip(layout.subs, sub_conv, steps.positive or [], others):
+            values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)
+            if positive is not None and positive.any():
+                period = 360.0 if own_conv.degrees else 2 * np.pi
+                values = np.where(positive, np.mod(values, period), values) + 0.0
+            # Each column in its own place, under its own name (SPEC §11).
+            out += [Block("group", [names[c]], values[:, j:j + 1], anchor=c) for j, c in enumerate(sub.rotation_columns)]
         if text_names:
             text = keys.text_at(times)
             out = [out[i] if what == "own" else Block("text", text_names[i:j], [r[i:j] for r in text])

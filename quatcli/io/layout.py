@@ -338,7 +338,7 @@ def _make_layout(
             schema = _schema(header, first, n, source_kind, time_column, time_unit, picked)
         else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
             schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
-                            time_unit=time_unit, acted=picked)
+                            time_unit=time_unit, acted=picked, acted_label="(by position)" if not columns else "--columns")
     if role == "keyframes" and not time_col:
         if schema is not None and schema.time is not None and time_column is None:
             time_col = [schema.time]

@@ -338,7 +338,7 @@ def _unit_of_values(text: str) -> str | None:
 
 
 def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
-           time_unit: str | None = None, acted: list[int] | None = None) -> Schema:
+           time_unit: str | None = None, acted: list[int] | None = None, acted_label: str = "--columns") -> Schema:
     """The schema of a stream whose header is ``names`` and whose first data
     row is ``first``. ``time_column`` (from --time-column) and ``time_unit``
     (--time-unit) win over names and values; ``acted`` are columns named by
@@ -360,7 +360,7 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
         for c in cols:
             roles.setdefault(c, Role(c, names[c], "position", None, _names.split_unit(names[c])[1]))
     for c in acted or []:
-        roles[c] = Role(c, names[c], "rotation", "--columns")
+        roles[c] = Role(c, names[c], "rotation", acted_label)
     time_like = [(i, _is_time_name(n)) for i, n in enumerate(names) if i not in roles]
     time_like = [(i, unit) for i, (yes, unit) in time_like if yes and i < len(first) and is_number(first[i])]
     time = time_column
