@@ -4,6 +4,7 @@ stay bytes (:class:`~quatcli.io.rows.TextSlots`)."""
 
 from __future__ import annotations
 
+import io
 import warnings
 
 import numpy as np
@@ -82,9 +83,9 @@ def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> ND
 
 def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
     """All rows of a blob at once: the value columns as floats, and the
-    passthrough columns as :class:`TextSlots` (when every field is a
-    number); None when any line is not exactly n_fields numbers - a
-    comment, a blank line, a bad row, a quote or a text field - and the
+    passthrough columns as :class:`TextSlots`, their bytes as they are;
+    None when any line is not exactly n_fields fields with numbers where
+    the values are - a comment, a blank line, a bad row, a quote - and the
     row-by-row path then reads, skips or names it. A CR before the newline
     is whitespace to the parser, so CRLF files stay on this path."""
     k = layout.n_fields
@@ -94,21 +95,17 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     bounds = _field_bounds(codes, layout.delimiter, n, k, bounds=bool(layout.passthrough))
     if bounds is None:
         return None
-    if layout.delimiter is None or layout.delimiter == "\t":
-        text, sep = blob, " "
-    else:
-        text = blob.replace(layout.delimiter.encode(), b",") if layout.delimiter != "," else blob
-        text, sep = text.replace(b"\n", b","), ","
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            flat = np.fromstring(text, sep=sep)
-        except ValueError:  # numpy ≥ 2.x raises where it used to warn
+            # loadtxt's C parser reads only the value columns (a time or a
+            # position passed through is not parsed at all), in their order.
+            values = np.loadtxt(io.BytesIO(blob), delimiter=layout.delimiter, usecols=layout.value_columns,
+                                comments=None, quotechar=None, ndmin=2, dtype=np.float64)
+        except ValueError:
             return None
-    if flat.size != n * k:
+    if values.shape != (n, len(layout.value_columns)):
         return None
-    table = flat.reshape(n, k)
-    values = table if layout.value_columns == list(range(k)) else table[:, layout.value_columns]
     if not layout.passthrough:
         return values, None
     starts, ends = (b.reshape(n, k) for b in bounds)
