@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import tempfile
 import time
+from pathlib import Path
 
 
-def run(argv: list[str]) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process, as GNU time reports it
-    for the process itself (a fork of this one would count our pages)."""
-    with tempfile.NamedTemporaryFile() as report:
+def run(argv: list[str], stdin: Path | None = None) -> tuple[float, float]:
+    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``
+    (default /dev/null), as GNU time reports it for the process and its
+    children (quatcli's workers): a fork of this one would count our pages
+    (numpy, the arrays a benchmark generated) in its peak until it execs."""
+    with tempfile.NamedTemporaryFile() as report, open(stdin or os.devnull, "rb") as src:
         start = time.perf_counter()
         subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report.name, *argv], check=True,
-                       stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+                       stdout=subprocess.DEVNULL, stdin=src)
         wall = time.perf_counter() - start
         return wall, int(open(report.name).read().split()[-1]) / 1024

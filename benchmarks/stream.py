@@ -11,15 +11,16 @@ rows; rows/s of euler, rotate and slerp --fps.
 from __future__ import annotations
 
 import argparse
-import os
 import shutil
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+from common import run  # noqa: E402  (benchmarks run as scripts from this folder)
 
 #: The same job on rows that are records (SPEC §11): a time and a position
 #: beside the rotation, which the script must carry through itself.
@@ -50,27 +51,6 @@ def write_quats(path: Path, n: int, seed: int = 0) -> None:
             q = rng.normal(size=(min(500_000, n - start), 4))
             q /= np.linalg.norm(q, axis=1, keepdims=True)
             np.savetxt(f, q, fmt="%.17g", delimiter=",")
-
-
-def run(argv: list[str], stdin: Path | None) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one process reading ``stdin``
-    (None: /dev/null, for a file argument): the largest of the process and
-    its children (quatcli's workers), each counted alone, as ru_maxrss
-    reports them."""
-    with open(stdin or os.devnull, "rb") as src, open(os.devnull, "wb") as sink:
-        start = time.perf_counter()
-        pid = os.fork()
-        if pid == 0:
-            os.dup2(src.fileno(), 0)
-            os.dup2(sink.fileno(), 1)
-            os.execvp(argv[0], argv)
-        _, status, usage = os.wait4(pid, 0)
-        elapsed = time.perf_counter() - start
-    if status != 0:
-        sys.exit(f"{' '.join(argv)} failed with status {status}")
-    # wait4 of the child gives its own peak and, once quatcli has reaped its
-    # workers, theirs folded in as a maximum (RUSAGE_CHILDREN semantics).
-    return elapsed, usage.ru_maxrss / 1024
 
 
 def main() -> None:
@@ -154,6 +134,7 @@ def records(quatcli: str, tmp: Path, rounds: int) -> None:
             t = 1305031102.175304 + 0.01 * np.arange(start, start + 500_000)
             np.savetxt(f, np.column_stack((t, rng.normal(size=(500_000, 3)), q)),
                        fmt=["%.6f", "%.4f", "%.4f", "%.4f", "%.17g", "%.17g", "%.17g", "%.17g"], delimiter=",")
+    del q, t  # a forked child counts the parent's pages until it execs: keep them out of its peak
     ours, theirs = [], []
     for _ in range(rounds):
         ours.append(run([quatcli, "convert", "--to", "euler"], path))

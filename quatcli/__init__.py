@@ -18,6 +18,7 @@ from .core.interpolate import ambiguous, nlerp, opposite, slerp
 from .core.keyframes import Keyframes, interpolate_keyframes, resample
 from .core import frames  # noqa: E402  presets and axes: quatcli.frames.PRESETS, FrameChange
 from .core.measures import align, cumulative, delta, mean, random, spread
+from .core.poses import compose_poses, cumulative_poses, delta_poses, inverse_pose
 from .core.matrix import (
     check_matrix,
     euler_from_matrix,
@@ -55,10 +56,13 @@ __all__ = [
     "canonical",
     "check_matrix",
     "check_quat",
+    "compose_poses",
     "conjugate",
     "continuous",
     "cumulative",
+    "cumulative_poses",
     "delta",
+    "delta_poses",
     "distance",
     "euler_from_matrix",
     "euler_from_quat",
@@ -67,6 +71,7 @@ __all__ = [
     "identity",
     "interpolate_keyframes",
     "inverse",
+    "inverse_pose",
     "matrix_defects",
     "matrix_from_euler",
     "matrix_from_quat",

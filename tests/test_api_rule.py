@@ -36,6 +36,9 @@ TAKES_QUAT = {
     "slerp (second)": lambda q: qc.slerp(Z90, q, 0.5),
     "resample": lambda q: qc.resample([0.0, 1.0], np.stack([np.asarray(q, float), Z90]), [0.5]),
     "ambiguous": lambda q: qc.ambiguous(q, Z90),
+    "inverse_pose": lambda q: qc.inverse_pose(q, [1.0, 2, 3])[0],
+    "compose_poses": lambda q: qc.compose_poses(q, [1.0, 2, 3], Z90, [0.0, 0, 1])[0],
+    "compose_poses (second)": lambda q: qc.compose_poses(Z90, [0.0, 0, 1], q, [1.0, 2, 3])[0],
 }
 
 

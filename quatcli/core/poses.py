@@ -23,28 +23,29 @@ from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_an
 _CONJ = np.array([1.0, -1.0, -1.0, -1.0])
 
 
-def _pose(q: ArrayLike, t: ArrayLike, name: str = "") -> tuple[FloatArray, FloatArray]:
-    q = as_quat(q, name=f"{name}rotation" if name else "q")
+def _pose(q: ArrayLike, t: ArrayLike, name: str = "", scalar_last: bool = False) -> tuple[FloatArray, FloatArray]:
+    q = as_quat(q, scalar_last=scalar_last, name=f"{name}rotation" if name else "q")
     t = as_array(t, 3, f"{name}translation" if name else "t")
     return q, t
 
 
-def inverse_pose(q: ArrayLike, t: ArrayLike, *, canonical: bool = True) -> tuple[FloatArray, FloatArray]:
+def inverse_pose(q: ArrayLike, t: ArrayLike, *, canonical: bool = True,
+                 scalar_last: bool = False) -> tuple[FloatArray, FloatArray]:
     """P⁻¹ = [Rᵀ | −Rᵀ·t] of poses ``q`` (..., 4) and ``t`` (..., 3): a
     camera-to-world pose into world-to-camera, and back."""
-    q, t = _pose(q, t)
+    q, t = _pose(q, t, scalar_last=scalar_last)
     inverse = q * _CONJ
-    return finish(inverse, canonical=canonical), -rotate_points(inverse, t) + 0.0
+    return finish(inverse, canonical=canonical, scalar_last=scalar_last), -rotate_points(inverse, t) + 0.0
 
 
 def compose_poses(q1: ArrayLike, t1: ArrayLike, q2: ArrayLike, t2: ArrayLike, *,
-                  canonical: bool = True) -> tuple[FloatArray, FloatArray]:
+                  canonical: bool = True, scalar_last: bool = False) -> tuple[FloatArray, FloatArray]:
     """P₁·P₂ = [R₁R₂ | R₁t₂ + t₁]: P₂ first, then P₁ (the 4×4 product, as
     ``compose --after P1`` on rows P2). Arrays broadcast."""
-    q1, t1 = _pose(q1, t1, "first ")
-    q2, t2 = _pose(q2, t2, "second ")
+    q1, t1 = _pose(q1, t1, "first ", scalar_last)
+    q2, t2 = _pose(q2, t2, "second ", scalar_last)
     q = unit_and_norm(hamilton(q1, q2))[0]
-    return finish(q, canonical=canonical), rotate_points(q1, t2) + t1
+    return finish(q, canonical=canonical, scalar_last=scalar_last), rotate_points(q1, t2) + t1
 
 
 def cumulative_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
