@@ -3,7 +3,9 @@ terminal against the same stream piped.
 
 1. Peak RSS of `quatcli slerp --fps F` with 1e3, 1e6 and 1e7 samples
    between two keys (issue 8: flat, at most 64 MiB).
-2. `quatcli euler` over 1e5 rows in a real pseudo-terminal (script(1))
+2. A slow consumer of a 1e7-sample grid (reading 16 KiB, then sleeping
+   1 ms) against a fast one: peak RSS within 1.5× (SPEC §11).
+3. `quatcli euler` over 1e5 rows in a real pseudo-terminal (script(1))
    against the same command piped to a file (target: at most 2×).
 
     python benchmarks/slerp_grid.py [ROUNDS]
@@ -32,6 +34,26 @@ def peak_rss_kib(argv: list[str], stdin: bytes) -> tuple[int, float, int]:
         return int(open(report.name).read().split()[-1]), wall, out.stdout.count(b"\n")
 
 
+def slow_consumer(quatcli: str, keys: bytes) -> None:
+    """Peak RSS of a 1e7-sample grid read as fast as it comes, and slowly."""
+    argv = [quatcli, "slerp", "--fps", "10000"]   # 1e7 samples between keys 1000 s apart
+    print("\n| 1e7-sample grid, consumer | peak RSS | wall |\n|---|---:|---:|")
+    for label, pause in (("fast", 0.0), ("slow (16 KiB, then 1 ms)", 0.001)):
+        with tempfile.NamedTemporaryFile() as report:
+            start = time.perf_counter()
+            proc = subprocess.Popen(["/usr/bin/time", "-f", "%M", "-o", report.name, *argv], stdin=subprocess.PIPE,
+                                    stdout=subprocess.PIPE)
+            proc.stdin.write(keys)
+            proc.stdin.close()
+            while proc.stdout.read(1 << 14):
+                if pause:
+                    time.sleep(pause)
+            proc.wait()
+            wall = time.perf_counter() - start
+            rss = int(open(report.name).read().split()[-1]) / 1024
+        print(f"| {label} | {rss:.0f} MiB | {wall:.1f} s |")
+
+
 def main() -> None:
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
     quatcli = shutil.which("quatcli") or sys.exit("quatcli is not on PATH: pip install . first")
@@ -42,6 +64,8 @@ def main() -> None:
         runs = [peak_rss_kib([quatcli, "slerp", "--fps", str(fps)], keys) for _ in range(rounds)]
         rss = max(r[0] for r in runs)
         print(f"| {runs[0][2] - 1:,} | {rss / 1024:.0f} MiB | {statistics.median(r[1] for r in runs):.2f} s |")
+
+    slow_consumer(quatcli, keys)
 
     if not shutil.which("script"):
         print("\n(no script(1): terminal timing skipped)")
