@@ -10,6 +10,7 @@ from .keyframe_columns import time_text
 from .resample import resample_stream
 from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
+
 @click.command(cls=QuatcliCommand, epilog="""\b
 Examples:
   quatcli slerp identity aa:0,0,1,90 --t 0.5

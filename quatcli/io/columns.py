@@ -4,18 +4,10 @@ line (``--columns``, ``--time-column``)."""
 
 from __future__ import annotations
 
-
 from ..core import names as _names
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
 from .schema import Group, preferred, rotation_groups
-
-
-_NAMES = {
-    "matrix": _names.MATRIX_NAMES,
-    "axis-angle": _names.AXIS_ANGLE_NAMES,
-    "rotvec": _names.ROTVEC_NAMES,
-}
 
 
 #: Which columns of each kind hold angles, whose unit a header may name.

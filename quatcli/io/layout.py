@@ -14,7 +14,6 @@ from .kinds import Conventions, count
 from .lines import StreamError, is_number
 
 
-
 @dataclass
 class Layout:
     """Where things are in each row. ``value_columns`` are the numeric
@@ -77,14 +76,6 @@ class Layout:
     extra_forms: list[int | None] = field(default_factory=list)
 
     @property
-    def insert_at(self) -> int:
-        """Where the output's own columns go among the passthrough ones."""
-        own = self.written if self.written is not None else (
-            self.value_columns[1:] if self.has_time else self.value_columns)
-        first = min(own, default=0)
-        return sum(1 for c in self.passthrough if c < first)
-
-    @property
     def shown(self) -> list[int]:
         """The passthrough columns written beside the row: not the trailer
         (on its own line), not the time read as text (keyframes' integer
@@ -129,7 +120,7 @@ class Layout:
         return self.column_name(self.value_columns[0]) if self.has_time else ""
 
 
-def make_layout(*args, wants_translation: bool | str = False, extra: str | None = None, trailer: str | None = None,
+def make_layout(*args, wants_translation: bool = False, extra: str | None = None, trailer: str | None = None,
                 **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags; see :func:`_make_layout`. Names that tie are bad usage. Role

@@ -37,8 +37,6 @@ _COUNTER_WORDS = frozenset(("seq", "frame", "index", "id", "count", "frame_numbe
 _ROTATION_WORDS = frozenset(("orientation", "rotation", "rot", "quat", "quaternion", "q", "attitude", "att"))
 _POSITION_WORDS = frozenset(("position", "pos", "p", "translation", "trans", "t", "location", "loc"))
 _POSITION_NAMES = (("x", "y", "z"), ("tx", "ty", "tz"), ("xposition", "yposition", "zposition"))
-_TIME_WORDS = ("time", "t", "timestamp", "stamp", "%time", "timestamps", "datetime", "seconds_elapsed",
-               "elapsed", "time_elapsed")
 _TIME_NAME = re.compile(r"^(%?time|t|timestamp|stamp|seconds_elapsed|elapsed)(?:_?(s|sec|secs|seconds|ms|msec|us|usec|"
                         r"µs|ns|nsec))?$")
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
@@ -349,11 +347,10 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
     taken = {c for g in groups for c in g.columns} | set(acted or [])
     positions = position_groups(names, set(taken))
     bind_positions(groups, positions)
-    taken |= {c for _, cols in positions for c in cols}
     roles: dict[int, Role] = {}
     for g in groups:
         for c in g.columns:
-            roles[c] = Role(c, names[c], "rotation", g.label, _angle_unit(names[c], g.kind))
+            roles[c] = Role(c, names[c], "rotation", g.label, _angle_unit(names[c]))
         for c in g.position or []:
             roles[c] = Role(c, names[c], "position", g.label, _names.split_unit(names[c])[1])
     for prefix, cols in positions:
@@ -365,7 +362,7 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
     time_like = [(i, unit) for i, (yes, unit) in time_like if yes and i < len(first) and is_number(first[i])]
     time = time_column
     if time is None:
-        for word in _names.TIME_NAMES + ("timestamp",):
+        for word in _names.TIME_NAMES:
             hit = [i for i, _ in time_like if _names.split_unit(names[i])[0].lower().split(".")[-1] == word]
             if hit:
                 time = hit[0]
@@ -395,7 +392,7 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
         if not is_number(value):
             roles[i] = Role(i, name, "text")
         elif rest in _ANGLE_WORDS or key in _ANGLE_WORDS or _NUMBERED.match(rest):
-            roles[i] = Role(i, name, "angle", None, _angle_unit(name, "euler") or "deg")
+            roles[i] = Role(i, name, "angle", None, _angle_unit(name))
         elif (rest in _COUNTER_WORDS or key in _COUNTER_WORDS or key.endswith((".seq", "_seq"))) \
                 and _is_integer_text(value):
             roles[i] = Role(i, name, "counter")
@@ -409,7 +406,7 @@ def _is_integer_text(text: str) -> bool:
     return bool(re.fullmatch(r"\s*[+-]?\d+\s*", text))
 
 
-def _angle_unit(name: str, kind: str) -> str | None:
+def _angle_unit(name: str) -> str | None:
     unit = _names.split_unit(name)[1]
     if unit in ("deg", "degree", "degrees", "°"):
         return "deg"
