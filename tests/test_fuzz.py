@@ -213,3 +213,63 @@ def _first_is_header(data: bytes) -> bool:
 @given(st.binary(max_size=200), st.sampled_from(COMMANDS))
 def test_random_bytes_on_stdin(data, command):
     check(CliRunner().invoke(cli, command, input=data))
+
+
+# --- records: any mix of groups, prefixes and roles (SPEC §11) -------------------------
+
+_GROUPS = [["qw", "qx", "qy", "qz"], ["x", "y", "z", "w"], ["Z1", "Y2", "X3"], ["yaw", "pitch", "roll"],
+           ["Zrotation", "Xrotation", "Yrotation"], ["rx", "ry", "rz"], ["q[0]", "q[1]", "q[2]", "q[3]"],
+           ["tx", "ty", "tz"], ["x", "y", "z"], ["Xposition", "Yposition", "Zposition"]]
+_SINGLES = ["t", "time", "TimeUS", "t_ns", "seconds_elapsed", "%time", "seq", "frame", "heading", "label", "fov",
+            "Z1", "yaw", "qw"]
+_PREFIXES = ["", "a.", "b.", "Hips.", "RB1 ", "pose/", "p_", "Des"]
+
+
+@st.composite
+def record_stream(draw):
+    names: list[str] = []
+    for _ in range(draw(st.integers(1, 4))):
+        group, prefix = draw(st.sampled_from(_GROUPS)), draw(st.sampled_from(_PREFIXES))
+        names += [prefix + n for n in group]
+    for _ in range(draw(st.integers(0, 3))):
+        single = draw(st.sampled_from(_SINGLES))
+        if single not in names:  # the input's own repeats are its own
+            names.insert(draw(st.integers(0, len(names))), single)
+    if len(set(names)) != len(names):
+        names = list(dict.fromkeys(names))
+    rows = draw(st.integers(1, 4))
+    lines = [",".join(names)]
+    for r in range(rows):
+        fields = []
+        for n in names:
+            if n == "label":
+                fields.append(draw(st.sampled_from(["walk", "run", "a b"])))
+            elif n in ("seq", "frame"):
+                fields.append(str(r))
+            elif n in ("t", "time", "TimeUS", "t_ns", "seconds_elapsed", "%time"):
+                fields.append(str(1_000_000 * (r + 1)))
+            else:
+                fields.append(repr(draw(st.floats(-2, 2, allow_nan=False))))
+        lines.append(",".join(fields))
+    return names, "\n".join(lines) + "\n"
+
+
+@FUZZ
+@given(record_stream(), st.sampled_from([["convert", "--to", "euler"], ["convert", "--group", "all", "--to", "quat"],
+                                         ["convert", "--inverse"], ["compose", "--delta", "--body"],
+                                         ["slerp", "--fps", "2"], ["convert", "--explain"],
+                                         ["euler", "--group", "a"]]))
+def test_records_never_crash_delete_or_repeat_a_name(stream, command):
+    names, text = stream
+    result = CliRunner().invoke(cli, command, input=text)
+    assert result.exit_code in (0, 1, 2), (command, text, result.output)
+    assert "Traceback" not in result.output and "internal error" not in result.output, (command, text, result.output)
+    if result.exit_code != 0 or "--explain" in command:
+        return
+    header = result.stdout.splitlines()[0].lstrip("# ").split(",")
+    assert len(header) == len(set(header)), (command, text, header)         # never a name twice
+    if command[0] != "slerp":
+        assert len(result.stdout.splitlines()) == len(text.splitlines())  # a row out for every row in
+    # Whatever the command did not act on keeps its name (and so its place's meaning).
+    kept = [n for n in names if n in ("label", "seq", "frame", "fov", "heading")]
+    assert all(n in header for n in kept), (command, text, header)
