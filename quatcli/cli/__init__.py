@@ -18,7 +18,7 @@ from .runtime import DataError, ExitStatus
 #: help and completion list them): a one-liner pays for one command's imports.
 COMMANDS = {name: f"quatcli.cli.{name}" for name in
             ("convert", "compose", "slerp", "rotate", "euler", "distance", "mean", "align", "random", "conventions",
-              "identify", "completion")}
+              "identify", "plot", "completion")}
 
 
 class QuatcliGroup(click.Group):
@@ -32,7 +32,7 @@ class QuatcliGroup(click.Group):
 
     def _main_shell_completion(self, ctx_args, prog_name, complete_var=None):
         if complete_var is None and os.environ.get("_QUATCLI_COMPLETE"):
-            from . import completion# noqa: F401  registers quatcli's bash completion class
+            from . import completion  # noqa: F401  registers quatcli's bash completion class
         return super()._main_shell_completion(ctx_args, prog_name, complete_var)
 
     def invoke(self, ctx: click.Context):

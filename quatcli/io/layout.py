@@ -127,7 +127,8 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
     ``"posed-points"``: rows that carry a rotation and a point x, y, z (the
     point's values first, then the rotation's; only the point is written,
     the rotation passes through). ``extra``: one more value read last,
-    ``"time"`` (the rows' time, which still passes through) or a column
+    ``"time"`` (the rows' time, which still passes through), ``"time?"``
+    (the time if the rows have one: :attr:`Layout.written` says) or a column
     (a name or 1-based index: a weight, consumed). ``trailer``: the name of
     a reader's last column that goes on its own line (COLMAP's POINTS2D)."""
     if kwargs.get("role") == "posed-points":
@@ -182,7 +183,13 @@ def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation:
 
 
 def _read_extra(layout: Layout, extra: str, time_column: str | None) -> None:
-    """One more value column after the rotation's (see :func:`make_layout`)."""
+    """One more value column after the rotation's (see :func:`make_layout`);
+    ``"time?"``: the time the schema found, if any (a picture's x axis)."""
+    if extra == "time?":
+        schema = layout.schema
+        if time_column is None and (schema is None or schema.time is None or schema.time in layout.value_columns):
+            return
+        extra = "time"
     if extra == "time":
         column = find_time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
     else:
