@@ -7,7 +7,7 @@ import numpy as np
 from ..io.kinds import Note
 from ..core.quaternion import hamilton, unit_distance
 from ..io.table import Block
-from .options import ROTATION, KindList, QuatcliCommand, shared_options, stream_options
+from .options import ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
@@ -22,11 +22,8 @@ Examples:
   quatcli distance --against truth.txt --match-time 0.005 < estimate.txt
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
-@click.option("--against", metavar="FILE", type=click.Path(exists=True, dir_okay=False),
-              help="Rows: each against the same row of FILE (its ground truth).")
-@click.option("--match-time", type=click.FloatRange(min=0), metavar="TOL",
-              help="With --against: each row against the row of FILE nearest in time, within TOL.")
-@click.option("--time-column", metavar="NAME|INDEX", help="With --match-time: the rows' time column.")
+@reference_options("Rows: each against the same row of FILE (its ground truth).",
+                   "With --match-time: the rows' time column.")
 @click.option("--summary", is_flag=True, help="One row instead: n, mean, rms, median, p95, max, max_line.")
 @click.option("--to", "targets", type=KindList(), default=None,
               help="Also write the relative rotation B·A⁻¹ in these representations.")

@@ -289,3 +289,18 @@ continuous_option = click.option(
 inverse_option = click.option(
     "--inverse", is_flag=True,
     help="Invert each rotation first (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world into world-to-camera.")
+
+
+def reference_options(against_help: str, time_help: str):
+    """--against FILE, --match-time TOL and --time-column: rows against a
+    reference file's, row by row or nearest in time (distance, plot)."""
+    def stack(func):
+        for option in reversed((
+                click.option("--against", metavar="FILE", type=click.Path(exists=True, dir_okay=False),
+                             help=against_help),
+                click.option("--match-time", type=click.FloatRange(min=0), metavar="TOL",
+                             help="With --against: each row against the row of FILE nearest in time, within TOL."),
+                click.option("--time-column", metavar="NAME|INDEX", help=time_help))):
+            func = option(func)
+        return func
+    return stack

@@ -14,7 +14,7 @@ from ..core.series import MinMaxBins, segment_rates
 from ..io import kinds
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from .options import ROTATION, QuatcliCommand, shared_options, stream_options
+from .options import ROTATION, QuatcliCommand, reference_options, shared_options, stream_options
 from .runtime import DataError, Hemisphere, Reporter, wants_stream
 
 SERIES = ("euler", "quat", "rotvec", "rates", "angle")
@@ -36,11 +36,8 @@ Examples:
 @click.option("--to", "series", type=click.Choice(SERIES), default="euler", show_default=True,
               help="What to draw against time: Euler angles (unwrapped), quaternion components (sign-continuous), "
                    "rotation vectors, angular rates between rows, or each row's rotation angle.")
-@click.option("--against", metavar="FILE", type=click.Path(exists=True, dir_okay=False),
-              help="Draw the error angle of each row against FILE's (row by row, or by --match-time).")
-@click.option("--match-time", type=click.FloatRange(min=0), metavar="TOL",
-              help="With --against: each row against FILE's row nearest in time, within TOL.")
-@click.option("--time-column", metavar="NAME|INDEX", help="The rows' time column [default: the one the header names].")
+@reference_options("Draw the error angle of each row against FILE's (row by row, or by --match-time).",
+                   "The rows' time column [default: the one the header names].")
 @click.option("--triads", is_flag=True, help="Draw the trajectory in 3D with each pose's axes (red x, green y, blue z).")
 @click.option("--every", type=click.IntRange(min=1), metavar="N",
               help=f"With --triads: a triad every N rows [default: about {TRIADS} along the path].")
