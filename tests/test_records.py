@@ -488,3 +488,42 @@ def test_a_dense_grid_read_slowly_stays_in_flat_memory():
 
     fast, slow = peak(False), peak(True)
     assert slow <= 1.5 * fast, (slow, fast)
+
+
+# --- Motive's own export: a header over five rows -------------------------------------
+
+def motive_export(q1, q2, labelled=True):
+    """Motive's CSV as it writes it: metadata, a blank line, the type, name,
+    ID and role rows (labelled ``Type``, ``Name``, ``ID`` since 1.23), then the
+    axis row and one row a frame; a frame the cameras lost has empty fields."""
+    lead = ("Type,", "Name,", "ID,") if labelled else (",", ",", ",")
+    lines = ["Format Version,1.23,Take Name,t,Capture Frame Rate,120.000000,Export Frame Rate,120.000000,"
+             "Rotation Type,Quaternion,Length Units,Meters,Coordinate Space,Global", "",
+             lead[0] + "," + ",".join(["Rigid Body"] * 16),
+             lead[1] + "," + ",".join(["RB1"] * 8 + ["RB2"] * 8),
+             lead[2] + "," + ",".join(["1"] * 8 + ["2"] * 8),
+             ",," + ",".join((["Rotation"] * 4 + ["Position"] * 3 + ["Mean Marker Error"]) * 2),
+             "Frame,Time (Seconds)," + ",".join(["X", "Y", "Z", "W", "X", "Y", "Z", ""] * 2)]
+    for i in range(len(q1)):
+        lines.append(",".join([str(i), f"{i / 120:.6f}", *(f"{v:.7f}" for v in q1[i].as_quat()), "0.1", "0.2", "0.3",
+                               "0.0001", *(f"{v:.7f}" for v in q2[i].as_quat()), "1", "2", "3", "0.0002"]))
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("labelled", [True, False])
+def test_motives_own_export_keeps_every_body_and_its_line_numbers(labelled):
+    q1, q2 = Rotation.random(4, random_state=40), Rotation.random(4, random_state=41)
+    text = motive_export(q1, q2, labelled)
+    out = ok("convert", "--group", "RB2", "--to", "euler", input=text).stdout
+    rows = table(out)
+    assert rows[0][:10] == ["Frame", "Time (Seconds)", "RB1 Rotation X", "RB1 Rotation Y", "RB1 Rotation Z",
+                            "RB1 Rotation W", "RB1 Position X", "RB1 Position Y", "RB1 Position Z",
+                            "RB1 Mean Marker Error"]
+    assert [row[:10] for row in rows[1:]] == [line.split(",")[:10] for line in text.splitlines()[7:]]
+    angles = named(out, "RB2 Rotation Z1,RB2 Rotation Y2,RB2 Rotation X3")
+    np.testing.assert_allclose(Rotation.from_euler("ZYX", angles, degrees=True).as_matrix(), q2.as_matrix(),
+                               atol=1e-6)
+    lost = text.splitlines()
+    lost[9] = "2,0.016667" + "," * 16                      # a frame the cameras lost, line 10 of the file
+    result = run("convert", input="\n".join(lost) + "\n")
+    assert result.exit_code == 1 and "line 10:" in result.stderr

@@ -11,34 +11,7 @@ import numpy as np
 from ..core import names as _names
 from . import formats
 from .lines import comment_header, detect_delimiter, is_header, is_number, split
-from .rows import CHUNK_ROWS, RawRows, first_row
-
-
-class Peeked:
-    """A binary stream whose first bytes were read to choose a reader:
-    they are handed out again first."""
-
-    def __init__(self, stream, head: bytes):
-        self.stream, self.head = stream, head
-
-    def read(self, n: int = -1) -> bytes:
-        if self.head:
-            if n is None or n < 0:
-                data, self.head = self.head + self.stream.read(), b""
-                return data
-            data, self.head = self.head[:n], self.head[n:]
-            return data
-        return self.stream.read(n)
-
-    def readline(self) -> bytes:
-        if self.head:
-            cut = self.head.find(b"\n") + 1
-            if cut:
-                data, self.head = self.head[:cut], self.head[cut:]
-                return data
-            data, self.head = self.head + self.stream.readline(), b""
-            return data
-        return self.stream.readline()
+from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
 
 
 def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
@@ -54,7 +27,9 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
         head += more
     peeked = Peeked(stream, head)
     fmt = formats.detect(head)
-    if fmt is not None:
+    if fmt is not None and fmt.rewrite is not None:
+        peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual
+    elif fmt is not None:
         return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last)
     return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
 

@@ -153,3 +153,30 @@ def row_blocks(pending: list[tuple[int, str]], rows: Iterator[tuple[int, str]], 
 def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
     lines = np.array([n for n, _ in block], dtype=np.int64)
     return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
+
+
+class Peeked:
+    """A binary stream whose first bytes were read to choose a reader:
+    they are handed out again first."""
+
+    def __init__(self, stream, head: bytes):
+        self.stream, self.head = stream, head
+
+    def read(self, n: int = -1) -> bytes:
+        if self.head:
+            if n is None or n < 0:
+                data, self.head = self.head + self.stream.read(), b""
+                return data
+            data, self.head = self.head[:n], self.head[n:]
+            return data
+        return self.stream.read(n)
+
+    def readline(self) -> bytes:
+        if self.head:
+            cut = self.head.find(b"\n") + 1
+            if cut:
+                data, self.head = self.head[:cut], self.head[cut:]
+                return data
+            data, self.head = self.head + self.stream.readline(), b""
+            return data
+        return self.stream.readline()

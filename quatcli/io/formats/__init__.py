@@ -14,11 +14,14 @@ class Format:
     """A reader strategy: ``detects(head)`` says from the stream's first
     bytes whether the stream is in this format, ``open(stream, **options)``
     returns its reader (``line_buffered``, ``scalar_last``, ... as keywords;
-    each takes the ones it needs)."""
+    each takes the ones it needs), or ``rewrite(stream)`` returns the stream
+    as delimited rows with a one-line header, for the row reader to read
+    (a header spread over several lines, as OptiTrack Motive writes it)."""
 
     name: str
     detects: Callable[[bytes], bool]
-    open: Callable
+    open: Callable | None = None
+    rewrite: Callable | None = None
 
 
 #: The formats, in the order they are tried on a stream's first bytes.
@@ -35,4 +38,4 @@ def detect(head: bytes) -> Format | None:
     return next((f for f in REGISTRY if f.detects(head)), None)
 
 
-from . import colmap, jsonrows  # noqa: E402,F401  each registers itself
+from . import colmap, jsonrows, motive  # noqa: E402,F401  each registers itself
