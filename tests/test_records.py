@@ -527,3 +527,16 @@ def test_motives_own_export_keeps_every_body_and_its_line_numbers(labelled):
     lost[9] = "2,0.016667" + "," * 16                      # a frame the cameras lost, line 10 of the file
     result = run("convert", input="\n".join(lost) + "\n")
     assert result.exit_code == 1 and "line 10:" in result.stderr
+
+
+def test_json_nests_each_groups_keys_and_reads_back():
+    import json
+
+    text, angles, _ = bvh_channels(n=3)
+    out = ok("convert", "--group", "all", "--to", "quat,rotvec", "--format", "json", "--precision", "exact",
+             input=text).stdout
+    objects = json.loads(out)
+    assert set(objects[0]) >= {"Time", "Hips", "Chest", "LeftArm", "Hips.Xposition"}
+    assert set(objects[0]["Chest"]) == {"quat", "rotvec"}                  # no key twice in one object
+    back = ok("convert", "--group", "Chest", "--to", "euler", "--seq", "ZXY", "--precision", "exact", input=out).stdout
+    np.testing.assert_allclose(named(back, "Chest.Z1,Chest.X2,Chest.Y3"), angles["Chest"], atol=1e-9)

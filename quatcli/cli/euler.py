@@ -50,7 +50,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
     if wants_stream(rotations, stream):
-        from .streaming import (output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
+        from .streaming import (group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
                                 wanted_translation)
 
         if all_seqs:
@@ -68,6 +68,9 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
             blocks, notes = representation_blocks(q, targets, conv, translation=translation,
                                                   translation_names=layout.translation_names,
                                                   translation_anchor=translation_anchor(layout))
+            for block in blocks:
+                if block.kind != "translation":
+                    block.group = group_name(layout)
             if unwrapper is not None:
                 for block in blocks:
                     if block.kind == "euler":

@@ -344,9 +344,10 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
             out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
                                               translation_names=group.translation_names,
                                               translation_anchor=translation_anchor(group))
-            if k:
-                for block in out:
-                    if block.kind != "translation":
+            for block in out:
+                if block.kind != "translation":
+                    block.group = group_name(group)
+                    if k:
                         block.anchor = group.default_anchor
             blocks += out
             warnings += notes + more
@@ -383,6 +384,11 @@ def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[tup
             parts.append((translation_anchor(group), group.translation_names or kinds.TRANSLATION_NAMES))
         parts.append((group.default_anchor if k else None, names))
     return parts
+
+
+def group_name(layout: Layout) -> str:
+    """The name JSON nests a prefixed group's keys under (``Chest``), or ""."""
+    return (layout.prefix.strip().rstrip("._/ ").strip() + layout.suffix) if layout.prefix or layout.suffix else ""
 
 
 def translation_anchor(layout: Layout) -> int | None:

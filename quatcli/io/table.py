@@ -39,6 +39,9 @@ class Block:
     #: The input column this block stands in place of (None: where the
     #: command's columns go); see :meth:`quatcli.io.layout.Layout.arrange`.
     anchor: int | None = None
+    #: The rotation group it belongs to (``Chest``): JSON nests its keys
+    #: under that name, so two groups' ``quat`` never share a key.
+    group: str = ""
 
     def __len__(self) -> int:
         return len(self.values)
@@ -206,10 +209,21 @@ def json_objects(blocks: Sequence[Block], precision: int | None) -> list[str]:
     rendered = [block_texts(b, precision) for b in blocks]
     objects = []
     for i in range(len(blocks[0]) if blocks else 0):
-        parts = []
+        parts: list[str] = []
+        nested: dict[str, list[str]] = {}
         for block, texts in zip(blocks, rendered):
-            row = texts[i]
-            parts.extend(_json_members(block, row))
+            members = _json_members(block, texts[i])
+            if not block.group:
+                parts.extend(members)
+                continue
+            if block.group not in nested:  # one object a group, where its first block stands
+                nested[block.group] = []
+                parts.append(block.group)
+            nested[block.group].extend(members)
+        if nested:
+            import json
+
+            parts = [f"{json.dumps(p)}: {{{', '.join(nested[p])}}}" if p in nested else p for p in parts]
         objects.append("{" + ", ".join(parts) + "}")
     return objects
 

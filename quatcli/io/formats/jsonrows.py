@@ -40,9 +40,9 @@ def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
 
 def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
     name = f"{prefix}.{k}" if prefix else k
-    own = None if prefix else _own_key(k, v, scalar_last)
-    if own is not None:
-        out.update(own)
+    own = _own_key(k, v, scalar_last)
+    if own is not None:  # quatcli's own keys, under a group's name too ({"Chest": {"quat": …}})
+        out.update({f"{prefix}.{n}" if prefix else n: text for n, text in own.items()})
         return
     if isinstance(v, (dict, list)):
         _flatten(v, name, out, scalar_last)
