@@ -540,3 +540,19 @@ def test_json_nests_each_groups_keys_and_reads_back():
     assert set(objects[0]["Chest"]) == {"quat", "rotvec"}                  # no key twice in one object
     back = ok("convert", "--group", "Chest", "--to", "euler", "--seq", "ZXY", "--precision", "exact", input=out).stdout
     np.testing.assert_allclose(named(back, "Chest.Z1,Chest.X2,Chest.Y3"), angles["Chest"], atol=1e-9)
+
+
+def test_axis_named_columns_with_from_euler_are_read_by_their_letters():
+    # bvh-converter writes a joint's rotations as Hips.z, Hips.x, Hips.y (its channel order, ZXY).
+    zxy = np.array([[30.0, 20.0, 10.0], [-40.0, 5.0, 60.0]])
+    text = "Time,Hips.z,Hips.x,Hips.y\n" + "".join(f"{i},{a},{b},{c}\n" for i, (a, b, c) in enumerate(zxy))
+    out = ok("convert", "--from", "euler", "--to", "quat", "--precision", "exact", input=text).stdout
+    assert_same_rotation(named(out, "Hips.qw,Hips.qx,Hips.qy,Hips.qz"),
+                         Rotation.from_euler("ZXY", zxy, degrees=True).as_quat(scalar_first=True), atol=1e-12)
+
+
+def test_a_passed_through_column_keeps_its_bytes():
+    # Not UTF-8 (Latin-1 é): passed through byte for byte, never as U+FFFD.
+    data = b"name,qw,qx,qy,qz\ncaf\xe9,1,0,0,0\nbar,0,0,0,1\n"
+    done = process("convert", "--to", "rotvec", input=data)
+    assert done.returncode == 0 and done.stdout == b"name,rx,ry,rz\ncaf\xe9,0,0,0\nbar,0,0,180\n"
