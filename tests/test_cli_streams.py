@@ -160,7 +160,8 @@ def test_warnings_name_lines_and_strict_stops_there():
 def test_errors_across_chunks_keep_line_numbers(monkeypatch):
     import quatcli.io.reader
 
-    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__",
+                        {**quatcli.io.reader.RowReader.__init__.__kwdefaults__, "chunk_rows": 3, "line_buffered": False})
     data = "qw,qx,qy,qz\n" + "1,0,0,0\n" * 7 + "1,0,0\n" + "1,0,0,0\n"
     result = run("convert", input=data)
     assert result.exit_code == 1

@@ -398,7 +398,8 @@ def test_keys_read_a_few_at_a_time_give_the_same_samples(method, monkeypatch):
     text = keyframe_csv(t, q, np.random.default_rng(1).normal(size=(20, 3)))
     args = ("slerp", "--step", "0.1", "--method", method, "--rates", "world", "--precision", "exact")
     whole = ok(*args, input=text).stdout
-    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__", {"chunk_rows": 3, "line_buffered": False})
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__",
+                        {**quatcli.io.reader.RowReader.__init__.__kwdefaults__, "chunk_rows": 3, "line_buffered": False})
     assert ok(*args, input=text).stdout == whole
 
 

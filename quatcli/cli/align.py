@@ -6,7 +6,7 @@ from ..core.quaternion import InvalidRotationError
 from ..io.table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
 from .runtime import DataError, Reporter, emit_rotations, wants_stream
-from .streaming import Spool
+from ..io.spool import Spool
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b

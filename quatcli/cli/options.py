@@ -217,8 +217,9 @@ def shared_options(func=None, *, writes_rotations: bool = True):
                        "has axes too.")
     @canonical_option
     @click.option("--orthonormalize", is_flag=True, help="Project input matrices to the nearest rotation (SVD).")
-    @click.option("--format", "fmt", type=click.Choice(FORMATS),
-                  help="Output format [default: table on a terminal, csv otherwise].")
+    @click.option("--format", "fmt", type=click.Choice(FORMATS + ("tum", "kitti", "euroc")),
+                  help="Output format [default: table on a terminal, csv otherwise, TUM for TUM in]; tum, kitti, "
+                       "euroc write a trajectory by position, as evo reads it.")
     @click.option("--precision", type=Precision(), default=9, show_default=True,
                   help="Decimals (trailing zeros stripped), or exact for the shortest round-trip form.")
     @click.option("--header", is_flag=True, help="Write a header line for csv/tsv output.")
@@ -272,10 +273,14 @@ def stream_options(func=None, *, holds: str = "the rotation"):
                        "(integers above 1e17 are ns, 1e14 µs, 1e11 ms), else s].")
     @click.option("--explain", is_flag=True,
                   help="Say on stderr how each column is read (role, group, unit), then stop.")
+    @click.option("--in-format", type=click.Choice(("tum", "kitti", "euroc", "colmap", "json", "csv")),
+                  help="Read the rows as this format whatever their header says (tum: timestamp tx ty tz qx qy qz qw "
+                       "by position) [default: found from the first bytes and the header].")
     @functools.wraps(func)
-    def wrapper(*args, columns, no_header, delimiter, on_error, line_buffered, group, time_unit, explain, **kwargs):
+    def wrapper(*args, columns, no_header, delimiter, on_error, line_buffered, group, time_unit, explain, in_format,
+                **kwargs):
         options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
-                                delimiter, group=group, time_unit=time_unit, explain=explain)
+                                delimiter, group=group, time_unit=time_unit, explain=explain, in_format=in_format)
         return func(*args, stream=options, **kwargs)
 
     return wrapper

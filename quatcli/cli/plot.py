@@ -112,7 +112,8 @@ class Rows:
     position where asked."""
 
     def __init__(self, settings, reporter, stream):
-        from .streaming import Spool, quats_of, rows_of, translation_of
+        from ..io.spool import Spool
+        from .streaming import quats_of, rows_of, translation_of
 
         self.timed: bool | None = None
         self.time_unit = "s"

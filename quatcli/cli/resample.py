@@ -190,7 +190,13 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
     from .streaming import open_sources
+    from .trajectories import check_trajectory_targets
 
+    if settings.fmt == "kitti":
+        raise click.UsageError("--format kitti writes [R|t] rows without time: resample first, then "
+                               "quatcli convert --format kitti")
+    check_trajectory_targets(settings, targets)
+    stream.targets = tuple(targets)
     conv = settings.conv
     at = parse_at(at_text) if at_text else None
 
@@ -207,7 +213,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
                      step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
-    from ..io.writer import STATELESS_FORMATS, render_rows
+    from ..io.writer import STATELESS_FORMATS
     from .parallel import workers_wanted
     from .streaming import evaluated
 
@@ -294,7 +300,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             def work(span):
                 times = grid_times(*span)
                 out, notes = sample_blocks(times, path, seg)
-                return render_rows(out, writer.fmt, writer.precision, writer.delimiter), notes
+                return writer.render(out), notes
 
             write_in_order(ranges, work, workers_wanted(), writer, reporter)
         else:

@@ -75,6 +75,10 @@ class StreamOptions:
     time_unit: str | None = None
     #: State each column's role on stderr and stop (SPEC §11).
     explain: bool = False
+    #: --in-format: read the rows as this format, whatever their header.
+    in_format: str | None = None
+    #: What the command writes (a TUM file in is a TUM file out for quaternions).
+    targets: tuple[str, ...] = ()
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
@@ -353,6 +357,9 @@ def check_finite(blocks: Sequence[Block]) -> None:
 def emit(blocks: Sequence[Block], settings: Settings, label=argument_label) -> None:
     """Write a result of arguments; a row whose result overflowed is an
     error naming it, ``label(row)``."""
+    if settings.fmt in ("tum", "kitti", "euroc"):
+        raise click.UsageError(f"--format {settings.fmt} writes a trajectory: rows with their times and positions, "
+                               "on stdin or in files")
     try:
         check_finite(blocks)
     except InvalidRotationError as exc:

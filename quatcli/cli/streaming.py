@@ -13,7 +13,6 @@ from contextlib import closing, nullcontext
 from dataclasses import replace
 
 import click
-import numpy as np
 
 from ..io import kinds
 from ..core.quaternion import FloatArray
@@ -23,8 +22,9 @@ from ..io.lines import StreamError, delimiter_option
 from ..io.reader import RowReader, open_reader
 from ..io.rows import Chunk
 from ..io.table import Block
-from ..io.writer import STATELESS_FORMATS, Writer, render_rows
+from ..io.writer import STATELESS_FORMATS, Writer
 from .chunks import ChunkResult, evaluate_chunk
+from .trajectories import check_trajectory_targets, picker, trajectory_for
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
                       representation_blocks, representation_names)
 
@@ -43,7 +43,8 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
         raise click.UsageError(str(exc)) from None
     try:
         reader = open_reader(stream or sys.stdin.buffer, line_buffered=options.line_buffered,
-                             no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.inp.scalar_last)
+                             no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.inp.scalar_last,
+                             in_format=options.in_format)
         first = reader.start()
     except ValueError as exc:  # JSON that is no array or lines of objects
         raise DataError(f"{where(1).rsplit('line', 1)[0]}{exc}") from None
@@ -62,7 +63,7 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
     """The layout of a reader's rows under this invocation's flags."""
     return make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
                        source_kind=settings.source_kind, columns=options.columns, time_column=options.time_column,
-                       wants_translation=options.wants_translation,
+                       wants_translation=options.wants_translation or trajectory_for(settings, reader, options) is not None,
                        extra="time" if options.extra_time else options.extra_column,
                        trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit)
 
@@ -179,7 +180,14 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     yield reader, layout, None, accounting
                     continue
                 names = output_names(layout, names_for(layout))
-                if writer is None:
+                trajectory = trajectory_for(settings, reader, options)
+                if trajectory is not None:
+                    names = list(trajectory.names)
+                if writer is None and trajectory is not None:
+                    writer = Writer("csv", settings.precision, names, with_header=trajectory.header_prefix is not None,
+                                    flush_each=options.line_buffered, delimiter=trajectory.delimiter,
+                                    header_prefix=trajectory.header_prefix or "", select=picker(trajectory, layout))
+                elif writer is None:
                     writer = Writer(settings.output_format, settings.precision, names, with_header=settings.header or layout.header is not None,
                                     flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
                                     header_prefix=reader.header_prefix,
@@ -216,32 +224,6 @@ def explain(layout: Layout, label: str = "") -> None:
     if schema is not None and schema.time is not None:
         source = schema.time_unit_from or "assumed: no name or value says"
         click.echo(f"  time: {schema.names[schema.time]!r} in {schema.time_unit} ({source})", file=sys.stderr)
-
-
-class Spool:
-    """Rows of floats kept in a temporary file, not in memory, to be read
-    again after a first pass (the mean, then the angles to it)."""
-
-    BLOCK = 65536
-
-    def __init__(self, width: int):
-        import tempfile
-
-        self.width = width
-        self.file = tempfile.TemporaryFile()
-        self.rows = 0
-
-    def write(self, values: np.ndarray) -> None:
-        self.file.write(np.ascontiguousarray(values, dtype=np.float64).tobytes())
-        self.rows += len(values)
-
-    def read(self):
-        self.file.seek(0)
-        while True:
-            data = self.file.read(self.BLOCK * self.width * 8)
-            if not data:
-                return
-            yield np.frombuffer(data, dtype=np.float64).reshape(-1, self.width)
 
 
 def run_rows(
@@ -328,6 +310,10 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     ``transform(q, translation)`` returns both (translation None when the
     rows carry none). ``moves_poses``: the transform moves a pose's position
     with its rotation (--inverse, --after, --delta: SPEC §11)."""
+    if settings.fmt == "kitti" and tuple(targets) == ("quat",):
+        targets = ("pose",)  # KITTI is [R|t]
+    check_trajectory_targets(settings, targets)
+    options.targets = tuple(targets)
     options.wants_translation = wanted_translation(targets, settings.conv, moves_poses)
 
     transforms: dict[int, Callable | None] = {}
@@ -401,13 +387,12 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
                   accounting: RowAccounting) -> None:
     from .parallel import in_order
 
-    fmt, precision, strict, on_error = writer.fmt, writer.precision, settings.strict, accounting.on_error
-    delimiter = writer.delimiter
+    strict, on_error = settings.strict, accounting.on_error
 
     def work(raw):
         chunk = parse(raw, layout)
         result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
-        rendered = render_rows(result.blocks, fmt, precision, delimiter)
+        rendered = writer.render(result.blocks)
         result.blocks = []
         return len(chunk.lines), result, rendered
 

@@ -65,8 +65,9 @@ def kind_by_count(n: int, source_kind: str | None) -> str:
     if n == 3:
         raise StreamError("rows of 3 numbers could be Euler angles or rotation vectors: "
                           "say which with --from euler or --from rotvec", usage=True)
+    hint = " (a TUM trajectory, timestamp tx ty tz qx qy qz qw? --in-format tum reads it so)" if n == 8 else ""
     raise StreamError(f"cannot tell the rotation in rows of {n} fields: expected 4 (quat), 9 (matrix) or 12 "
-                      "or 16 (a pose), or name its columns with --columns and its kind with --from")
+                      f"or 16 (a pose), or name its columns with --columns and its kind with --from{hint}")
 
 
 def resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: str = "--columns") -> list[int]:

@@ -12,13 +12,15 @@ from ..core import names as _names
 from . import formats
 from .lines import comment_header, detect_delimiter, is_header, is_number, split
 from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
+from .trajectory import READ_AS
 
 
 def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
-                delimiter: str | None | bool = False, scalar_last: bool = False):
-    """The reader strategy for a binary stream: the registered format whose
-    signature its first bytes show (COLMAP images.txt by its comment header,
-    JSON by a first ``[`` or ``{``), else delimited rows."""
+                delimiter: str | None | bool = False, scalar_last: bool = False, in_format: str | None = None):
+    """The reader strategy for a binary stream: ``in_format``'s when given
+    (--in-format), else the registered format whose signature its first
+    bytes show (COLMAP images.txt by its comment header, JSON by a first
+    ``[`` or ``{``, Motive by its metadata line), else delimited rows."""
     head = stream.readline() if line_buffered else stream.read(4096)
     while head.strip() == b"" and head:
         more = stream.readline() if line_buffered else stream.read(4096)
@@ -26,7 +28,13 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
             break
         head += more
     peeked = Peeked(stream, head)
-    fmt = formats.detect(head)
+    if in_format in ("tum", "kitti", "euroc"):
+        # TUM by position whatever its header; KITTI rows of 12 numbers; EuRoC by its own header, else its names.
+        return RowReader(peeked, line_buffered=line_buffered, delimiter=None if in_format != "euroc" else delimiter,
+                         no_header=no_header or in_format in ("tum", "kitti"), names=READ_AS.get(in_format),
+                         names_win=in_format == "tum")
+    fmt = formats.by_name(in_format) if in_format not in (None, "csv") else \
+        None if in_format == "csv" else formats.detect(head)
     if fmt is not None and fmt.rewrite is not None:
         peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual
     elif fmt is not None:
@@ -49,8 +57,12 @@ class RowReader:
     BLOCK_BYTES = 1 << 20
 
     def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False,
-                 no_header: bool = False, delimiter: str | None | bool = False):
+                 no_header: bool = False, delimiter: str | None | bool = False, names: list[str] | None = None,
+                 names_win: bool = False):
         self.stream = stream
+        #: --in-format's names for the columns: used where the file names
+        #: none, or (``names_win``, TUM) whatever it names.
+        self.names, self.names_win = names, names_win
         self.chunk_rows = 1 if line_buffered else chunk_rows
         self.line_buffered = line_buffered
         self.no_header = no_header
@@ -152,6 +164,12 @@ class RowReader:
             self.header = comment_header(comment, self.delimiter, len(fields))
             if self.header is not None:
                 self.header_prefix = "# " if comment.lstrip()[1:2].isspace() else "#"
+        if self.names is not None and (self.header is None or self.names_win):
+            # --in-format: the format's own names for its columns (TUM's by
+            # position whatever the file says), the rest by position.
+            self.header = (list(self.names) + [f"column{i + 1}" for i in range(len(self.names), len(fields))]
+                           )[:max(len(fields), 1)]
+            self.header_prefix = "# " if self.names_win else self.header_prefix or "#"
         start_rest = self._next_line
         self._next_line += rest.count(b"\n")  # the lines of the rest, read later
         if data:

@@ -41,7 +41,9 @@ class Writer:
     """Writes stream output in the chosen format, a chunk at a time, as bytes."""
 
     def __init__(self, fmt: str, precision: int | None, names: list[str], *, with_header: bool, flush_each: bool,
-                 delimiter: str | None = None, header_prefix: str = "", header_lines=None):
+                 delimiter: str | None = None, header_prefix: str = "", header_lines=None, select=None):
+        #: Picks the blocks written from a row's (a trajectory format's columns), or None: all.
+        self.select = select
         self.fmt = fmt
         self.precision = precision
         self.out = sys.stdout.buffer
@@ -71,7 +73,7 @@ class Writer:
         if n == 0:
             return
         if self.fmt in STATELESS_FORMATS:
-            self.write_rendered(render_rows(blocks, self.fmt, self.precision, self.delimiter))
+            self.write_rendered(self.render(blocks))
             return
         if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
@@ -82,6 +84,11 @@ class Writer:
             self.out.write(self.aligned.render(blocks, self.precision))
             self.out.flush()
         self._flush()
+
+    def render(self, blocks: list[Block]) -> bytes:
+        """A chunk's rows as this writer writes them, without writing them
+        (a worker process renders, the parent writes in order)."""
+        return render_rows(self.select(blocks) if self.select else blocks, self.fmt, self.precision, self.delimiter)
 
     def write_rendered(self, data: bytes) -> None:
         """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""

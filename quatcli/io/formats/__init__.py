@@ -33,6 +33,10 @@ def register(fmt: Format) -> Format:
     return fmt
 
 
+def by_name(name: str) -> Format:
+    return next(f for f in REGISTRY if f.name == name)
+
+
 def detect(head: bytes) -> Format | None:
     """The first registered format whose signature the head shows."""
     return next((f for f in REGISTRY if f.detects(head)), None)
