@@ -195,6 +195,8 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                 elif names != writer.names:
                     raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
                                     f"file's gave {','.join(writer.names)}: convert them separately")
+                elif trajectory is not None:
+                    writer.select = picker(trajectory, layout)  # each file's columns, by its own names
                 yield reader, layout, writer, accounting
         if writer is None and writes_rows and not options.explain:
             if header_only is not None:
@@ -215,8 +217,7 @@ def explain(layout: Layout, label: str = "") -> None:
     for line in schema.explain() if schema is not None else []:
         click.echo(f"  {line}", file=sys.stderr)
     if layout.kind is not None:
-        cols = layout.value_columns[1:] if layout.has_time else layout.value_columns
-        cols = cols[:layout.rotation_width]
+        cols = layout.rotation_columns
         seq = f" {layout.seq}" if layout.kind == "euler" else ""
         click.echo(f"  acts on: {', '.join(layout.header[c] if layout.header else f'column{c + 1}' for c in cols)} "
                    f"({layout.kind}{seq})" + "".join(f"; and {g.label or g.kind} ({g.kind})" for g in layout.also),
