@@ -136,3 +136,15 @@ def test_scalar_order_round_trip():
 def test_shape_errors_say_what_was_expected():
     with pytest.raises(ValueError, match=r"Expected p with shape \(\.\.\., 4\), got \(3,\)"):
         qc.multiply([1, 0, 0], [1, 0, 0, 0])
+
+
+def test_a_rotation_times_its_inverse_is_exactly_the_identity():
+    # The product's terms are grouped as scipy groups them (w·v′ + w′·v + v×v′), so each pair cancels
+    # exactly: scipy's own test wants q⁻¹·q == identity, and a spline through equal keys a rate of 0.
+    import quatcli
+
+    q = quatcli.random(20_000, seed=5)
+    for product in (quatcli.multiply(quatcli.inverse(q), q), quatcli.multiply(q, quatcli.inverse(q))):
+        np.testing.assert_array_equal(product, np.tile([1.0, 0, 0, 0], (len(q), 1)))
+    still = quatcli.Keyframes(np.arange(10.0), np.repeat(q[:1], 10, axis=0), method="spline")
+    np.testing.assert_array_equal(still.rates(np.linspace(0, 9, 41), frame="body"), 0)

@@ -165,12 +165,14 @@ def hamilton(p: FloatArray, q: FloatArray) -> FloatArray:
     kernel behind :func:`multiply`, for callers whose inputs are already unit."""
     pw, px, py, pz = np.moveaxis(p, -1, 0)
     qw, qx, qy, qz = np.moveaxis(q, -1, 0)
+    # Grouped as scipy groups them, w·v′ + w′·v + v×v′: for q⁻¹·q each pair
+    # cancels exactly, so the product is exactly the identity.
     return np.stack(
         (
-            pw * qw - px * qx - py * qy - pz * qz,
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
+            pw * qw - (px * qx + py * qy + pz * qz),
+            (pw * qx + qw * px) + (py * qz - pz * qy),
+            (pw * qy + qw * py) + (pz * qx - px * qz),
+            (pw * qz + qw * pz) + (px * qy - py * qx),
         ),
         axis=-1,
     )
