@@ -2,6 +2,8 @@
 mean, align, random, against scipy's Rotation on random inputs, and a
 statistical test of uniformity that a biased sampler would fail."""
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -243,3 +245,25 @@ def test_random_in_every_representation_and_format():
     import json
     assert len(json.loads(ok("random", "-n", "3", "--format", "json").stdout)) == 3
     assert process("random", "-n", "0").stdout == b""
+
+
+@given(st.integers(0, 10_000), st.integers(1, 4))
+def test_align_with_one_direction_is_the_smallest_turn_as_scipy_gives(seed, copies):
+    # One pair (or several along one direction) leaves a turn about it free: scipy returns the smallest.
+    rng = np.random.default_rng(seed)
+    u, v = rng.normal(size=3), rng.normal(size=3)
+    scales = rng.uniform(0.5, 2, size=(copies, 1))
+    q, rmsd, unique = qc.align(u * scales, v * scales)
+    assert not unique
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref, _ = Rotation.align_vectors(v[None], u[None])
+    assert qc.distance(q, ref.as_quat(scalar_first=True)) < 1e-9
+    smallest = np.degrees(np.arccos(np.clip(u @ v / np.linalg.norm(u) / np.linalg.norm(v), -1, 1)))
+    assert abs(qc.angle(q) - smallest) < 1e-9
+
+
+def test_align_with_opposite_vectors_is_half_a_turn():
+    q, _, unique = qc.align([[1.0, 2, 3]], [[-2.0, -4, -6]])
+    assert not unique and abs(qc.angle(q) - 180) < 1e-12
+    np.testing.assert_allclose(qc.rotate_points(q, [1.0, 2, 3]), [-1, -2, -3], atol=1e-12)

@@ -111,7 +111,24 @@ class AlignSum:
         # Unique unless B has rank < 2, or a reflection had to be undone
         # with the two smallest singular values equal.
         unique = s[1] > self.RANK_TOLERANCE * scale and not (d < 0 and abs(s[1] - s[2]) <= self.RANK_TOLERANCE * scale)
+        if not s[1] > self.RANK_TOLERANCE * scale:
+            # One direction (a single pair, or all pairs parallel): any turn about
+            # it is as good; the smallest one, as scipy returns.
+            return smallest_turn(Vt[0], U[:, 0]), False
         return quat_from_matrix(R), bool(unique)
+
+
+def smallest_turn(a: FloatArray, b: FloatArray) -> FloatArray:
+    """The unit quaternion of the smallest rotation taking direction a to
+    direction b (3,): about a × b; half a turn about an axis perpendicular
+    to a when they are opposite."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    q = np.concatenate(([1.0 + float(a @ b)], np.cross(a, b)))
+    if q[0] <= 1e-12:  # opposite: about the axis most perpendicular to a
+        axis = np.cross(a, np.eye(3)[int(np.argmin(np.abs(a)))])
+        q = np.concatenate(([0.0], axis))
+    return q / np.linalg.norm(q)
 
 
 def align(u: ArrayLike, v: ArrayLike, weights: ArrayLike | None = None, *,
