@@ -429,3 +429,13 @@ def test_a_grid_from_tum_stamps_writes_them_with_their_microseconds():
     assert len(times) == 171 and times[0] == "1305031102.213354" and times[-1] == "1305031103.913354"
     assert all(len(t.partition(".")[2]) <= 6 for t in times)
     assert len(set(times)) == len(times)
+
+
+@pytest.mark.parametrize("call", ["sample", "rotations", "values_at", "rates"])
+def test_nan_or_two_dimensional_query_times_raise(call):
+    # SPEC §7: a NaN parameter raises, and no array is flattened silently (issue 21, item 5).
+    path = Keyframes([0.0, 1.0, 2.0], Rotation.random(3, random_state=9).as_quat(scalar_first=True), method="spline")
+    with pytest.raises(ValueError, match="finite query times"):
+        getattr(path, call)([0.5, np.nan])
+    with pytest.raises(ValueError, match=r"shape \(M,\), got \(2, 2\)"):
+        getattr(path, call)([[0.5, 1.0], [1.5, 2.0]])

@@ -164,8 +164,18 @@ class Keyframes:
 
     # Sampling ----------------------------------------------------------------
 
+    @staticmethod
+    def _query(query: ArrayLike) -> FloatArray:
+        """Query times (M,): finite, one dimension (a scalar is one time)."""
+        s = np.asarray(query, dtype=np.float64)
+        if s.ndim > 1:
+            raise ValueError(f"Expected query times of shape (M,), got {s.shape}")
+        if not np.isfinite(s).all():
+            raise ValueError("Expected finite query times, got NaN or infinity")
+        return s.reshape(-1)
+
     def _segments(self, s: FloatArray) -> tuple[FloatArray, np.ndarray, FloatArray]:
-        s = np.clip(np.asarray(s, dtype=np.float64).reshape(-1), self.t[0], self.t[-1])
+        s = np.clip(self._query(s), self.t[0], self.t[-1])
         i = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, max(len(self.t) - 2, 0))
         if len(self.t) == 1:
             return s, i, np.zeros_like(s)
@@ -244,7 +254,7 @@ class Keyframes:
         a sample holds a key beyond the keys' times."""
         if frame not in ("body", "world"):
             raise ValueError(f"Expected frame 'body' or 'world', got {frame!r}")
-        raw = np.asarray(query, dtype=np.float64).reshape(-1)
+        raw = self._query(query)
         s, i, tau = self._segments(raw)
         omega = self._rates(s, i, tau, frame)
         held = (raw < self.t[0]) | (raw > self.t[-1])
