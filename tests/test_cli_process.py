@@ -161,3 +161,14 @@ def test_interrupt_during_a_long_stream_with_workers():
     assert out[0].startswith(b"qw,qx,qy,qz\n0.5,0.5,0.5,0.5\n")
     for pid in children:  # no worker outlives it
         assert subprocess.run(["kill", "-0", pid], capture_output=True).returncode != 0
+
+
+def test_own_output_without_its_header_says_to_add_header():
+    # SPEC §14: rows quatcli wrote without a header that cannot be read back say what to add.
+    for first, second in ([["slerp", "identity", "aa:0,0,1,90", "--steps", "3"], ["euler"]],
+                          [["random", "--to", "euler", "--seed", "1"], ["convert"]]):
+        written = process(*first)
+        read = process(*second, input=written.stdout)
+        assert read.returncode in (1, 2) and b"add --header to the command that wrote it" in read.stderr
+        again = process(*second, input=process(*first, "--header").stdout)
+        assert again.returncode == 0, again.stderr

@@ -58,16 +58,22 @@ def rotation_from_header(names: list[str], kind: str | None, conv: Conventions) 
     return group.kind, cols, seq
 
 
+#: Said when rows cannot be read by count: quatcli's own output without its header is
+#: the commonest case (SPEC §14), and the header is what lets the next command read it.
+OWN_OUTPUT_HINT = "; quatcli's own output? add --header to the command that wrote it"
+
+
 def kind_by_count(n: int, source_kind: str | None) -> str:
     kind = source_kind or kind_for_count(n, rows=True)
     if kind:
         return kind
     if n == 3:
         raise StreamError("rows of 3 numbers could be Euler angles or rotation vectors: "
-                          "say which with --from euler or --from rotvec", usage=True)
+                          f"say which with --from euler or --from rotvec{OWN_OUTPUT_HINT}", usage=True)
     hint = " (a TUM trajectory, timestamp tx ty tz qx qy qz qw? --in-format tum reads it so)" if n == 8 else ""
     raise StreamError(f"cannot tell the rotation in rows of {n} fields: expected 4 (quat), 9 (matrix) or 12 "
-                      f"or 16 (a pose), or name its columns with --columns and its kind with --from{hint}")
+                      f"or 16 (a pose), or name its columns with --columns and its kind with --from{hint}"
+                      f"{OWN_OUTPUT_HINT}")
 
 
 def resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: str = "--columns") -> list[int]:
