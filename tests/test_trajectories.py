@@ -35,7 +35,7 @@ def by_position(text):
 
 
 @pytest.mark.parametrize("command", [["convert"], ["compose", "--after", "identity"], ["slerp", "--step", "0.033"]])
-def test_tum_in_is_tum_out(command, tmp_path):
+def test_tum_in_is_tum_out(command):
     text, stamps, q, t = tum_file()
     out = ok(*command, "--precision", "exact", "--quiet", input=text)
     assert out.splitlines()[0] == "# timestamp tx ty tz qx qy qz qw"
@@ -43,7 +43,13 @@ def test_tum_in_is_tum_out(command, tmp_path):
     np.testing.assert_allclose(times, [float(s) for s in stamps], atol=1e-6)
     np.testing.assert_allclose(position, t, atol=1e-5)
     assert_same_rotation(rotation.as_quat(scalar_first=True), q.as_quat(scalar_first=True), atol=2e-6)
-    file_interface = pytest.importorskip("evo.tools.file_interface")
+
+
+@pytest.mark.parametrize("command", [["convert"], ["compose", "--after", "identity"], ["slerp", "--step", "0.033"]])
+def test_evo_reads_tum_out_as_it_read_tum_in(command, tmp_path):
+    file_interface = pytest.importorskip("evo.tools.file_interface")   # the oracle, where it is installed
+    text, *_ = tum_file()
+    out = ok(*command, "--precision", "exact", "--quiet", input=text)
     (tmp_path / "out.txt").write_text(out)
     (tmp_path / "in.txt").write_text(text)
     theirs, ours = (file_interface.read_tum_trajectory_file(str(tmp_path / n)) for n in ("in.txt", "out.txt"))
@@ -57,19 +63,28 @@ def test_tum_out_of_a_euler_conversion_is_not_tum():
     assert ok("convert", "--to", "euler", "--quiet", input=text).splitlines()[0] == "# timestamp tx ty tz Z1 Y2 X3"
 
 
-def test_format_kitti_writes_R_and_t(tmp_path):
+def test_format_kitti_writes_R_and_t():
     text, _, q, t = tum_file(seed=2)
     out = ok("convert", "--format", "kitti", "--precision", "exact", "--quiet", input=text)
     rows = np.array([[float(v) for v in line.split()] for line in out.splitlines()])
     want = np.concatenate((q.as_matrix(), t[:, :, None]), axis=2).reshape(-1, 12)
     np.testing.assert_allclose(rows, want, atol=2e-6)
-    file_interface = pytest.importorskip("evo.tools.file_interface")
-    (tmp_path / "k.txt").write_text(out)
+
+
+def test_evo_reads_kitti_and_euroc_out(tmp_path):
+    file_interface = pytest.importorskip("evo.tools.file_interface")   # the oracle, where it is installed
+    text, _, q, t = tum_file(seed=2)
+    (tmp_path / "k.txt").write_text(ok("convert", "--format", "kitti", "--precision", "exact", "--quiet", input=text))
+    want = np.concatenate((q.as_matrix(), t[:, :, None]), axis=2)
     np.testing.assert_allclose(np.array(file_interface.read_kitti_poses_file(str(tmp_path / "k.txt")).poses_se3)[:, :3],
-                               want.reshape(-1, 3, 4), atol=2e-6)
+                               want, atol=2e-6)
+    (tmp_path / "e.csv").write_text(ok("convert", "--format", "euroc", "--quiet", input=text))
+    theirs = file_interface.read_euroc_csv_trajectory(str(tmp_path / "e.csv"))
+    np.testing.assert_allclose(theirs.positions_xyz, t, atol=1e-6)
+    assert_same_rotation(theirs.orientations_quat_wxyz, q.as_quat(scalar_first=True), atol=2e-6)
 
 
-def test_format_euroc_writes_exact_ns_and_reads_back_as_tum(tmp_path):
+def test_format_euroc_writes_exact_ns_and_reads_back_as_tum():
     text, stamps, q, t = tum_file(seed=3)
     out = ok("convert", "--format", "euroc", "--quiet", input=text)
     lines = out.splitlines()
@@ -77,11 +92,9 @@ def test_format_euroc_writes_exact_ns_and_reads_back_as_tum(tmp_path):
     assert [line.split(",")[0] for line in lines[1:]] == [s.replace(".", "") + "000" for s in stamps]
     back = ok("convert", "--format", "tum", "--quiet", input=out)
     assert [line.split()[0] for line in back.splitlines()[1:]] == stamps     # seconds again, digit for digit
-    file_interface = pytest.importorskip("evo.tools.file_interface")
-    (tmp_path / "e.csv").write_text(out)
-    theirs = file_interface.read_euroc_csv_trajectory(str(tmp_path / "e.csv"))
-    np.testing.assert_allclose(theirs.positions_xyz, t, atol=1e-6)
-    assert_same_rotation(theirs.orientations_quat_wxyz, q.as_quat(scalar_first=True), atol=2e-6)
+    rows = np.array([[float(v) for v in line.split(",")[1:]] for line in lines[1:]])
+    np.testing.assert_allclose(rows[:, :3], t, atol=1e-6)
+    assert_same_rotation(rows[:, 3:], q.as_quat(scalar_first=True), atol=2e-6)
 
 
 def test_in_format_tum_reads_rows_without_a_header():
