@@ -113,3 +113,17 @@ def test_a_trajectory_format_needs_a_time_and_a_position():
     assert result.exit_code == 2 and "time column" in result.stderr
     assert run("convert", "--format", "tum", "aa:0,0,1,90").exit_code == 2
     assert run("convert", "--format", "tum", "--to", "euler", input=tum_file()[0]).exit_code == 2
+
+
+def test_kitti_float32_matrices_are_read_as_their_nearest_rotation():
+    # SPEC §12: a matrix that passes the check is read as the rotation nearest it (Frobenius), as evo
+    # and scipy read KITTI's float32 rows; read as written, they were 6.5e-6° off (issue 19, item 5).
+    q = Rotation.random(500, random_state=11)
+    m = q.as_matrix().astype(np.float32).astype(np.float64)
+    text = "".join(" ".join(f"{v:e}" for v in np.concatenate((r, np.zeros((3, 1))), axis=1).reshape(-1)) + "\n"
+                   for r in m)
+    out = ok("convert", "--precision", "exact", "--quiet", input=text)
+    ours = Rotation.from_quat(np.array([[float(v) for v in line.split()][-4:] for line in out.splitlines()]),
+                              scalar_first=True)
+    written = np.array([[float(v) for v in line.split()] for line in text.splitlines()]).reshape(-1, 3, 4)[:, :, :3]
+    assert np.degrees((ours * Rotation.from_matrix(written).inv()).magnitude().max()) < 1e-9

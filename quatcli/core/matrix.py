@@ -162,6 +162,29 @@ def quat_from_matrix(R: ArrayLike, *, check: bool = True, canonical: bool = True
     return finish(out.reshape(R.shape[:-2] + (4,)), canonical=canonical, scalar_last=scalar_last)
 
 
+def polar_rotation(R: ArrayLike, *, steps: int = 3) -> FloatArray:
+    """The rotation nearest in the Frobenius norm to matrices (..., 3, 3)
+    that are rotations up to rounding (‖RᵀR − I‖ ≤ 1e-6: what
+    :func:`check_matrix` lets through, KITTI's float32 printing): the
+    orthogonal polar factor, by Newton's iteration X ← (X + X⁻ᵀ)/2, which
+    squares the defect each step, so three steps reach float64's last digit
+    from 1e-6. Cheaper than an SVD (:func:`nearest_rotation`, which also
+    takes matrices far from any rotation), and the same matrix.
+
+    >>> import numpy as np
+    >>> R = np.round(np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]]) * 1e3) / 1e3 + 1e-7
+    >>> np.allclose(polar_rotation(R), nearest_rotation(R), atol=1e-15)
+    True
+    """
+    X = np.array(_as_matrix(R), dtype=np.float64)
+    for _ in range(steps):
+        r0, r1, r2 = X[..., 0, :], X[..., 1, :], X[..., 2, :]
+        cofactors = np.stack((np.cross(r1, r2), np.cross(r2, r0), np.cross(r0, r1)), axis=-2)
+        det = np.sum(r0 * cofactors[..., 0, :], axis=-1)
+        X = 0.5 * (X + cofactors / det[..., None, None])
+    return X
+
+
 #: A matrix whose smallest singular value is below this fraction of its
 #: largest has lost a dimension: no rotation is near it in any useful sense.
 SINGULAR_RATIO = 1e-6

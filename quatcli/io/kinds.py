@@ -19,7 +19,9 @@ from ..core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, q
 from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
+    matrix_defects,
     nearest_rotation,
+    polar_rotation,
     quat_from_matrix,
     split_homogeneous,
     unit_matrix,
@@ -254,6 +256,13 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
                            for r in exc.reasons]
             raise
+        # A matrix that passes is read as its nearest rotation (SPEC §12: as evo
+        # and scipy read KITTI's float32 rows); exact ones are left as they are.
+        defect = matrix_defects(R)[0]
+        off = np.flatnonzero(defect > 4e-16)
+        if len(off):
+            R = R.copy()
+            R[off] = polar_rotation(R[off])
         return quat_from_matrix(R, check=False, canonical=False), warnings
     if kind == "axis-angle":
         return quat_from_axis_angle(values[:, :3], values[:, 3], degrees=conv.degrees, canonical=False), warnings
