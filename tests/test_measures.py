@@ -163,11 +163,13 @@ def test_distance_against_a_file_row_by_row_matches_scipy(tmp_path):
     np.testing.assert_allclose(got[:, 1], expected, atol=1e-10)
     summary = ok("distance", "--against", str(path), "--summary", "--precision", "exact", input=estimate).stdout
     head, values = summary.splitlines()
-    assert head == "n,mean,rms,median,p95,max,max_line"
+    assert head == "n,mean,rms,median,p95,min,max,std,max_line"
     v = [float(x) for x in values.split(",")]
-    assert v[0] == 500 and v[6] == np.argmax(expected) + 2
-    np.testing.assert_allclose(v[1:6], [expected.mean(), np.sqrt(np.mean(expected ** 2)), np.median(expected),
-                                        np.percentile(expected, 95), expected.max()], rtol=1e-10)
+    assert v[0] == 500 and v[8] == np.argmax(expected) + 2
+    # evo's statistics (evo.core.metrics: np.std, the population's).
+    np.testing.assert_allclose(v[1:8], [expected.mean(), np.sqrt(np.mean(expected ** 2)), np.median(expected),
+                                        np.percentile(expected, 95), expected.min(), expected.max(),
+                                        np.std(expected)], rtol=1e-10)
 
 
 def test_distance_against_needs_the_same_count(tmp_path):

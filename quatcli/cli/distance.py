@@ -11,7 +11,8 @@ from .options import ROTATION, KindList, QuatcliCommand, reference_options, shar
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
-SUMMARY = ["n", "mean", "rms", "median", "p95", "max", "max_line"]
+#: evo's statistics, with the line of the largest (SPEC §12).
+SUMMARY = ["n", "mean", "rms", "median", "p95", "min", "max", "std", "max_line"]
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -24,7 +25,8 @@ Examples:
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @reference_options("Rows: each against the same row of FILE (its ground truth).",
                    "With --match-time: the rows' time column.")
-@click.option("--summary", is_flag=True, help="One row instead: n, mean, rms, median, p95, max, max_line.")
+@click.option("--summary", is_flag=True,
+              help="One row instead: n, mean, rms, median, p95, min, max, std (as evo's), max_line.")
 @click.option("--to", "targets", type=KindList(), default=None,
               help="Also write the relative rotation B·A⁻¹ in these representations.")
 @stream_options
@@ -205,17 +207,14 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
 
 
 def _summary_blocks(angles: np.ndarray, lines: np.ndarray, settings) -> list[Block]:
-    """n, mean, rms, median, p95, max of the angles, and the line of the max."""
-    if len(angles) == 0:
-        values = [0.0] + [np.nan] * 5
-        line = ""
-    else:
-        worst = int(np.argmax(angles))
-        values = [float(len(angles)), float(np.mean(angles)), float(np.sqrt(np.mean(angles ** 2))),
-                  float(np.median(angles)), float(np.percentile(angles, 95)), float(angles[worst])]
-        line = str(int(lines[worst]))
+    """n, mean, rms, median, p95, min, max and std of the angles (std as
+    evo's: the population's), and the line of the max."""
     unit = "" if settings.conv.degrees else "[rad]"
-    names = ["n", *(f"{n}{unit}" for n in SUMMARY[1:6])]
-    if np.isnan(values[1:]).any():  # no rows: no figures, and no NaN written
-        return [Block("text", [*names, "max_line"], [["0", "", "", "", "", "", ""]])]
-    return [Block("summary", names, np.array([values])), Block("text", ["max_line"], [[line]])]
+    names = ["n", *(f"{n}{unit}" for n in SUMMARY[1:-1])]
+    if len(angles) == 0:  # no rows: no figures, and no NaN written
+        return [Block("text", [*names, "max_line"], [["0"] + [""] * (len(names) - 1) + [""]])]
+    worst = int(np.argmax(angles))
+    values = [float(len(angles)), float(np.mean(angles)), float(np.sqrt(np.mean(angles ** 2))),
+              float(np.median(angles)), float(np.percentile(angles, 95)), float(np.min(angles)), float(angles[worst]),
+              float(np.std(angles))]
+    return [Block("summary", names, np.array([values])), Block("text", ["max_line"], [[str(int(lines[worst]))]])]
