@@ -269,3 +269,15 @@ def test_align_with_opposite_vectors_is_half_a_turn():
     q, _, unique = qc.align([[1.0, 2, 3]], [[-2.0, -4, -6]])
     assert not unique and abs(qc.angle(q) - 180) < 1e-12
     np.testing.assert_allclose(qc.rotate_points(q, [1.0, 2, 3]), [-1, -2, -3], atol=1e-12)
+
+
+def test_match_time_with_no_partner_is_an_error_naming_both_spans_and_time_offset_moves_the_rows(tmp_path):
+    # SPEC §12: no pair at all (ns against s, a clock offset) is exit 1 with both files' time ranges.
+    truth = tmp_path / "truth.csv"
+    truth.write_text("t,qw,qx,qy,qz\n1000,1,0,0,0\n2000,0,0,0,1\n")
+    rows = "t,qw,qx,qy,qz\n1,1,0,0,0\n1001,0,0,0,1\n"
+    none = run("distance", "--against", str(truth), "--match-time", "0.1", input="t,qw,qx,qy,qz\n1,1,0,0,0\n2,1,0,0,0\n")
+    assert none.exit_code == 1 and "[1, 2] (s)" in none.stderr and "[1000, 2000]" in none.stderr
+    moved = ok("distance", "--against", str(truth), "--match-time", "0.1", "--time-offset", "999", input=rows).stdout
+    np.testing.assert_allclose(numbers(moved.split("\n", 1)[1]), [[1, 0], [1001, 0]], atol=1e-9)  # 1001 + 999 s: row 3 of truth
+    assert run("distance", "--against", str(truth), "--time-offset", "1", input=rows).exit_code == 2

@@ -25,13 +25,15 @@ Examples:
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @reference_options("Rows: each against the same row of FILE (its ground truth).",
                    "With --match-time: the rows' time column.")
+@click.option("--time-offset", type=float, default=0.0, metavar="S",
+              help="With --match-time: seconds added to the rows' times before they are matched (evo's --t_offset).")
 @click.option("--summary", is_flag=True,
               help="One row instead: n, mean, rms, median, p95, min, max, std (as evo's), max_line.")
 @click.option("--to", "targets", type=KindList(), default=None,
               help="Also write the relative rotation B·A⁻¹ in these representations.")
 @stream_options
 @shared_options
-def distance(rotations, against, match_time, summary, targets, stream, settings):
+def distance(rotations, against, match_time, time_offset, summary, targets, stream, settings):
     """The angle between rotations, in degrees (--radians).
 
     distance A B: the angle of the rotation taking A to B. distance REF with
@@ -44,6 +46,8 @@ def distance(rotations, against, match_time, summary, targets, stream, settings)
     targets = tuple(targets or ())
     if match_time is not None and against is None:
         raise click.UsageError("--match-time pairs rows with --against FILE's by time: give --against")
+    if time_offset and match_time is None:
+        raise click.UsageError("--time-offset moves the rows' times for --match-time: give --match-time")
     literals = [r for r in rotations if r != "-"]
     if against is None and len(literals) == 2 and not wants_stream(literals, StreamOptions()):
         q = read_rotations(literals, settings, reporter)
@@ -66,7 +70,7 @@ def distance(rotations, against, match_time, summary, targets, stream, settings)
             raise click.UsageError("after REF, give files of rows (or pipe rows into stdin)")
     elif literals and not wants_stream(literals, stream):
         raise click.UsageError("with --against FILE, the rows come from stdin or files, not rotation arguments")
-    _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time)
+    _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time, time_offset)
 
 
 def _angle_name(settings) -> str:
@@ -147,7 +151,9 @@ class Reference:
         return pick, np.abs(self.times[pick] - times) <= tol
 
 
-def _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time) -> None:
+def _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time,
+                   time_offset: float = 0.0) -> None:
+    from ..io.schema import TIME_UNITS
     from .streaming import evaluated, open_sources, quats_of
 
     conv = settings.conv
@@ -156,6 +162,7 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
     ref = Reference(against, settings, reporter, timed=timed, time_column=stream.time_column) if against else None
     own = [_angle_name(settings), *representation_names(targets, conv)]
     all_angles, all_lines = [], []
+    seen = {"matched": 0, "low": np.inf, "high": -np.inf, "unit": "s"}  # for the message when nothing pairs
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
@@ -163,8 +170,11 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         if ref is None:
             base = np.broadcast_to(reference, q.shape)
         elif timed:
-            times = values[:, layout.rotation_width]
+            unit = layout.schema.time_unit if layout.schema is not None else "s"
+            times = values[:, layout.rotation_width] + time_offset / TIME_UNITS[unit]
             pick, matched = ref.nearest(times, match_time)
+            seen.update(matched=seen["matched"] + int(matched.sum()), low=min(seen["low"], float(times.min())),
+                        high=max(seen["high"], float(times.max())), unit=unit)
             base = ref.q[pick]
             left_out = ~matched
             notes = notes + [Note(int(i), f"no row of {ref.path} within {match_time:g} of time {float(times[i])!r} "
@@ -194,6 +204,11 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
                 elif result.rows:
                     writer.write(result.blocks)
                 accounting.report_bad(result)
+    if timed and seen["matched"] == 0 and np.isfinite(seen["low"]):
+        span = f"[{ref.times[0]:.17g}, {ref.times[-1]:.17g}]" if len(ref.times) else "(no rows)"
+        raise DataError(f"no row has a partner in {ref.path} within {match_time:g} in time: the rows' times span "
+                        f"[{seen['low']:.17g}, {seen['high']:.17g}] ({seen['unit']}), {ref.path}'s {span}; "
+                        "are they in the same unit and clock? (--time-unit, --time-offset)")
     if ref is not None and not timed:
         extra = ref.left_over()
         if extra:
