@@ -15,6 +15,7 @@ from ..io.numbers import integer_slots
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
+from .euler import Unwrapper
 from .runtime import representation_names
 
 
@@ -106,6 +107,21 @@ def sub_conventions(sub, conv):
     return replace(own, degrees=sub.degrees) if sub.degrees is not None else own
 
 
+def positive_range(raw: np.ndarray, period) -> np.ndarray:
+    """For each column of angles (n, m), whether the input writes it in
+    [0, period) rather than (−½, ½]·period: some value past half a turn,
+    none below 0 (a heading, ArduPilot's yaw)."""
+    return (raw > np.asarray(period) / 2).any(axis=0) & (raw >= 0).all(axis=0)
+
+
+def on_circle(angles: np.ndarray, period, positive: np.ndarray) -> np.ndarray:
+    """Angles wrapped into the range each column uses: [0, period) where
+    ``positive``, (−½, ½]·period elsewhere."""
+    p = np.asarray(period, dtype=np.float64)
+    wrapped = np.where(positive, np.mod(angles, p), -(np.mod(-angles + p / 2, p) - p / 2))
+    return np.where(wrapped == -p / 2, p / 2, wrapped) + 0.0
+
+
 class Extras:
     """The keyframes' other numeric columns by role: angles unwrapped across
     keys (and chunks) and written back in the range the input uses; time
@@ -120,7 +136,7 @@ class Extras:
         self.angles = [i for i, r in enumerate(self.roles) if r == "angle"]
         self.period = np.array([360.0 if (units.get(self.columns[i]) or default) == "deg" else 2 * np.pi
                                 for i in self.angles])
-        self.last: np.ndarray | None = None  # the last key's unwrapped angles
+        self.unwrap = Unwrapper(self.period)  # one path across chunks
         self.positive: np.ndarray | None = None  # per angle: written in [0, period) rather than (−½, ½]
         self.copies = [i for i, r in enumerate(self.roles) if r == "time copy"]
         # Ticks of the copy per tick of the time; a copy whose unit nothing says has the time's.
@@ -137,15 +153,9 @@ class Extras:
         if self.angles and len(extra):
             raw = extra[:, self.angles]
             if self.positive is None:
-                half = self.period / 2
-                self.positive = (raw > half).any(axis=0) & (raw >= 0).all(axis=0)
-            before = raw[:1] if self.last is None else self.last[None]
-            joined = np.concatenate((before, raw))
-            # Unwrapped from the last key before this chunk on: one path across chunks.
-            unwrapped = np.unwrap(joined, axis=0, period=self.period)[1:]
+                self.positive = positive_range(raw, self.period)
             extra = extra.copy()
-            extra[:, self.angles] = unwrapped
-            self.last = unwrapped[-1]
+            extra[:, self.angles] = self.unwrap(raw)
         if self.copies and self.copy_first is None and len(extra):
             self.copy_first, self.first_offset = extra[0, self.copies].copy(), float(offsets[0])
         return extra
@@ -162,9 +172,7 @@ class Extras:
             return numbers
         out = numbers.copy()
         if self.angles:
-            a, p = out[:, self.angles], self.period
-            wrapped = np.where(self.positive, np.mod(a, p), -(np.mod(-a + p / 2, p) - p / 2))
-            out[:, self.angles] = np.where(wrapped == -p / 2, p / 2, wrapped) + 0.0
+            out[:, self.angles] = on_circle(out[:, self.angles], self.period, self.positive)
         if self.copies:
             copies = self.copy_first + self._moved(offsets)
             out[:, self.copies] = np.column_stack([np.round(copies[:, k], d) if d is not None else copies[:, k]

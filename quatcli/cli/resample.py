@@ -26,7 +26,8 @@ from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.kinds import Note
 from ..io.table import Block
-from .keyframe_columns import UNIT_NAMES, Clock, Extras, keyframe_parts, rate_names, sub_conventions, time_text
+from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, positive_range, rate_names,
+                               sub_conventions, time_text)
 from .runtime import DataError, Reporter, representation_blocks
 
 #: The most samples computed and written at once: the grid streams in
@@ -78,7 +79,7 @@ class KeyframeSteps:
                 extras[:, place] = self.conv.frame.points(extras[:, place])
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
         if self.positive is None and len(values):
-            self.positive = [_positive_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
+            self.positive = [_euler_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
                                              self.conv.inp.degrees) for sub in layout.subs]
         for k, sub in enumerate(layout.subs):
             q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=sub_conventions(sub, self.conv),
@@ -88,13 +89,12 @@ class KeyframeSteps:
         return blocks, warnings
 
 
-def _positive_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
+def _euler_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
     """For an Euler group's columns, whether the input writes each in
-    [0, 360) (some value past 180, none below 0); None for other kinds."""
+    [0, 360) (:func:`positive_range`); None for other kinds."""
     if sub.kind != "euler":
         return None
-    half = 180.0 if (sub.degrees if sub.degrees is not None else degrees) else np.pi
-    return (raw > half).any(axis=0) & (raw >= 0).all(axis=0)
+    return positive_range(raw, 360.0 if (sub.degrees if sub.degrees is not None else degrees) else 2 * np.pi)
 
 
 class Keys:
@@ -252,8 +252,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         for sub, own_conv, positive, (q_sub, _) in zip(layout.subs, sub_conv, steps.positive or [], others):
             values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)
             if positive is not None and positive.any():
-                period = 360.0 if own_conv.degrees else 2 * np.pi
-                values = np.where(positive, np.mod(values, period), values) + 0.0
+                values = on_circle(values, 360.0 if own_conv.degrees else 2 * np.pi, positive)
             # Each column in its own place, under its own name (SPEC §11).
             out += [Block("group", [names[c]], values[:, j:j + 1], anchor=c) for j, c in enumerate(sub.rotation_columns)]
         if text_names:

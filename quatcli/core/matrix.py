@@ -96,10 +96,11 @@ def matrix_defects(R: ArrayLike) -> tuple[FloatArray, FloatArray]:
     return out[:, 0].reshape(R.shape[:-2]), out[:, 1].reshape(R.shape[:-2])
 
 
-def check_matrix(R: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE) -> None:
+def check_matrix(R: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE) -> FloatArray:
     """Raise :class:`InvalidRotationError` naming every matrix that is not a
     rotation: NaN or infinity, ‖RᵀR − I‖_F > ``tol``, or det < 0 (a
-    reflection), with the measured figure.
+    reflection), with the measured figure. Returns each matrix's ‖RᵀR − I‖_F
+    (flattened over the leading axes), for callers that repair what rounding left.
 
     >>> check_matrix(np.diag([1.0, 1.0, -1.0]))
     Traceback (most recent call last):
@@ -120,6 +121,7 @@ def check_matrix(R: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE) -> None:
             return f"a rotation matrix needs ‖RᵀR − I‖ ≤ {tol:g}, found {err[i]:.3g}"
 
         raise InvalidRotationError.where(bad, describe)
+    return err
 
 
 def _shepperd_kernel(r: FloatArray, out: FloatArray) -> None:

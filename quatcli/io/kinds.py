@@ -19,7 +19,6 @@ from ..core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, q
 from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
-    matrix_defects,
     nearest_rotation,
     polar_rotation,
     quat_from_matrix,
@@ -251,14 +250,13 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
                          for i in np.flatnonzero(moved_by > REPAIR_WARNING)]
             R = repaired
         try:
-            check_matrix(R)
+            defect = check_matrix(R)
         except InvalidRotationError as exc:
             exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
                            for r in exc.reasons]
             raise
         # A matrix that passes is read as its nearest rotation (SPEC §12: as evo
         # and scipy read KITTI's float32 rows); exact ones are left as they are.
-        defect = matrix_defects(R)[0]
         off = np.flatnonzero(defect > 4e-16)
         if len(off):
             R = R.copy()
