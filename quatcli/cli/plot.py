@@ -120,6 +120,7 @@ class Rows:
         width = 4 + 1 + (3 if stream.wants_translation else 0)
         self.spool = Spool(width)
         self.count, self.x0 = 0, None
+        self.x_range = (np.inf, -np.inf)  # of the x written, for the pixel columns' bins
 
         def step(layout, values):
             q, notes = quats_of(layout, values, settings.conv)
@@ -146,6 +147,7 @@ class Rows:
                 block = block.copy()
                 block[:, 4] = np.arange(self.count, self.count + len(block)) + 1.0
             self.count += len(block)
+            self.x_range = (min(self.x_range[0], float(block[:, 4].min())), max(self.x_range[1], float(block[:, 4].max())))
             self.spool.write(block)
         if not self.count:
             raise DataError("no rows to plot")
@@ -240,20 +242,13 @@ def reduced(values, rows: Rows, width: int) -> tuple[FloatArray, FloatArray]:
     if rows.count <= 2 * width:
         parts = list(values)
         return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
-    x0, x1 = _x_range(rows)
+    x0, x1 = rows.x_range
     bins = None
     for x, y in values:
         if bins is None:
             bins = MinMaxBins(x0, x1, width=width, series=y.shape[1])
         bins.add(x, y)
     return bins.polyline()
-
-
-def _x_range(rows: Rows) -> tuple[float, float]:
-    low, high = np.inf, -np.inf
-    for block in rows.blocks():
-        low, high = min(low, float(block[:, 4].min())), max(high, float(block[:, 4].max()))
-    return low, high
 
 
 def _triad_figure(Figure, settings, reporter, stream, every, width, name):
