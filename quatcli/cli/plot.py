@@ -137,17 +137,16 @@ class Rows:
             return [Block("rows", [], np.hstack(cols))], notes
 
         for block in rows_of(settings, reporter, stream, "rotation", step, "rows"):
-            t = block[:, 4]
+            block = block.copy()
             if self.timed:
                 if self.x0 is None:
-                    self.x0 = float(t[0])
-                block = block.copy()
-                block[:, 4] = (t - self.x0) * TIME_UNITS[self.time_unit]
+                    self.x0 = float(block[0, 4])
+                block[:, 4] = (block[:, 4] - self.x0) * TIME_UNITS[self.time_unit]
             else:
-                block = block.copy()
                 block[:, 4] = np.arange(self.count, self.count + len(block)) + 1.0
+            x = block[:, 4]
             self.count += len(block)
-            self.x_range = (min(self.x_range[0], float(block[:, 4].min())), max(self.x_range[1], float(block[:, 4].max())))
+            self.x_range = (min(self.x_range[0], float(x.min())), max(self.x_range[1], float(x.max())))
             self.spool.write(block)
         if not self.count:
             raise DataError("no rows to plot")
