@@ -17,6 +17,7 @@ import numpy as np
 
 from .numbers import integer_slots
 from .rows import TextSlots
+from .schema import TIME_UNITS
 from .table import Block
 
 
@@ -30,6 +31,8 @@ class Trajectory:
     kind: str
     order: tuple[str, ...]
     timed: bool
+    #: The unit its stamps are written in.
+    time_unit: str = "s"
 
 
 TUM = Trajectory("tum", ("timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"), " ", "# ", "quat",
@@ -37,7 +40,7 @@ TUM = Trajectory("tum", ("timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"),
 KITTI = Trajectory("kitti", tuple(f"r{i}{j}" if j < 4 else "" for i in (1, 2, 3) for j in (1, 2, 3, 4)), " ", None,
                    "pose", (), False)
 EUROC = Trajectory("euroc", ("timestamp", "p_RS_R_x [m]", "p_RS_R_y [m]", "p_RS_R_z [m]", "q_RS_w []", "q_RS_x []",
-                             "q_RS_y []", "q_RS_z []"), ",", "#", "quat", ("qw", "qx", "qy", "qz"), True)
+                             "q_RS_y []", "q_RS_z []"), ",", "#", "quat", ("qw", "qx", "qy", "qz"), True, "ns")
 TRAJECTORIES = {t.name: t for t in (TUM, KITTI, EUROC)}
 #: The names a format's files are read with when their own header is not
 #: to be trusted (``--in-format``): KITTI's are found by count.
@@ -78,21 +81,17 @@ class Picker:
         return out
 
     def _time(self, blocks: list[Block]) -> Block:
+        """The time in the format's own unit (TUM seconds, EuRoC ns), converted
+        from the digits as written, exactly: 1305031098.6659 s is
+        1305031098665900000 ns, and 1403715524907143168 ns 1403715524.907143168 s."""
         block = _column(blocks, self.time)
-        if self.trajectory.name == "tum" and self.time_unit != "s":
-            # TUM stamps seconds: ns (or ms, µs) become decimals, exactly.
-            digits = {"ms": 3, "us": 6, "ns": 9}[self.time_unit]
-            texts = [r[0] for r in block.values] if block.kind == "text" else [repr(float(v)) for v in block.values[:, 0]]
-            return Block("text", [self.time], [[_shifted(text, digits)] for text in texts])
-        if self.trajectory.name != "euroc" or self.time_unit == "ns":
+        if self.time_unit == self.trajectory.time_unit:
             return block
-        # EuRoC stamps ns: seconds (or ms, µs) become integers, exactly where
-        # they are written out (1305031098.6659 s is 1305031098665900000 ns).
-        digits = {"s": 9, "ms": 6, "us": 3}[self.time_unit]
-        if block.kind == "text":
-            stamps = np.array([_ticks(r[0], digits) for r in block.values], dtype=np.int64)
-        else:
-            stamps = np.array([_ticks(repr(float(v)), digits) for v in block.values[:, 0]], dtype=np.int64)
+        texts = [r[0] for r in block.values] if block.kind == "text" else [repr(float(v)) for v in block.values[:, 0]]
+        shift = round(np.log10(TIME_UNITS[self.time_unit] / TIME_UNITS[self.trajectory.time_unit]))
+        if shift < 0:
+            return Block("text", [self.time], [[_shifted(text, -shift)] for text in texts])
+        stamps = np.array([_ticks(text, shift) for text in texts], dtype=np.int64)
         return Block("text", [self.time], TextSlots([integer_slots(stamps)]))
 
 
