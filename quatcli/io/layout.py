@@ -185,13 +185,17 @@ def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation:
 def _read_extra(layout: Layout, extra: str, time_column: str | None) -> None:
     """One more value column after the rotation's (see :func:`make_layout`);
     ``"time?"``: the time the schema found, if any (a picture's x axis)."""
+    # The schema's time (which --time-column decides when given) is the one
+    # every command reads: the same column slerp samples and plot draws against.
+    schema = layout.schema
+    found = schema.time if schema is not None and schema.time not in layout.value_columns else None
     if extra == "time?":
-        schema = layout.schema
-        if time_column is None and (schema is None or schema.time is None or schema.time in layout.value_columns):
+        if found is None and time_column is None:
             return
         extra = "time"
     if extra == "time":
-        column = find_time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
+        column = found if found is not None else \
+            find_time_column(layout.header, layout.n_fields, layout.value_columns, time_column)
     else:
         column = resolve_columns(extra, layout.header, layout.n_fields, "--weights")[0]
     if column in layout.value_columns:
