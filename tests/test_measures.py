@@ -277,7 +277,7 @@ def test_match_time_with_no_partner_is_an_error_naming_both_spans_and_time_offse
     truth.write_text("t,qw,qx,qy,qz\n1000,1,0,0,0\n2000,0,0,0,1\n")
     rows = "t,qw,qx,qy,qz\n1,1,0,0,0\n1001,0,0,0,1\n"
     none = run("distance", "--against", str(truth), "--match-time", "0.1", input="t,qw,qx,qy,qz\n1,1,0,0,0\n2,1,0,0,0\n")
-    assert none.exit_code == 1 and "[1, 2] (s)" in none.stderr and "[1000, 2000]" in none.stderr
+    assert none.exit_code == 1 and "[1, 2] s (read in s)" in none.stderr and "[1000, 2000] s" in none.stderr
     moved = ok("distance", "--against", str(truth), "--match-time", "0.1", "--time-offset", "999", input=rows).stdout
     np.testing.assert_allclose(numbers(moved.split("\n", 1)[1]), [[1, 0], [1001, 0]], atol=1e-9)  # 1001 + 999 s: row 3 of truth
     assert run("distance", "--against", str(truth), "--time-offset", "1", input=rows).exit_code == 2

@@ -1,53 +1,89 @@
+"""quatcli distance: the angle between rotations, row by row or against a
+reference file, paired by time and over intervals as evo pairs them."""
+
 from contextlib import closing
 from dataclasses import replace
 
 import click
 import numpy as np
 
-from ..io.kinds import Note
 from ..core.quaternion import hamilton, unit_distance
+from ..io.literal import INPUT_KINDS
 from ..io.table import Block
+from .keyframe_columns import parse_duration
+from .evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
 from .options import ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
 #: evo's statistics, with the line of the largest (SPEC §12).
 SUMMARY = ["n", "mean", "rms", "median", "p95", "min", "max", "std", "max_line"]
+IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "json", "csv")
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
 Examples:
   quatcli distance aa:0,0,1,90 e:ZYX:80,0,0
-  quatcli distance identity < attitude.csv
-  quatcli distance --against truth.csv < estimate.csv --summary
-  quatcli distance --against truth.txt --match-time 0.005 < estimate.txt
+  quatcli distance identity < examples/attitude.csv
+  quatcli distance --against examples/truth.csv --summary < examples/estimate.csv
+  quatcli distance --against truth.tum --match-time 10ms --summary < estimate.tum    # evo_ape … -r angle_deg
+  quatcli distance --against truth.tum --match-time 10ms --delta 1 --summary < estimate.tum   # evo_rpe … --delta 1
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
-@reference_options("Rows: each against the same row of FILE (its ground truth).",
+@reference_options("Rows: each against the same row of FILE (its ground truth), FILE read by its own header.",
                    "With --match-time: the rows' time column.")
+@click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
+@click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
+              help="Kind of FILE's bare numbers (as --from).")
+@click.option("--against-in-format", type=click.Choice(IN_FORMATS),
+              help="Read FILE as this format whatever its header (as --in-format).")
 @click.option("--time-offset", type=float, default=0.0, metavar="S",
               help="With --match-time: seconds added to the rows' times before they are matched (evo's --t_offset).")
+@click.option("--delta", type=click.IntRange(min=1), metavar="N",
+              help="The relative error instead (evo_rpe --delta N --delta_unit f): the angle of "
+                   "(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j) over pairs N rows apart: (0,N), (N,2N), …")
+@click.option("--delta-time", metavar="T",
+              help="As --delta, over pairs T apart in time (seconds, or 20ms): j is the first row at or after "
+                   "t_i + T of the reference's times.")
+@click.option("--all-pairs", is_flag=True, help="With --delta/--delta-time: a pair from every row (evo's --all_pairs).")
 @click.option("--summary", is_flag=True,
               help="One row instead: n, mean, rms, median, p95, min, max, std (as evo's), max_line.")
 @click.option("--to", "targets", type=KindList(), default=None,
-              help="Also write the relative rotation B·A⁻¹ in these representations.")
+              help="Also write the relative rotation (B·A⁻¹; with --delta evo's error (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)) "
+                   "in these representations.")
 @stream_options
 @shared_options
-def distance(rotations, against, match_time, time_offset, summary, targets, stream, settings):
+def distance(rotations, against, match_time, against_columns, against_from, against_in_format, time_offset, delta,
+             delta_time, all_pairs, summary, targets, stream, settings):
     """The angle between rotations, in degrees (--radians).
 
     distance A B: the angle of the rotation taking A to B. distance REF with
     rows: each row against REF. --against FILE: row k against row k of FILE,
-    or with --match-time TOL against the row of FILE nearest in time (rows
-    with no partner are reported and counted). --to adds the relative
-    rotation B·A⁻¹ (row, or B, times the inverse of the reference).
+    or with --match-time TOL paired by time as evo_ape pairs them: each row
+    of the file with fewer rows with the nearest in time of the other, if
+    within TOL (rows with no partner are reported and counted). --delta N:
+    the relative error of evo_rpe. --to adds the relative rotation.
     """
     reporter = Reporter(settings)
     targets = tuple(targets or ())
-    if match_time is not None and against is None:
-        raise click.UsageError("--match-time pairs rows with --against FILE's by time: give --against")
+    pairing = Pairing(match_time, time_offset, delta, delta_time, all_pairs)
+    reading = Reading(against_columns, against_from, against_in_format)
+    if against is None:
+        given = [name for name, value in (("--match-time", match_time), ("--delta", delta),
+                                          ("--delta-time", delta_time), ("--against-columns", against_columns),
+                                          ("--against-from", against_from),
+                                          ("--against-in-format", against_in_format)) if value is not None]
+        if given:
+            raise click.UsageError(f"{given[0]} is about rows against --against FILE's: give --against")
     if time_offset and match_time is None:
         raise click.UsageError("--time-offset moves the rows' times for --match-time: give --match-time")
+    for option, text in (("--match-time", match_time), ("--delta-time", delta_time)):
+        if text is not None:  # checked before any file is read
+            parse_duration(text, "s", option, zero=option == "--match-time")
+    if delta is not None and delta_time is not None:
+        raise click.UsageError("give --delta N (rows) or --delta-time T (time), not both")
+    if all_pairs and delta is None and delta_time is None:
+        raise click.UsageError("--all-pairs chooses the pairs of --delta or --delta-time: give one")
     literals = [r for r in rotations if r != "-"]
     if against is None and len(literals) == 2 and not wants_stream(literals, StreamOptions()):
         q = read_rotations(literals, settings, reporter)
@@ -70,7 +106,10 @@ def distance(rotations, against, match_time, time_offset, summary, targets, stre
             raise click.UsageError("after REF, give files of rows (or pipe rows into stdin)")
     elif literals and not wants_stream(literals, stream):
         raise click.UsageError("with --against FILE, the rows come from stdin or files, not rotation arguments")
-    _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time, time_offset)
+    if against is not None and pairing.whole:
+        _evaluate_rows(settings, reporter, stream, targets, summary, against, pairing, reading)
+    else:
+        _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading)
 
 
 def _angle_name(settings) -> str:
@@ -87,108 +126,24 @@ def _relative(q: np.ndarray, reference: np.ndarray) -> np.ndarray:
     return hamilton(q, reference * np.array([1.0, -1.0, -1.0, -1.0]))
 
 
-class Reference:
-    """--against FILE's rotations, in file order (row by row), or all of
-    them sorted by time (--match-time). A bad row in FILE is an error: the
-    reference must be sound."""
-
-    def __init__(self, path: str, settings, reporter, *, timed: bool, time_column: str | None):
-        from .streaming import evaluated, open_sources, quats_of
-
-        options = StreamOptions(on_error="fail", extra_time=timed, time_column=time_column, sources=[path])
-        self.path = path
-        self.blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (lines, quats, times)
-
-        def step(layout, values):
-            q, notes = quats_of(layout, values, settings.conv)
-            times = values[:, -1:] if timed else np.zeros((len(q), 1))
-            return [Block("quat", [], q), Block("time", [], times)], notes
-
-        self._sources = closing(open_sources(settings, reporter, options, "rotation", lambda _: [], writes_rows=False))
-        self._iter = self._read(evaluated, step, settings)
-        if timed:
-            parts = list(self._iter)
-            lines = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, dtype=np.int64)
-            q = np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, 4))
-            times = np.concatenate([p[2] for p in parts]) if parts else np.zeros(0)
-            order = np.argsort(times, kind="stable")
-            self.lines, self.q, self.times = lines[order], q[order], times[order]
-        self._buffer = (np.zeros(0, dtype=np.int64), np.zeros((0, 4)))
-
-    def _read(self, evaluated, step, settings):
-        with self._sources as sources:
-            for reader, layout, _, accounting in sources:
-                for result in evaluated(reader, layout, accounting, step, settings, on_error="fail"):
-                    if result.bad:
-                        line, message = result.bad[0]
-                        raise DataError(f"{self.path}: line {line}: {message} (--against needs every row sound)")
-                    if result.rows:
-                        by_kind = {b.kind: b.values for b in result.blocks}
-                        yield result.lines, by_kind["quat"], by_kind["time"][:, 0]
-
-    def take(self, n: int) -> np.ndarray:
-        """The next ``n`` rotations of FILE (row by row); fewer rows is an error."""
-        lines, q = self._buffer
-        while len(q) < n:
-            part = next(self._iter, None)
-            if part is None:
-                raise DataError(f"--against {self.path} has fewer rows than the input: its last row is line "
-                                f"{int(lines[-1]) if len(lines) else 0}, the input has more")
-            lines, q = np.concatenate((lines, part[0])), np.concatenate((q, part[1]))
-        self._buffer = (lines[n:], q[n:])
-        return q[:n]
-
-    def left_over(self) -> int:
-        return len(self._buffer[1]) + sum(len(p[1]) for p in self._iter)
-
-    def nearest(self, times: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
-        """(index of the nearest row of FILE in time, whether within tol)."""
-        if len(self.times) == 0:
-            return np.zeros(len(times), dtype=np.int64), np.zeros(len(times), dtype=bool)
-        right = np.clip(np.searchsorted(self.times, times), 0, len(self.times) - 1)
-        left = np.clip(right - 1, 0, len(self.times) - 1)
-        pick = np.where(np.abs(self.times[left] - times) <= np.abs(self.times[right] - times), left, right)
-        return pick, np.abs(self.times[pick] - times) <= tol
-
-
-def _distance_rows(settings, reporter, stream, targets, summary, reference, against, match_time,
-                   time_offset: float = 0.0) -> None:
-    from ..io.schema import TIME_UNITS
+def _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading: Reading) -> None:
+    """Rows streamed: each against REF, or against the same row of FILE."""
     from .streaming import evaluated, open_sources, quats_of
 
     conv = settings.conv
-    timed = match_time is not None
-    stream.extra_time = timed
-    ref = Reference(against, settings, reporter, timed=timed, time_column=stream.time_column) if against else None
+    ref = Reference(against, settings, reporter, timed=False, time_column=None, reading=reading) if against else None
     own = [_angle_name(settings), *representation_names(targets, conv)]
     all_angles, all_lines = [], []
-    seen = {"matched": 0, "low": np.inf, "high": -np.inf, "unit": "s"}  # for the message when nothing pairs
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
-        left_out = None
-        if ref is None:
-            base = np.broadcast_to(reference, q.shape)
-        elif timed:
-            unit = layout.schema.time_unit if layout.schema is not None else "s"
-            times = values[:, layout.rotation_width] + time_offset / TIME_UNITS[unit]
-            pick, matched = ref.nearest(times, match_time)
-            seen.update(matched=seen["matched"] + int(matched.sum()), low=min(seen["low"], float(times.min())),
-                        high=max(seen["high"], float(times.max())), unit=unit)
-            base = ref.q[pick]
-            left_out = ~matched
-            notes = notes + [Note(int(i), f"no row of {ref.path} within {match_time:g} of time {float(times[i])!r} "
-                                           "(row left out)", "rows had no partner in time, left out")
-                             for i in np.flatnonzero(left_out)]
-        else:
-            base = values[:, -4:]
+        base = np.broadcast_to(reference, q.shape) if ref is None else values[:, -4:]
         angles = _angles(base, q, settings)
-        blocks = [Block("angle", [own[0]], angles[:, None])]
         rel, more = representation_blocks(_relative(q, base), targets, conv)
-        return ([*blocks, *rel], notes + more, left_out) if left_out is not None else ([*blocks, *rel], notes + more)
+        return [Block("angle", [own[0]], angles[:, None]), *rel], notes + more
 
     def pair(chunk):
-        if ref is not None and not timed:
+        if ref is not None:
             # Row k against row k of FILE, bad rows included: the pairing is by position.
             chunk.values = np.hstack((chunk.values, ref.take(len(chunk.lines))))
 
@@ -204,12 +159,7 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
                 elif result.rows:
                     writer.write(result.blocks)
                 accounting.report_bad(result)
-    if timed and seen["matched"] == 0 and np.isfinite(seen["low"]):
-        span = f"[{ref.times[0]:.17g}, {ref.times[-1]:.17g}]" if len(ref.times) else "(no rows)"
-        raise DataError(f"no row has a partner in {ref.path} within {match_time:g} in time: the rows' times span "
-                        f"[{seen['low']:.17g}, {seen['high']:.17g}] ({seen['unit']}), {ref.path}'s {span}; "
-                        "are they in the same unit and clock? (--time-unit, --time-offset)")
-    if ref is not None and not timed:
+    if ref is not None:
         extra = ref.left_over()
         if extra:
             raise DataError(f"--against {ref.path} has {extra:,} more row{'s' if extra != 1 else ''} than the input")
@@ -219,6 +169,73 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         emit(_summary_blocks(angles, lines, settings), replace(settings, header=True))
     if accounting is not None:
         accounting.finish()
+
+
+def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairing: Pairing, reading: Reading) -> None:
+    """Rows read whole, then paired with FILE's as evo pairs them (by time,
+    or by position), and measured: the angle of each pair, or with a delta
+    the relative error. Each written row is the input row of the pair (the
+    row ending the interval, with a delta), its columns passed through."""
+    from ..io.schema import TIME_UNITS
+    from .streaming import evaluated, open_sources, quats_of
+
+    conv = settings.conv
+    stream.extra_time = pairing.timed
+    ref = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column, reading=reading)
+    own = [_angle_name(settings), *representation_names(targets, conv)]
+    units = []
+
+    def step(layout, values):
+        q, notes = quats_of(layout, values, conv)
+        if pairing.timed:
+            units.append(layout.schema.time_unit if layout.schema is not None else "s")
+            seconds = values[:, layout.rotation_width] * TIME_UNITS[units[-1]]
+        else:
+            seconds = np.zeros(len(q))
+        # The angle's place, and the rotation and time the pairing needs (not written).
+        return [Block("angle", [own[0]], np.zeros((len(q), 1))), Block("pair-quat", [], q),
+                Block("pair-time", [], seconds[:, None])], notes
+
+    results, failed, accounting = [], None, None
+    with closing(open_sources(settings, reporter, stream, "rotation", lambda layout: own,
+                              writes_rows=not summary)) as sources:
+        writer = None
+        for reader, layout, writer, accounting in sources:
+            for result in evaluated(reader, layout, accounting, step, settings):
+                results.append(result)
+                if result.bad and accounting.on_error == "fail":
+                    failed = result  # pair and write the good rows before it, then stop
+                    break
+                accounting.report_bad(result)
+            if failed is not None:
+                break
+        if accounting is None:
+            return
+        blocks = joined(results)
+        kinds_at = {b.kind: i for i, b in enumerate(blocks)}
+        rows = Rows(blocks, blocks[kinds_at["pair-quat"]].values if blocks else np.zeros((0, 4)),
+                    blocks[kinds_at["pair-time"]].values[:, 0] if blocks else np.zeros(0),
+                    np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64),
+                    units[0] if units else "s")
+        found = evaluate(rows, ref, pairing)
+        report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
+        angles = np.rad2deg(found.angles) if conv.degrees else found.angles
+        if summary:
+            emit(_summary_blocks(angles, rows.lines[found.rows], settings), replace(settings, header=True))
+        elif blocks:
+            rel, notes = representation_blocks(found.relative, targets, conv)
+            for note in notes:
+                reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
+            out = []
+            for block in taken(blocks, found.rows):
+                if block.kind == "angle":
+                    out += [replace(block, values=angles[:, None]), *rel]
+                elif not block.kind.startswith("pair-"):
+                    out.append(block)
+            writer.write(out)
+    if failed is not None:
+        accounting.report_bad(failed)
+    accounting.finish()
 
 
 def _summary_blocks(angles: np.ndarray, lines: np.ndarray, settings) -> list[Block]:

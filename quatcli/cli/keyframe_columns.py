@@ -33,16 +33,22 @@ def time_text(t: float) -> str:
 def parse_step(text: str | None, unit: str) -> float | None:
     """--step's value in ticks of the time column: a bare number is in its
     unit, one with a suffix (``20ms``) in that unit."""
-    if text is None:
-        return None
+    return None if text is None else parse_duration(text, unit, "--step")
+
+
+def parse_duration(text: str, unit: str, option: str, *, zero: bool = False) -> float:
+    """A time given on the command line (--step, --match-time, --delta-time)
+    in ``unit``: a bare number is already in it, one with a suffix (``20ms``,
+    ``0.5s``) in the suffix's unit. Above 0, or from 0 with ``zero``."""
     m = _STEP.match(text)
     try:
         value = float(m.group(1)) if m else float("nan")
     except ValueError:
         value = float("nan")
-    if not m or not np.isfinite(value) or value <= 0:
-        raise click.BadParameter(f"expected a positive time step, optionally with a unit (20ms, 0.5s), found {text!r}",
-                                 param_hint="--step")
+    if not m or not np.isfinite(value) or value < 0 or (value == 0 and not zero):
+        raise click.BadParameter(f"expected a {'' if zero else 'positive '}time"
+                                 f"{' from 0' if zero else ''}, optionally with a unit (20ms, 0.5s), found {text!r}",
+                                 param_hint=option)
     given = {"µs": "us", "μs": "us"}.get(m.group(2), m.group(2))
     return value if given is None else value * TIME_UNITS[given] / TIME_UNITS[unit]
 

@@ -303,8 +303,9 @@ def reference_options(against_help: str, time_help: str):
         for option in reversed((
                 click.option("--against", metavar="FILE", type=click.Path(exists=True, dir_okay=False),
                              help=against_help),
-                click.option("--match-time", type=click.FloatRange(min=0), metavar="TOL",
-                             help="With --against: each row against the row of FILE nearest in time, within TOL."),
+                click.option("--match-time", metavar="TOL",
+                             help="With --against: rows paired with FILE's by time, within TOL (in the rows' time "
+                                  "unit, or with a unit: 10ms); times in different units are matched in seconds."),
                 click.option("--time-column", metavar="NAME|INDEX", help=time_help))):
             func = option(func)
         return func

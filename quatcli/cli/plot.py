@@ -194,9 +194,10 @@ def _series_values(rows: Rows, series, conv, against, match_time, time_column, s
     """Each spooled block's (x, y), y the series asked for."""
     reference = None
     if against is not None:
-        from .distance import Reference
+        from .evaluation import Pairing, Reference, tolerance_seconds
 
         reference = Reference(against, settings, reporter, timed=match_time is not None, time_column=time_column)
+        tolerance = tolerance_seconds(Pairing(match_time), rows.time_unit) if match_time is not None else None
     hemisphere = Hemisphere()
     unwrap = None
     if series == "euler":
@@ -212,8 +213,8 @@ def _series_values(rows: Rows, series, conv, against, match_time, time_column, s
                 ref = reference.take(len(q))
                 y = unit_distance(ref, q)[:, None]
             else:
-                seconds = x / TIME_UNITS[rows.time_unit] + (rows.x0 or 0)
-                pick, ok = reference.nearest(seconds, match_time)
+                seconds = x + (rows.x0 or 0) * TIME_UNITS[rows.time_unit]
+                pick, ok = reference.nearest(seconds, tolerance)
                 y = np.where(ok, unit_distance(reference.q[pick], q), np.nan)[:, None]
                 unmatched += int((~ok).sum())
             y = np.rad2deg(y) if conv.degrees else y
@@ -232,7 +233,7 @@ def _series_values(rows: Rows, series, conv, against, match_time, time_column, s
         yield x, y
     if unmatched:
         reporter.warn(f"{unmatched:,} row{'s' if unmatched != 1 else ''} had no row of {against} within "
-                      f"{match_time:g} in time: not drawn")
+                      f"{match_time} in time: not drawn")
 
 
 def reduced(values, rows: Rows, width: int) -> tuple[FloatArray, FloatArray]:

@@ -87,6 +87,16 @@ class TextSlots:
     def select(self, start: int, stop: int) -> TextSlots:
         return TextSlots(self.columns[start:stop])
 
+    @staticmethod
+    def joined(parts: list[TextSlots]) -> TextSlots:
+        """The rows of several, one after another (each column as wide as
+        its widest cell)."""
+        columns = []
+        for cells in zip(*(p.columns for p in parts)):
+            width = max(c.shape[1] for c in cells)
+            columns.append(np.concatenate([np.pad(c, ((0, 0), (0, width - c.shape[1]))) for c in cells]))
+        return TextSlots(columns)
+
 
 def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
     """Split and parse data lines. A row with the wrong number of fields or

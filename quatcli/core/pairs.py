@@ -1,0 +1,145 @@
+"""Pairs of two trajectories' rows, and the errors between them, as evo
+computes them (SPEC §12, evo 1.38): its association of stamps
+(``evo.core.sync.associate_trajectories``), its pairs of frames for the
+relative error (``evo.core.filters.filter_pairs_by_index``) and its angle of
+``(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j)`` (``evo.core.metrics.RPE``).
+
+Stamps are floats in one unit (seconds, as evo's); quaternions are unit
+(w, x, y, z), unchecked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .quaternion import FloatArray, hamilton, unit_distance
+
+IndexArray = NDArray[np.int64]
+_CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def nearest_in_time(stamps: FloatArray, targets: FloatArray) -> tuple[IndexArray, FloatArray]:
+    """For each target, the index into ``stamps`` of the stamp nearest it
+    and its distance, picked as evo's ``matching_time_indices`` (1.38)
+    picks it: on ascending stamps by binary search, a tie going to the
+    earlier stamp and, among equal stamps, to the last of them; on stamps
+    out of order, as ``np.argmin(|stamps − target|)`` (the first in file
+    order), in O((N + M) log N) either way."""
+    stamps = np.asarray(stamps, dtype=np.float64)
+    targets = np.asarray(targets, dtype=np.float64)
+    n = len(stamps)
+    if n == 0:
+        return np.zeros(len(targets), dtype=np.int64), np.full(len(targets), np.inf)
+    ascending = bool(np.all(np.diff(stamps) >= 0))
+    order = np.arange(n) if ascending else np.argsort(stamps, kind="stable")
+    ordered = stamps[order]
+    above = np.minimum(np.searchsorted(ordered, targets, side="right"), n - 1)  # the first stamp past it
+    below = np.maximum(above - 1, 0)
+    if not ascending:  # argmin's pick among equal stamps: the first in file order, first when sorted stably
+        below = np.searchsorted(ordered, ordered[below], side="left")
+        above = np.searchsorted(ordered, ordered[above], side="left")
+    candidates = np.stack((order[below], order[above]))
+    distances = np.abs(stamps[candidates] - targets)
+    if ascending:  # the earlier at a tie
+        pick = np.where(distances[0] <= distances[1], 0, 1)
+    else:  # at a tie, the one earlier in the file, as argmin does
+        pick = np.where((distances[0] < distances[1])
+                        | ((distances[0] == distances[1]) & (candidates[0] <= candidates[1])), 0, 1)
+    columns = np.arange(len(targets))
+    return candidates[pick, columns], distances[pick, columns]
+
+
+def associate(reference: FloatArray, estimate: FloatArray, max_diff: float,
+              offset: float = 0.0) -> tuple[IndexArray, IndexArray]:
+    """The rows of two trajectories paired by time, as evo's
+    ``associate_trajectories(reference, estimate, max_diff=…, offset_2=…)``:
+    each row of the one with fewer rows (the estimate when they are as
+    long) with the row of the other nearest in time, kept if within
+    ``max_diff``; ``offset`` is added to the estimate's stamps. Returns the
+    reference's and the estimate's indices, in the shorter one's order (a
+    row of the longer may come twice)."""
+    reference = np.asarray(reference, dtype=np.float64)
+    estimate = np.asarray(estimate, dtype=np.float64)
+    if len(estimate) > len(reference):
+        # evo adds the offset to the longer one's stamps: +offset to the estimate's.
+        short, long = _matching_time_indices(reference, estimate + offset, max_diff)
+        return short, long
+    short, long = _matching_time_indices(estimate, reference - offset, max_diff)
+    return long, short
+
+
+def _matching_time_indices(short: FloatArray, long: FloatArray, max_diff: float) -> tuple[IndexArray, IndexArray]:
+    """evo's ``matching_time_indices``, vectorised, with its very
+    comparisons (so a stamp on the edge of ``max_diff`` goes as it goes in
+    evo): on ascending stamps its binary search, else its argmin."""
+    n = len(long)
+    if n == 0 or len(short) == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    if not np.all(np.diff(long) >= 0):
+        index, distance = nearest_in_time(long, short)
+        keep = distance <= max_diff
+        return np.flatnonzero(keep), index[keep]
+    after = np.minimum(np.searchsorted(long, short, side="right"), n - 1)
+    upper = long[after] - short  # negative past the last stamp: the last is then taken
+    lower = np.where(after > 0, short - long[np.maximum(after - 1, 0)], np.inf)
+    in_range = (short >= long[0] - max_diff) & (short <= long[-1] + max_diff)
+    take_upper = (upper <= max_diff) & (upper < lower)
+    take_lower = ~take_upper & (lower <= max_diff) & (lower <= upper)
+    keep = in_range & (take_upper | take_lower)
+    best = np.where(take_upper, after, after - 1)
+    return np.flatnonzero(keep), best[keep].astype(np.int64)
+
+
+def frame_pairs(n: int, delta: int, *, all_pairs: bool = False) -> tuple[IndexArray, IndexArray]:
+    """(i, j) of rows ``delta`` apart among ``n``: consecutive pairs (0, Δ),
+    (Δ, 2Δ), … as ``evo_rpe --delta Δ --delta_unit f`` takes them, or with
+    ``all_pairs`` every (i, i + Δ) (its ``--all_pairs``)."""
+    if delta < 1:
+        raise ValueError(f"a delta of frames is a whole number from 1, not {delta}")
+    starts = np.arange(0, n - delta) if all_pairs else np.arange(0, n, delta)[:-1]
+    return starts, starts + delta
+
+
+def time_pairs(stamps: FloatArray, interval: float, *, all_pairs: bool = False) -> tuple[IndexArray, IndexArray]:
+    """(i, j) of rows ``interval`` apart in time (stamps ascending): j is the
+    first row at or after ``stamps[i] + interval``. Consecutive pairs start
+    each at the last one's end, as :func:`frame_pairs` does; ``all_pairs``
+    starts one at every row that has an end."""
+    stamps = np.asarray(stamps, dtype=np.float64)
+    if not interval > 0:
+        raise ValueError(f"a time between the poses of a pair is above 0, not {interval}")
+    ends = np.searchsorted(stamps, stamps + interval, side="left")
+    if all_pairs:
+        starts = np.flatnonzero(ends < len(stamps))
+        return starts, ends[starts]
+    starts = _orbit(ends, 0)
+    return starts[:-1], starts[1:]
+
+
+def _orbit(step: IndexArray, start: int) -> IndexArray:
+    """start, step[start], step[step[start]], … while below len(step), by
+    doubling (O(N log N) in arrays, not a Python step a pair)."""
+    n = len(step)
+    jump = np.append(np.minimum(step, n), n)  # n: past the end, where it stays
+    visited = np.array([start], dtype=np.int64)
+    while True:
+        more = jump[visited]
+        if more[0] >= n:  # the first of the new half already past the end: all were found
+            break
+        visited = np.concatenate((visited, more))
+        jump = jump[jump]
+    visited = visited[visited < n]
+    return visited
+
+
+def relative_motion(q: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
+    """q_i⁻¹·q_j for each pair: the motion from pose i to pose j, in i's frame."""
+    return hamilton(q[starts] * _CONJUGATE, q[ends])
+
+
+def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
+    """The angle (radians) of (A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j) for each pair (i, j):
+    how far the estimate's motion from i to j is from the reference's
+    (evo's RPE with ``--pose_relation angle_rad``)."""
+    return unit_distance(relative_motion(reference, starts, ends), relative_motion(estimate, starts, ends))

@@ -1,0 +1,260 @@
+"""distance against a reference trajectory as evo measures it (issue 19,
+SPEC §12): evo's association of stamps, its absolute and relative angle
+errors, on TUM, KITTI and EuRoC-shaped files, and --against read by its own
+header."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from quatcli.core import pairs
+from tests.cli_helpers import numbers, run
+from tests.trajectory_files import euroc_pair, kitti_pair, tum_pair
+
+#: What evo v1.38.1 gives on the files of tests/trajectory_files.py, printed
+#: by ``PYTHONPATH=. /tmp/evoenv/bin/python tests/oracles/evo_figures.py``
+#: (its docstring says how to make that venv). Angles in degrees.
+EVO_FIGURES = {
+    "tum ape": {"n": 315, "rmse": 3.7931744818108353, "mean": 3.4093206097788946, "median": 3.2831855558663787,
+                "std": 1.6627403974155919, "min": 0.3674909960771239, "max": 7.859088463339133},
+    "tum ape offset": {"n": 315, "rmse": 3.9953524553930606, "mean": 3.6181241128127106,
+                       "median": 3.5150458395470614, "std": 1.6947032622552516, "min": 0.3787686675561889,
+                       "max": 7.859088463339133},
+    "tum rpe 1": {"n": 314, "rmse": 1.4189077841810205, "mean": 1.3070356197890474, "median": 1.2727548642326296,
+                  "std": 0.5522292898897653, "min": 0.16617794632950153, "max": 3.2626652722137055},
+    "tum rpe 5 all": {"n": 310, "rmse": 1.4447922645015534, "mean": 1.3357835498161086,
+                      "median": 1.3127019821847998, "std": 0.5505515376458433, "min": 0.16202913007334063,
+                      "max": 2.833597765856103},
+    "tum ape swapped": {"n": 315, "rmse": 3.7931744818108353, "mean": 3.4093206097788946,
+                        "median": 3.2831855558663787, "std": 1.6627403974155919, "min": 0.3674909960771239,
+                        "max": 7.859088463339133},
+    "kitti ape": {"n": 400, "rmse": 2.059855822426283, "mean": 1.8949047491552715, "median": 1.842372298931045,
+                  "std": 0.8076769161070878, "min": 0.23029423159292875, "max": 4.36357367044672},
+    "kitti rpe 1": {"n": 399, "rmse": 2.9122725570231953, "mean": 2.6902337221963775, "median": 2.5484867511593037,
+                    "std": 1.1153358087804088, "min": 0.2663414095670077, "max": 6.672581862715988},
+    "kitti rpe 10": {"n": 39, "rmse": 2.652938331135481, "mean": 2.385049230237724, "median": 2.0759329406955644,
+                     "std": 1.1617323091617744, "min": 0.523694454946099, "max": 5.424108407088494},
+    "euroc ape": {"n": 148, "rmse": 1.5223995422559737, "mean": 1.4096136195585225, "median": 1.4063619386268438,
+                  "std": 0.5750563536005145, "min": 0.36449624210563464, "max": 2.9964983436852126},
+    "euroc rpe 1": {"n": 147, "rmse": 2.1256363856268976, "mean": 1.9421770121761857,
+                    "median": 1.8208307645963078, "std": 0.8638741211978548, "min": 0.41894531977899824,
+                    "max": 4.425036021492454},
+}
+
+CASES = {
+    # name: (files, the quatcli arguments that evo's call corresponds to)
+    "tum ape": (tum_pair, ["--in-format", "tum", "--match-time", "0.01"]),
+    "tum ape offset": (tum_pair, ["--in-format", "tum", "--match-time", "10ms", "--time-offset", "-0.003"]),
+    "tum rpe 1": (tum_pair, ["--in-format", "tum", "--match-time", "0.01", "--delta", "1"]),
+    "tum rpe 5 all": (tum_pair, ["--in-format", "tum", "--match-time", "0.01", "--delta", "5", "--all-pairs"]),
+    "tum ape swapped": (tum_pair, ["--against-in-format", "tum", "--match-time", "0.01"]),
+    "kitti ape": (kitti_pair, []),
+    "kitti rpe 1": (kitti_pair, ["--delta", "1"]),
+    "kitti rpe 10": (kitti_pair, ["--delta", "10"]),
+    "euroc ape": (euroc_pair, ["--match-time", "10ms"]),
+    "euroc rpe 1": (euroc_pair, ["--match-time", "10ms", "--delta", "1"]),
+}
+
+
+def summary(*args):
+    result = run("distance", "--summary", "-q", "--precision", "exact", *args)
+    assert result.exit_code == 0, result.stderr
+    head, line = result.stdout.splitlines()
+    return dict(zip(head.split(","), line.split(",")))
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_distance_gives_evos_figures(case, tmp_path):
+    make, args = CASES[case]
+    reference, estimate = make(tmp_path)
+    if case == "tum ape swapped":  # the estimate as evo's reference: the file with fewer rows is FILE
+        reference, estimate = estimate, reference
+    got = summary("--against", str(reference), *args, str(estimate))
+    evo = EVO_FIGURES[case]
+    assert int(got["n"]) == evo["n"]
+    for ours, theirs in (("mean", "mean"), ("rms", "rmse"), ("median", "median"), ("std", "std"),
+                         ("min", "min"), ("max", "max")):
+        assert float(got[ours]) == pytest.approx(evo[theirs], abs=1e-6), ours
+
+
+def test_the_oracle_script_agrees_where_evo_is_installed(tmp_path):
+    pytest.importorskip("evo")  # the figures above, made again by evo itself
+    from tests.oracles import evo_figures
+
+    reference, estimate = tum_pair(tmp_path)
+    from evo.tools import file_interface
+    tum = file_interface.read_tum_trajectory_file
+    again = evo_figures.figures(tum(reference), tum(estimate), associate=True, delta=1)
+    assert again == pytest.approx(EVO_FIGURES["tum rpe 1"], abs=1e-12)
+
+
+def test_rows_with_a_delta_are_the_rows_that_end_each_interval(tmp_path):
+    reference, estimate = tum_pair(tmp_path)
+    out = run("distance", "--against", str(reference), "--in-format", "tum", "--match-time", "0.01", "--delta", "10",
+              "-q", "--precision", "exact", str(estimate))
+    assert out.exit_code == 0, out.stderr
+    assert out.stdout.startswith("# timestamp tx ty tz angle\n")
+    got = numbers(out.stdout.split("\n", 1)[1])
+    ref, est = np.loadtxt(reference), np.loadtxt(estimate)  # TUM: comment lines skipped
+    i_ref, i_est = evo_associate(ref[:, 0], est[:, 0], 0.01, 0.0)
+    a = Rotation.from_quat(ref[i_ref, 4:8])
+    b = Rotation.from_quat(est[i_est, 4:8])
+    i, j = np.arange(0, len(a), 10)[:-1], np.arange(0, len(a), 10)[1:]
+    # Each row is the estimate's row that ends an interval: its time and position pass through.
+    np.testing.assert_array_equal(got[:, :4], est[np.array(i_est)[j], :4])
+    expected = ((a[i].inv() * a[j]).inv() * (b[i].inv() * b[j])).magnitude()
+    np.testing.assert_allclose(got[:, 4], np.degrees(expected), atol=1e-9)
+
+
+# --- evo's association, pair for pair ---------------------------------------------------
+
+def evo_matching_time_indices(stamps_1, stamps_2, max_diff, offset_2=0.0):
+    """evo 1.38.1's ``sync.matching_time_indices``, line for line (GPL-3,
+    reproduced as a test oracle only): binary search on sorted stamps,
+    argmin otherwise."""
+    stamps_2 = np.asarray(stamps_2, dtype=float) + offset_2
+    m1, m2 = [], []
+    if not np.all(np.diff(stamps_2) >= 0):
+        for i1, s1 in enumerate(stamps_1):
+            diffs = np.abs(stamps_2 - s1)
+            i2 = int(np.argmin(diffs))
+            if diffs[i2] <= max_diff:
+                m1.append(i1)
+                m2.append(i2)
+        return m1, m2
+    for i1, s1 in enumerate(stamps_1):
+        if s1 < stamps_2[0] - max_diff or s1 > stamps_2[-1] + max_diff:
+            continue
+        i2 = min(int(np.searchsorted(stamps_2, s1, side="right")), len(stamps_2) - 1)
+        ub = stamps_2[i2] - s1
+        lb = s1 - stamps_2[i2 - 1] if i2 > 0 else float("inf")
+        if ub <= max_diff and ub < lb:
+            best = i2
+        elif lb <= max_diff and lb <= ub:
+            best = i2 - 1
+        else:
+            continue
+        m1.append(i1)
+        m2.append(best)
+    return m1, m2
+
+
+def evo_associate(ref, est, max_diff, offset):
+    second_longer = len(est) > len(ref)
+    short, long = (ref, est) if second_longer else (est, ref)
+    i_short, i_long = evo_matching_time_indices(short, long, max_diff, offset if second_longer else -offset)
+    return (i_short, i_long) if second_longer else (i_long, i_short)
+
+
+stamp_lists = st.lists(st.integers(0, 40).map(lambda k: k * 0.25), min_size=0, max_size=25)
+
+
+@settings(max_examples=300, deadline=None)
+@given(stamp_lists, stamp_lists, st.sampled_from([0.0, 0.1, 0.25, 0.3]), st.sampled_from([0.0, 0.25, -0.5]),
+       st.booleans(), st.booleans())
+def test_association_is_evos_pair_for_pair(ref, est, max_diff, offset, sort_ref, sort_est):
+    # Ties, repeated stamps, stamps out of order, empty files: all paired as evo pairs them.
+    ref, est = (sorted(ref) if sort_ref else ref), (sorted(est) if sort_est else est)
+    got = pairs.associate(np.array(ref), np.array(est), max_diff, offset)
+    want = evo_associate(np.array(ref), np.array(est), max_diff, offset)
+    assert got[0].tolist() == list(want[0]) and got[1].tolist() == list(want[1])
+
+
+def test_frame_pairs_are_evos_consecutive_or_all_pairs():
+    # evo.core.filters.filter_pairs_by_index: ids 0, Δ, 2Δ … paired with the next, or every (i, i+Δ).
+    for n in range(0, 12):
+        for delta in (1, 2, 3, 5):
+            ids = list(range(0, n, delta))
+            i, j = pairs.frame_pairs(n, delta)
+            assert list(zip(i.tolist(), j.tolist())) == list(zip(ids, ids[1:]))
+            i, j = pairs.frame_pairs(n, delta, all_pairs=True)
+            assert list(zip(i.tolist(), j.tolist())) == [(k, k + delta) for k in range(n) if k + delta < n]
+
+
+@given(st.lists(st.floats(0.001, 0.2), min_size=1, max_size=60), st.floats(0.01, 1.0), st.booleans())
+def test_time_pairs_start_where_the_last_ended(gaps, interval, all_pairs):
+    stamps = np.cumsum(gaps)
+    i, j = pairs.time_pairs(stamps, interval, all_pairs=all_pairs)
+    expected, k = [], 0
+    for start in (range(len(stamps)) if all_pairs else [None]):
+        if all_pairs:
+            end = next((m for m in range(len(stamps)) if stamps[m] >= stamps[start] + interval), None)
+            if end is not None:
+                expected.append((start, end))
+            continue
+        while True:
+            end = next((m for m in range(len(stamps)) if stamps[m] >= stamps[k] + interval), None)
+            if end is None:
+                break
+            expected.append((k, end))
+            k = end
+    assert list(zip(i.tolist(), j.tolist())) == expected
+
+
+# --- --against FILE read by its own header ----------------------------------------------
+
+def test_against_file_is_read_by_its_own_header_not_stdins_options(tmp_path):
+    # SPEC §12, issue 19 item 6: an Euler stream against a quaternion file.
+    truth = Rotation.random(20, random_state=4)
+    est = truth * Rotation.from_rotvec(np.random.default_rng(5).normal(size=(20, 3)) * 0.05)
+    path = tmp_path / "truth.csv"
+    q = truth.as_quat(scalar_first=True)
+    path.write_text("qw,qx,qy,qz\n" + "".join(",".join(map(repr, r)) + "\n" for r in q.tolist()))
+    xyz = est.as_euler("XYZ", degrees=True)
+    stream = "a,b,c\n" + "".join(",".join(map(repr, r)) + "\n" for r in xyz.tolist())
+    out = run("distance", "--against", str(path), "--columns", "a,b,c", "--from", "euler", "--in-seq", "XYZ",
+              "--precision", "exact", input=stream)
+    assert out.exit_code == 0, out.stderr
+    expected = np.degrees((truth.inv() * est).magnitude())
+    np.testing.assert_allclose(numbers(out.stdout.split("\n", 1)[1])[:, -1], expected, atol=1e-9)
+
+
+def test_against_columns_and_from_name_how_file_is_read(tmp_path):
+    truth = Rotation.random(10, random_state=6)
+    path = tmp_path / "truth.csv"
+    rv = truth.as_rotvec(degrees=True)  # quatcli's rotation vectors are in degrees unless --radians
+    path.write_text("u,v,w,name\n" + "".join(f"{a!r},{b!r},{c!r},k{i}\n" for i, (a, b, c) in enumerate(rv.tolist())))
+    q = truth.as_quat(scalar_first=True)
+    stream = "qw,qx,qy,qz\n" + "".join(",".join(map(repr, r)) + "\n" for r in q.tolist())
+    bare = run("distance", "--against", str(path), input=stream)
+    assert bare.exit_code != 0  # u,v,w name no rotation
+    out = run("distance", "--against", str(path), "--against-columns", "u,v,w", "--against-from", "rotvec",
+              "--precision", "exact", input=stream)
+    assert out.exit_code == 0, out.stderr
+    np.testing.assert_allclose(numbers(out.stdout.split("\n", 1)[1])[:, -1], 0, atol=1e-9)
+
+
+def test_times_in_different_units_are_matched_in_seconds(tmp_path):
+    # Rows stamped in ns against a file in s; TOL with a suffix, or in the rows' own unit.
+    t = 1_700_000_000 + np.arange(50) * 0.02
+    truth = Rotation.random(50, random_state=8)
+    path = tmp_path / "truth.csv"
+    path.write_text("t,qw,qx,qy,qz\n" + "".join(f"{s!r}," + ",".join(map(repr, r)) + "\n"
+                                                for s, r in zip(t.tolist(), truth.as_quat(scalar_first=True).tolist())))
+    ns = (np.arange(0, 50, 2) * 20_000_000 + 1_700_000_000 * 10**9 + 3_000_000)  # every other row, 3 ms late
+    stream = "t_ns,qw,qx,qy,qz\n" + "".join(f"{s}," + ",".join(map(repr, r)) + "\n"
+                                            for s, r in zip(ns.tolist(), truth[::2].as_quat(scalar_first=True).tolist()))
+    for tol in ("5ms", "5000000"):
+        result = run("distance", "--against", str(path), "--match-time", tol, "--summary", input=stream)
+        assert result.exit_code == 0, result.stderr
+        values = numbers(result.stdout.split("\n", 1)[1])[0]
+        assert values[0] == 25 and values[6] < 1e-6, tol  # every row paired with its own rotation
+    too_tight = run("distance", "--against", str(path), "--match-time", "2ms", input=stream)
+    assert too_tight.exit_code == 1 and "read in ns" in too_tight.stderr and "read in s" in too_tight.stderr
+
+
+def test_usage_errors_name_what_is_missing():
+    assert "give --against" in run("distance", "--delta", "1", "identity", input="qw,qx,qy,qz\n1,0,0,0\n").stderr
+    bad_tol = run("distance", "--against", __file__, "--match-time", "soon", input="qw,qx,qy,qz\n1,0,0,0\n")
+    assert bad_tol.exit_code == 2 and "found 'soon'" in bad_tol.stderr
+
+
+def test_a_bad_row_stops_after_the_pairs_before_it_are_written(tmp_path):
+    path = tmp_path / "truth.csv"
+    path.write_text("t,qw,qx,qy,qz\n" + "".join(f"{k},1,0,0,0\n" for k in range(5)))
+    stream = "t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n2,0,0,0,0\n3,1,0,0,0\n"
+    out = run("distance", "--against", str(path), "--match-time", "0.1", input=stream)
+    assert out.exit_code == 1 and "line 4" in out.stderr
+    assert numbers(out.stdout.split("\n", 1)[1])[:, 0].tolist() == [0, 1]
