@@ -258,3 +258,60 @@ def test_a_bad_row_stops_after_the_pairs_before_it_are_written(tmp_path):
     out = run("distance", "--against", str(path), "--match-time", "0.1", input=stream)
     assert out.exit_code == 1 and "line 4" in out.stderr
     assert numbers(out.stdout.split("\n", 1)[1])[:, 0].tolist() == [0, 1]
+
+
+# --- slerp at another sensor's stamps, and keys that share a time ---------------------
+
+def keyframes_text(t, q):
+    return "t,qw,qx,qy,qz\n" + "".join(f"{s!r}," + ",".join(map(repr, r)) + "\n" for s, r in zip(t, q.tolist()))
+
+
+def test_slerp_at_file_samples_at_the_files_stamps_in_its_unit(tmp_path):
+    keys = Rotation.random(6, random_state=11)
+    t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    camera = tmp_path / "camera.txt"  # a TUM file's stamps (its first column), in seconds
+    camera.write_text("# timestamp tx ty tz qx qy qz qw\n" + "".join(f"{s} 0 0 0 0 0 0 1\n" for s in (0.5, 2.25, 4.75)))
+    ns = tmp_path / "stamps_ns.csv"  # the same instants in ns, named so
+    ns.write_text("t_ns\n" + "".join(f"{int(s * 1e9)}\n" for s in (0.5, 2.25, 4.75)))
+    from scipy.spatial.transform import Slerp
+    expected = Slerp(t, keys)([0.5, 2.25, 4.75]).as_quat(scalar_first=True)
+    for path in (camera, ns):
+        out = run("slerp", "--at-file", str(path), "--precision", "exact",
+                  input=keyframes_text(t, keys.as_quat(scalar_first=True)))
+        assert out.exit_code == 0, out.stderr
+        got = numbers(out.stdout.split("\n", 1)[1])
+        np.testing.assert_allclose(got[:, 0], [0.5, 2.25, 4.75])
+        assert np.allclose(np.abs(np.sum(got[:, 1:] * expected, axis=1)), 1, atol=1e-12)
+    many = tmp_path / "many.txt"  # more stamps than a shell takes as arguments
+    many.write_text("".join(f"{k * 5e-5!r}\n" for k in range(100_000)))
+    out = run("slerp", "--at-file", str(many), input=keyframes_text(t, keys.as_quat(scalar_first=True)))
+    assert out.exit_code == 0 and len(out.stdout.splitlines()) == 100_001
+
+
+@pytest.mark.parametrize("chunk_rows", [3, 4096])
+@pytest.mark.parametrize("dedupe", ["first", "last"])
+@pytest.mark.parametrize("sampling", [["--step", "0.25"], ["--at", "0.3,1,1.7,2.5,4,5.5"], ["--step", "0.5",
+                                                                                             "--method", "spline"]])
+def test_dedupe_keeps_one_key_of_a_time_as_if_the_others_were_not_there(dedupe, sampling, chunk_rows, monkeypatch):
+    import quatcli.io.reader
+
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__",
+                        {**quatcli.io.reader.RowReader.__init__.__kwdefaults__, "chunk_rows": chunk_rows,
+                         "line_buffered": False})
+    # Repeats inside a chunk and across the boundary of chunks of 3 (rows 3-4 and 6-7), and three in a row.
+    t = [0, 1, 2, 2, 3, 4, 4, 4, 5, 6]
+    q = Rotation.random(len(t), random_state=12).as_quat(scalar_first=True)
+    keep = [i for i in range(len(t)) if (dedupe == "first" and (i == 0 or t[i] != t[i - 1]))
+            or (dedupe == "last" and (i == len(t) - 1 or t[i] != t[i + 1]))]
+    deduped = run("slerp", "--dedupe", dedupe, *sampling, "--precision", "exact", input=keyframes_text(t, q))
+    assert deduped.exit_code == 0, deduped.stderr
+    assert f"{len(t) - len(keep)} keys shared a time with another: kept the {dedupe}" in deduped.stderr
+    alone = run("slerp", *sampling, "--precision", "exact",
+                input=keyframes_text([t[i] for i in keep], q[keep]))
+    assert deduped.stdout == alone.stdout
+
+
+def test_keys_that_share_a_time_are_an_error_naming_the_line_and_dedupe():
+    out = run("slerp", "--step", "1", input="t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n1,0,0,0,1\n")
+    assert out.exit_code == 1 and "line 4" in out.stderr and "--dedupe first|last" in out.stderr
+    assert out.stdout.splitlines()[:2] == ["t,qw,qx,qy,qz", "0,1,0,0,0"]  # the samples before it are out

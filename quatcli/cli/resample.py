@@ -44,10 +44,13 @@ class KeyframeSteps:
     every other group, and times that must be finite and increase strictly,
     across chunks (``last_time``)."""
 
-    def __init__(self, conv):
+    def __init__(self, conv, dedupe: str | None = None):
         from .streaming import quats_of
 
         self.conv = conv
+        #: --dedupe: keep the first or the last of keys that share a time (None: an error).
+        self.dedupe = dedupe
+        self.dropped = 0
         self.quats_of = quats_of
         self.last_time = -np.inf
         #: Per other group's column: written in [0, 360) rather than (−180, 180],
@@ -57,17 +60,25 @@ class KeyframeSteps:
     def __call__(self, layout, values):
         times = values[:, 0]
         before = np.maximum.accumulate(np.concatenate(([self.last_time], times)))[:-1]
-        bad = ~np.isfinite(times) | (times <= before)
+        same = times == before
+        bad = ~np.isfinite(times) | (times < before) | (same & (self.dedupe is None))
         if bad.any():
             where = f" ({layout.time_name})"
 
             def describe(i):
                 if not np.isfinite(times[i]):
                     return f"a keyframe time{where} must be finite, found {times[i]}"
+                if same[i]:
+                    return f"key time{where} {time_text(times[i])} repeats the time of the key before it: --dedupe " \
+                           "first|last keeps one of the keys that share a time"
                 return f"keyframe times{where} must increase strictly, found {time_text(times[i])} after " \
                        f"{time_text(before[i])}"
 
             raise InvalidRotationError.where(bad, describe)
+        # --dedupe: the later keys of a time left out (first), or the earlier (last; the
+        # previous chunk's last key, if this chunk's first shares its time, is the caller's).
+        left_out = same if self.dedupe == "first" else np.append(same[1:], False)
+        self.dropped += int(left_out.sum())
         q, warnings = self.quats_of(layout, values, self.conv)
         at = layout.rotation_at + layout.rotation_width
         extras = values[:, at:at + len(layout.extras)]
@@ -86,7 +97,7 @@ class KeyframeSteps:
                                                                frame=None))
             blocks.append(Block(f"group{k}", [], q_sub))
             warnings += more
-        return blocks, warnings
+        return (blocks, warnings, left_out) if self.dedupe is not None else (blocks, warnings)
 
 
 def _euler_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
@@ -185,7 +196,7 @@ def parse_at(at_text) -> list[str]:
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
-                    bounds=(None, None), rates=None, method="slerp"):
+                    bounds=(None, None), rates=None, method="slerp", at_file=None, dedupe=None):
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
@@ -198,7 +209,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     check_trajectory_targets(settings, targets)
     stream.targets = tuple(targets)
     conv = settings.conv
-    at = parse_at(at_text) if at_text else None
+    at = parse_at(at_text) if at_text else at_file  # --at-file: io.stamps.Stamps, put in the keys' unit later
 
     accounting = None
     with closing(open_sources(settings, reporter, stream, "keyframes",
@@ -206,13 +217,13 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
                              long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
-                             rates=rates, method=method)
+                             rates=rates, method=method, dedupe=dedupe)
     if accounting is not None:
         accounting.finish()
 
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
-                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp"):
+                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp", dedupe=None):
     from ..io.writer import STATELESS_FORMATS
     from .parallel import workers_wanted
     from .streaming import evaluated
@@ -224,7 +235,9 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                         f"(from {layout.schema.time_unit_from}); --fps is per second, --step in "
                         f"{UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
     extras = Extras(layout, conv, clock)
-    steps = KeyframeSteps(conv)
+    steps = KeyframeSteps(conv, dedupe)
+    if at is not None and not isinstance(at, list):
+        at = at.texts_in(clock.unit)
     # slerp and nlerp need only the segment's two keys: the grid streams
     # through a chunk of keys at a time. squad's tangents and the spline's
     # solve need the neighbours (all of them, for the spline): those keep
@@ -329,8 +342,15 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                     end_count = grid.count_until(clock.offset(grid_end))
                 # Samples before the first key hold it (--extrapolate hold).
                 emit_grid(keys.first(), grid.count_until(keys.t[0], inclusive=False))
+            if dedupe == "last" and last is not None and keys.t[0] == last.t[-1]:
+                # This chunk's first key shares the time of the last one before: it wins.
+                steps.dropped += 1
+                last = last._slice(slice(0, -1)) if len(last) > 1 else None
+                if kept:
+                    kept[-1] = kept[-1]._slice(slice(0, -1))
             seg = keys if last is None else Keys.join([last, keys])
-            warn_pairs(reporter, seg.q, seg.lines, long_path, accounting.prefix)
+            warn_pairs(reporter, seg.q[len(last) - 1 if last is not None else 0:],
+                       seg.lines[len(last) - 1 if last is not None else 0:], long_path, accounting.prefix)
             if keeps_keys:
                 kept.append(keys)
             else:
@@ -338,9 +358,12 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 # segment, unless the stream stops at a bad row here: then
                 # every sample up to the last good key goes out first.
                 final = bool(result.bad) and accounting.on_error == "fail"
+                # With --dedupe last the newest key may yet give way to the next chunk's first:
+                # the samples after the key before it wait for the next segment.
+                upto = seg.t[-2] if dedupe == "last" and not final and len(seg) > 1 else seg.t[-1]
                 if len(seg) > 1 or final:
-                    emit_grid(seg, grid.count_until(seg.t[-1], inclusive=final))
-            last = keys.last()
+                    emit_grid(seg, grid.count_until(upto, inclusive=final))
+            last = seg.last(2) if dedupe == "last" else keys.last()
             recent = seg.last(2)  # the final segment, for the samples at and past the last key
             steps.last_time = by_kind["time"][-1, 0]
         if result.bad and keeps_keys and at is None and accounting.on_error == "fail" and kept:
@@ -349,6 +372,9 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path, reporter, accounting.prefix))
             kept = []
         accounting.report_bad(result)  # after the good samples before them are out
+    if steps.dropped:
+        reporter.notice(f"{accounting.prefix}{steps.dropped:,} key{'s' if steps.dropped != 1 else ''} shared a time "
+                        f"with another: kept the {dedupe} of each time (--dedupe {dedupe})")
     if last is None:
         return
     if at is not None:
@@ -367,11 +393,11 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             return
         recent = Keys.join(kept)
     path = recent.path(method, long_path, reporter if keeps_keys else None, accounting.prefix)
-    emit_grid(recent, grid.count_until(last.t[0]), path)
-    if grid_end is not None and grid.count_until(clock.offset(grid_end)) > grid.count_until(last.t[0]):
+    emit_grid(recent, grid.count_until(last.t[-1]), path)
+    if grid_end is not None and grid.count_until(clock.offset(grid_end)) > grid.count_until(last.t[-1]):
         if extrapolate != "hold":
             raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
-                            f"{clock.text(last.t[0])} (--extrapolate hold holds it)")
+                            f"{clock.text(last.t[-1])} (--extrapolate hold holds it)")
         emit_grid(recent, grid.count_until(clock.offset(grid_end)), path)  # beyond the last key: held
 
 

@@ -18,6 +18,7 @@ Examples:
   quatcli slerp q:1,0,0,0 aa:0,0,1,270 --steps 3 --long
   quatcli slerp --fps 60 < keys.csv
   quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < keys.csv
+  quatcli slerp --at-file camera_stamps.txt --dedupe last < imu.csv
   quatcli slerp --fps 30 --method spline --rates body < camera.csv
 """)
 @click.argument("start", required=False, type=ROTATION, metavar="[START|FILE]")
@@ -32,6 +33,11 @@ Examples:
                    "natural cubic spline.")
 @click.option("--at", "at_times", metavar="T,T,…", multiple=True,
               help="Keyframes on stdin: sample at these times (repeatable; the lists add up).")
+@click.option("--at-file", type=click.Path(exists=True, dir_okay=False), metavar="FILE",
+              help="Keyframes on stdin: sample at the times of FILE's time column (another sensor's stamps), in "
+                   "FILE's unit (a file of bare times is read as it is).")
+@click.option("--dedupe", type=click.Choice(("first", "last")),
+              help="Keep the first or the last of keys that share a time [default: an error naming the lines].")
 @click.option("--step", "time_step", metavar="DT",
               help="Keyframes on stdin: sample every DT from the first key time, in the time column's unit or "
                    "with one (20ms, 0.5s, 100us).")
@@ -53,7 +59,7 @@ Examples:
 @continuous_option
 @stream_options
 @shared_options
-def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, extrapolate, rates, grid_start, grid_end,
+def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, time_step, fps, extrapolate, rates, grid_start, grid_end,
           targets, continuous, stream, settings):
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
@@ -70,14 +76,15 @@ def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, ex
     hemisphere = Hemisphere() if continuous else None
     if long_path and method != "slerp":
         raise click.UsageError(f"--long keeps the signs for slerp; --method {method} always takes the shortest path")
-    sampling = [name for name, given in (("--at", at_times), ("--step", time_step), ("--fps", fps))
-                if given not in (None, ())]
+    sampling = [name for name, given in (("--at", at_times), ("--at-file", at_file), ("--step", time_step),
+                                         ("--fps", fps)) if given not in (None, ())]
     if start is None or start == "-" or (end is None and wants_stream([start], stream)):
         if len(sampling) != 1:
-            raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --step DT or "
+            raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --at-file FILE, "
+                                   "--step DT or "
                                    "--fps F" + (f": given {' and '.join(sampling)}" if sampling else ""))
         bounds = [name for name, given in (("--start", grid_start), ("--end", grid_end)) if given is not None]
-        if bounds and at_times:
+        if bounds and (at_times or at_file):
             raise click.UsageError(f"{' and '.join(bounds)} bound the --step/--fps grid; --at names its own times")
         if any(not np.isfinite(v) for v in (grid_start, grid_end) if v is not None):
             raise click.UsageError("--start and --end take finite times")
@@ -85,8 +92,11 @@ def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, ex
             raise click.UsageError(f"--end {grid_end:g} is before --start {grid_start:g}")
         resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
                         at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
-                        bounds=(grid_start, grid_end), rates=rates, method=method)
+                        bounds=(grid_start, grid_end), rates=rates, method=method,
+                        at_file=_stamps(at_file) if at_file else None, dedupe=dedupe)
         return
+    if dedupe:
+        raise click.UsageError("--dedupe keeps one of the keyframes on stdin or in a FILE that share a time")
     if rates:
         raise click.UsageError("--rates gives the angular velocity through keyframes on stdin or in a FILE")
     if sampling:
@@ -113,3 +123,14 @@ def slerp(start, end, ts, steps, long_path, method, at_times, time_step, fps, ex
         out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
     emit_rotations(out, targets, settings, reporter, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere,
                    label=lambda row: f"t = {time_text(t[row])}")
+
+
+def _stamps(path: str):
+    from ..io.lines import StreamError
+    from ..io.stamps import read_stamps
+    from .runtime import DataError
+
+    try:
+        return read_stamps(path)
+    except StreamError as exc:
+        raise DataError(str(exc)) from None

@@ -1,0 +1,62 @@
+"""The times of another file's rows, as written (slerp --at-file, SPEC
+§12): another sensor's stamps, found by the schema's rule for a time column
+(its name, else the first time-like column; a file of one bare column is
+its times), in that file's unit."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .lines import StreamError, is_number, split_rows
+from .reader import open_reader
+from .schema import TIME_UNITS, _unit_of_values, decide
+
+
+@dataclass
+class Stamps:
+    """Times as their text (integer stamps stay exact), the unit they are
+    in, the column they came from, and each one's line."""
+
+    texts: list[str]
+    unit: str
+    column: str
+    lines: list[int]
+
+    def texts_in(self, unit: str) -> list[str]:
+        """The times in ``unit``: as written when it is theirs; integers
+        into a finer unit stay exact (µs into ns); the rest as floats."""
+        if unit == self.unit:
+            return self.texts
+        ratio = TIME_UNITS[self.unit] / TIME_UNITS[unit]
+        whole = round(ratio)
+        if ratio >= 1 and abs(ratio - whole) < 1e-9:
+            return [str(int(t) * whole) if t.lstrip("+-").isdigit() else repr(float(t) * ratio) for t in self.texts]
+        return [repr(float(t) * ratio) for t in self.texts]
+
+
+def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | None = None) -> Stamps:
+    """Every row's time in the file at ``path``. A row without a number
+    there is an error naming its line."""
+    with open(path, "rb") as stream:
+        reader = open_reader(stream, in_format=in_format)
+        first = reader.start()
+        if first is None:
+            raise StreamError(f"--at-file {path}: no rows, so no times to sample at")
+        names = reader.header or [f"column{i + 1}" for i in range(len(first))]
+        schema = decide(names, first, time_unit=time_unit)
+        column = schema.time if schema.time is not None else 0 if len(first) == 1 else None
+        if column is None:
+            raise StreamError(f"--at-file {path}: cannot tell its time column among {', '.join(names)}: expected "
+                              "one named t, time, timestamp, stamp (or with a unit, t_ns), or a file of times alone")
+        texts, lines = [], []
+        for raw in reader.chunks():
+            raw.split()
+            for line, fields in zip(raw.lines.tolist(), split_rows(raw.rows, reader.delimiter)):
+                text = fields[column].strip() if column < len(fields) else ""
+                if not is_number(text):
+                    raise StreamError(f"--at-file {path}: line {line}: expected a time in column {column + 1} "
+                                      f"({names[column]}), found {text!r}")
+                texts.append(text)
+                lines.append(line)
+    unit = schema.time_unit if schema.time is not None else time_unit or _unit_of_values(first[column]) or "s"
+    return Stamps(texts, unit, names[column], lines)
