@@ -69,12 +69,14 @@ def test_crlf_and_bom():
 
 
 @pytest.mark.parametrize("args", [["slerp", "--fps", "2"], ["slerp", "--at", "0.5"]])
-@pytest.mark.parametrize("times, line", [((0, 1, 0.5), 4), ((0, 1, 1), 4)])
-def test_decreasing_or_repeated_keyframe_times(args, times, line):
+@pytest.mark.parametrize("times, line, says", [
+    ((0, 1, 0.5), 4, "keyframe times (column 't') must increase strictly"),
+    ((0, 1, 1), 4, "key time (column 't') 1 repeats the time of the key before it: --dedupe first|last")])
+def test_decreasing_or_repeated_keyframe_times(args, times, line, says):
     data = "t,qw,qx,qy,qz\n" + "".join(f"{t},1,0,0,0\n" for t in times)
     result = process(*args, input=data)
     assert result.returncode == 1
-    assert f"quatcli: error: line {line}: keyframe times (column 't') must increase strictly" in stderr_of(result)
+    assert f"quatcli: error: line {line}: {says}" in stderr_of(result)
 
 
 @pytest.mark.parametrize("args, status", [

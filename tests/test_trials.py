@@ -114,7 +114,7 @@ def test_exact_lock_prints_exact_angles():
 @pytest.mark.parametrize("args, status, words", [
     (["convert", "foo:1,2,3,4"], 2, "unknown rotation kind 'foo'"),
     (["convert", "-", "q:1,0,0,0"], 2, "'-' reads the rotations from stdin"),
-    (["slerp", "--fps", "2", "--step", "0.1"], 2, "exactly one of --at T,T,…, --step DT or --fps F: given --step and --fps"),
+    (["slerp", "--fps", "2", "--step", "0.1"], 2, "exactly one of --at T,T,…, --at-file FILE, --step DT or --fps F: given --step and --fps"),
     (["slerp", "identity", "aa:0,0,1,90", "--fps", "10"], 2, "--fps samples keyframes on stdin"),
     (["compose", "aa:0,0,1,90", "--before", "identity"], 2, "--before and --after compose each row"),
 ])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import codecs
+import errno
 import importlib
 import os
 import signal
@@ -12,6 +13,7 @@ import click
 
 from .. import __version__
 from ..core.quaternion import InvalidRotationError
+from . import runtime
 from .runtime import DataError, ExitStatus
 
 #: Each command lives in its own module, imported only when it runs (or when
@@ -83,6 +85,50 @@ def _ascii_fallback(error: UnicodeError):
     return "".join(ASCII_FALLBACK.get(c, "?") for c in text), error.end
 
 
+#: What a full disk or a failing device says (> /dev/full): the output's failure, not quatcli's.
+_WRITE_ERRNOS = {errno.ENOSPC, errno.EIO, errno.EFBIG, getattr(errno, "EDQUOT", errno.ENOSPC)}
+
+
+def _standard_streams() -> bool:
+    """Python makes a closed standard descriptor ``None`` (``2>&-``,
+    ``>&-``, ``<&-``). Without stderr, warnings go nowhere rather than into
+    the data on stdout (click falls back to stdout); without stdin, reading
+    it is an error naming why; without stdout nothing can be done (False)."""
+    if sys.stderr is None or not _writable(sys.stderr):
+        # Closed, or its descriptor taken since by a file Python opened itself at start-up.
+        sys.stderr = open(os.devnull, "w")
+    if sys.stdin is None:
+        sys.stdin = open(os.devnull)
+        runtime.STDIN_CLOSED = True
+    if sys.stdout is None:
+        click.echo("quatcli: error: standard output is closed (>&-): there is nowhere to write the result",
+                   file=sys.stderr)
+        return False
+    return True
+
+
+def _writable(stream) -> bool:
+    try:
+        import fcntl
+
+        mode = fcntl.fcntl(stream.fileno(), fcntl.F_GETFL) & os.O_ACCMODE
+    except (ImportError, AttributeError):
+        return True  # no fcntl (Windows): trust the stream
+    except (OSError, ValueError):
+        return False
+    return mode in (os.O_WRONLY, os.O_RDWR)
+
+
+def _silence_stdout() -> None:
+    """After the output failed, nothing more is flushed into it at exit
+    (which would print Python's own 'Exception ignored' lines)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def _never_fail_for_a_character() -> None:
     codecs.register_error("quatcli-ascii", _ascii_fallback)
     for stream in (sys.stdout, sys.stderr):
@@ -91,6 +137,23 @@ def _never_fail_for_a_character() -> None:
                 stream.reconfigure(errors="quatcli-ascii")
             except (ValueError, OSError):
                 pass  # a stream that cannot be reconfigured keeps its own errors
+    # click takes an ASCII stream for a misconfigured one and writes its help
+    # and usage errors in UTF-8 around it (PYTHONIOENCODING=ascii): where the
+    # encoding is ASCII, click writes through the streams above instead.
+    import click.utils
+
+    def ascii_stream(stream) -> bool:
+        try:
+            return codecs.lookup(stream.encoding).name == "ascii"
+        except (AttributeError, LookupError, TypeError):
+            return False
+
+    if ascii_stream(sys.stdout) and hasattr(click.utils, "_default_text_stdout"):
+        click.utils._default_text_stdout = lambda: sys.stdout
+    if ascii_stream(sys.stderr) and hasattr(click.utils, "_default_text_stderr"):
+        click.utils._default_text_stderr = lambda: sys.stderr
+        if hasattr(click.exceptions, "get_text_stderr"):
+            click.exceptions.get_text_stderr = lambda: sys.stderr
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -101,8 +164,11 @@ def main(argv: list[str] | None = None) -> None:
     # whatever write was in flight.
     if hasattr(signal, "SIGPIPE"):
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    if not _standard_streams():
+        sys.exit(int(ExitStatus.BAD_DATA))
     try:
         cli.main(args=argv, prog_name="quatcli", standalone_mode=False)
+        sys.stdout.flush()  # here, not at exit: a full disk is reported like any write
         code = ExitStatus.OK
     except click.exceptions.Exit as exc:
         code = exc.exit_code
@@ -112,6 +178,14 @@ def main(argv: list[str] | None = None) -> None:
     except (click.exceptions.Abort, KeyboardInterrupt):
         click.echo("", err=True)
         code = ExitStatus.INTERRUPTED
+    except OSError as exc:
+        if exc.errno not in _WRITE_ERRNOS:
+            click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it",
+                       file=sys.stderr)
+            sys.exit(int(ExitStatus.BAD_DATA))
+        _silence_stdout()  # the output's own failure (> /dev/full, a disk quota), not quatcli's
+        click.echo(f"quatcli: error: cannot write the output: {exc.strerror or exc}", file=sys.stderr)
+        code = ExitStatus.BAD_DATA
     except Exception as exc:  # never a traceback: say what broke, as a bug
         click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it", file=sys.stderr)
         code = ExitStatus.BAD_DATA

@@ -79,7 +79,10 @@ class KindList(click.ParamType):
     def shell_complete(self, ctx, param, incomplete):
         head, _, last = incomplete.rpartition(",")
         prefix = head + "," if head else ""
-        return [CompletionItem(prefix + k) for k in (*KINDS, "pose", "all") if k.startswith(last)]
+        given = {ALIASES.get(k.strip().lower(), k.strip().lower()) for k in head.split(",")} if head else set()
+        # A kind already in the list is not offered again, nor "all" after one.
+        offered = [k for k in (*KINDS, "pose") if k not in given] + ([] if head else ["all"])
+        return [CompletionItem(prefix + k) for k in offered if k.startswith(last)]
 
 
 class Precision(click.ParamType):

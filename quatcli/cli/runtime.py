@@ -52,6 +52,10 @@ class Settings:
         return self.fmt or ("table" if sys.stdout.isatty() else "csv")
 
 
+#: Set by the entry point when stdin was closed (``<&-``): reading rows from it is an error.
+STDIN_CLOSED = False
+
+
 @dataclass
 class StreamOptions:
     """The switches of SPEC §4 for rows read from stdin."""

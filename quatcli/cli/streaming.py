@@ -25,6 +25,7 @@ from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .chunks import ChunkResult, evaluate_chunk
 from .trajectories import check_trajectory_targets, picker, trajectory_for
+from . import runtime
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
                       representation_blocks, representation_names)
 
@@ -165,6 +166,8 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
         for path in options.sources or [None]:
             label = "" if path is None else f"{path}: "
             accounting.prefix = label
+            if path is None and runtime.STDIN_CLOSED:
+                raise DataError("standard input is closed (<&-): give the rows in a file, or rotations as arguments")
             with (open(path, "rb") if path is not None else nullcontext(sys.stdin.buffer)) as stream:
                 reader, layout = open_stream(settings, options, role, stream, accounting.where)
                 if layout is None:

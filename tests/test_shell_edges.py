@@ -1,0 +1,79 @@
+"""The shell's edges (issue 22, SPEC §14): closed and full descriptors, an
+ASCII terminal, completion of lists. Each through a real process, since
+the descriptors are the shell's, not click's."""
+
+import os
+import shlex
+import subprocess
+import sys
+
+import pytest
+
+from quatcli.cli import cli
+
+QUATCLI = f"{shlex.quote(sys.executable)} -m quatcli"
+GIMBAL = "convert --to euler e:ZYX:0,90,0"  # writes a row and a warning
+
+
+def shell(line: str, input: bytes | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(["sh", "-c", line], input=input, capture_output=True, timeout=60)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX descriptors")
+def test_closed_stderr_keeps_warnings_out_of_the_data():
+    result = shell(f"{QUATCLI} {GIMBAL} 2>&-")
+    assert result.returncode == 0
+    assert result.stdout == b"0,90,0\n"  # the warning went nowhere, not into the CSV
+    rows = shell(f"printf 'qw,qx,qy,qz\\n1,0,0,0\\n2,0,0,0\\n' | {QUATCLI} convert 2>&-")
+    assert rows.returncode == 0 and rows.stdout == b"qw,qx,qy,qz\n1,0,0,0\n1,0,0,0\n"
+    bad = shell(f"{QUATCLI} convert aa:0,0,1 2>&-")
+    assert bad.returncode == 1 and bad.stdout == b""  # the exit status still says it failed
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX descriptors")
+def test_closed_stdout_and_stdin_are_errors_that_say_so():
+    out = shell(f"{QUATCLI} convert aa:0,0,1,90 >&-")
+    assert out.returncode == 1 and b"standard output is closed" in out.stderr and b"Traceback" not in out.stderr
+    stdin = shell(f"{QUATCLI} convert - <&-")
+    assert stdin.returncode == 1 and b"standard input is closed" in stdin.stderr
+    fine = shell(f"{QUATCLI} convert aa:0,0,1,90 <&-")  # arguments need no stdin
+    assert fine.returncode == 0 and fine.stdout == b"0.707106781,0,0,0.707106781\n"
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize("command", ["convert aa:0,0,1,90", "random -n 200000"])
+def test_a_full_disk_is_an_error_about_the_output(command):
+    result = shell(f"{QUATCLI} {command} > /dev/full")
+    assert result.returncode == 1
+    assert result.stderr.decode() == "quatcli: error: cannot write the output: No space left on device\n"
+
+
+def test_ascii_terminal_gets_ascii_help_and_messages():
+    env = {**os.environ, "PYTHONIOENCODING": "ascii"}
+    helped = subprocess.run([sys.executable, "-m", "quatcli", "compose", "--help"], capture_output=True, env=env)
+    assert helped.returncode == 0
+    helped.stdout.decode("ascii")  # every byte ASCII: click wrote UTF-8 before
+    assert b"C*B*A" in helped.stdout  # C·B·A, transliterated rather than dropped
+    warned = subprocess.run([sys.executable, "-m", "quatcli", *GIMBAL.split()], capture_output=True, env=env)
+    assert warned.returncode == 0 and b"90 deg" in warned.stderr
+    warned.stderr.decode("ascii")
+    usage = subprocess.run([sys.executable, "-m", "quatcli", "convert", "--to", "nope", "identity"],
+                           capture_output=True, env=env)
+    assert usage.returncode == 2
+    usage.stderr.decode("ascii")
+
+
+def complete(line: str) -> list[str]:
+    from click.shell_completion import ShellComplete
+
+    words = shlex.split(line)
+    incomplete = "" if line.endswith(" ") else words.pop()
+    comp = ShellComplete(cli, {}, "quatcli", "_QUATCLI_COMPLETE")
+    return [item.value for item in comp.get_completions(words[1:], incomplete)]
+
+
+def test_to_completion_offers_only_kinds_not_yet_listed():
+    offered = complete("quatcli convert --to quat,")
+    assert "quat,quat" not in offered and "quat,matrix" in offered and "quat,all" not in offered
+    assert complete("quatcli convert --to quat,matrix,e") == ["quat,matrix,euler"]
+    assert "all" in complete("quatcli convert --to ")
