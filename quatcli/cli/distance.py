@@ -217,13 +217,13 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
                     blocks[kinds_at["pair-time"]].values[:, 0] if blocks else np.zeros(0),
                     np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64),
                     units[0] if units else "s")
-        found = evaluate(rows, ref, pairing)
+        found = evaluate(rows, ref, pairing, relative=bool(targets))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
         angles = np.rad2deg(found.angles) if conv.degrees else found.angles
         if summary:
             emit(_summary_blocks(angles, rows.lines[found.rows], settings), replace(settings, header=True))
         elif blocks:
-            rel, notes = representation_blocks(found.relative, targets, conv)
+            rel, notes = representation_blocks(found.relative, targets, conv) if targets else ([], [])
             for note in notes:
                 reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
             out = []

@@ -189,12 +189,12 @@ class Evaluation:
 
     angles: FloatArray
     rows: np.ndarray
-    relative: FloatArray
+    relative: FloatArray | None  # None when not asked for
     unmatched_rows: np.ndarray       # input rows with no partner (input the shorter)
     unmatched_reference: np.ndarray  # reference rows with no partner (FILE the shorter)
 
 
-def evaluate(rows: Rows, reference: Reference, pairing: Pairing) -> Evaluation:
+def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bool = True) -> Evaluation:
     """Pair the rows with FILE's, as evo does, and measure: the angle
     between paired rotations (APE), or with a delta between the motions of
     pairs of poses (RPE)."""
@@ -212,7 +212,7 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing) -> Evaluation:
         ref_index = row_index = np.arange(n_rows)
     a, b = ref_q[ref_index], rows.q[row_index]
     if pairing.frames is None and pairing.interval is None:
-        relative = hamilton(b, a * _CONJUGATE)  # B·A⁻¹: the turn taking the reference to the row
+        turn = hamilton(b, a * _CONJUGATE) if relative else None  # B·A⁻¹: the turn taking the reference to the row
         angles = unit_distance(b, a)
         written = row_index
     else:
@@ -223,12 +223,19 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing) -> Evaluation:
             starts, ends = pairs.time_pairs(ref_seconds[ref_index], interval, all_pairs=pairing.all_pairs)
         motion_a = pairs.relative_motion(a, starts, ends)
         motion_b = pairs.relative_motion(b, starts, ends)
-        relative = hamilton(motion_a * _CONJUGATE, motion_b)  # evo's E = (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)
+        turn = hamilton(motion_a * _CONJUGATE, motion_b) if relative else None  # evo's E = (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)
         angles = unit_distance(motion_a, motion_b)
         written = row_index[ends]
-    unmatched_rows = np.setdiff1d(np.arange(n_rows), row_index) if n_rows <= n_ref else np.zeros(0, dtype=np.int64)
-    unmatched_ref = np.setdiff1d(np.arange(n_ref), ref_index) if n_rows > n_ref else np.zeros(0, dtype=np.int64)
-    return Evaluation(angles, written, relative, unmatched_rows, unmatched_ref)
+    none = np.zeros(0, dtype=np.int64)
+    return Evaluation(angles, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,
+                      _left(n_ref, ref_index) if n_rows > n_ref else none)
+
+
+def _left(n: int, paired: np.ndarray) -> np.ndarray:
+    """The indices below ``n`` not in ``paired`` (a mask, not a sort)."""
+    alone = np.ones(n, dtype=bool)
+    alone[paired] = False
+    return np.flatnonzero(alone)
 
 
 def no_pair_message(rows: Rows, reference: Reference, pairing: Pairing, tolerance: float) -> str:
