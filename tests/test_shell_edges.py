@@ -77,3 +77,42 @@ def test_to_completion_offers_only_kinds_not_yet_listed():
     assert "quat,quat" not in offered and "quat,matrix" in offered and "quat,all" not in offered
     assert complete("quatcli convert --to quat,matrix,e") == ["quat,matrix,euler"]
     assert "all" in complete("quatcli convert --to ")
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
+def test_rows_typed_at_a_terminal_end_with_one_ctrl_d():
+    import pty
+    import select
+    import time
+
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: quatcli reading rows typed at its terminal
+        os.execvp(sys.executable, [sys.executable, "-m", "quatcli", "convert", "--to", "euler", "-"])
+
+    def read_until(done, seconds=20.0):
+        out, end = b"", time.time() + seconds
+        while time.time() < end and not done(out):
+            if select.select([fd], [], [], 0.1)[0]:
+                try:
+                    out += os.read(fd, 4096)
+                except OSError:
+                    break
+        return out
+
+    try:
+        os.write(fd, b"1,0,0,0\n")
+        shown = read_until(lambda out: b"X3" in out)
+        assert b"X3" in shown  # the row's result shows as it is typed, not at the end
+        os.write(fd, b"\x04")  # one Ctrl-D
+        end, status = time.time() + 20, (0, 0)
+        while time.time() < end and status == (0, 0):
+            read_until(lambda out: False, 0.1)
+            status = os.waitpid(pid, os.WNOHANG)  # before the fix it waited for a second Ctrl-D
+    finally:
+        try:
+            os.kill(pid, 9)
+            os.waitpid(pid, 0)
+        except (ProcessLookupError, ChildProcessError):
+            pass
+        os.close(fd)
+    assert status[0] == pid and os.waitstatus_to_exitcode(status[1]) == 0
