@@ -7,7 +7,7 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from ..core.quaternion import hamilton, unit_distance
+from ..core.quaternion import hamilton, unit_distance, unit_inverse
 from ..io.literal import INPUT_KINDS
 from ..io.table import Block
 from .keyframe_columns import parse_duration
@@ -123,7 +123,7 @@ def _angles(reference: np.ndarray, q: np.ndarray, settings) -> np.ndarray:
 
 def _relative(q: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """B·A⁻¹: the rotation that takes the reference A to the row B."""
-    return hamilton(q, reference * np.array([1.0, -1.0, -1.0, -1.0]))
+    return hamilton(q, unit_inverse(reference))
 
 
 def _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading: Reading) -> None:

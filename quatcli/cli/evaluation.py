@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..core import pairs
-from ..core.quaternion import FloatArray, hamilton, unit_distance
+from ..core.quaternion import FloatArray, hamilton, unit_distance, unit_inverse
 from ..io.kinds import Note
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
@@ -19,7 +19,6 @@ from ..io.table import Block
 from .keyframe_columns import parse_duration, time_text
 from .runtime import DataError, StreamOptions
 
-_CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
 
 
 @dataclass(frozen=True)
@@ -212,7 +211,7 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
         ref_index = row_index = np.arange(n_rows)
     a, b = ref_q[ref_index], rows.q[row_index]
     if pairing.frames is None and pairing.interval is None:
-        turn = hamilton(b, a * _CONJUGATE) if relative else None  # B·A⁻¹: the turn taking the reference to the row
+        turn = hamilton(b, unit_inverse(a)) if relative else None  # B·A⁻¹: the turn taking the reference to the row
         angles = unit_distance(b, a)
         written = row_index
     else:
@@ -223,7 +222,7 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
             starts, ends = pairs.time_pairs(ref_seconds[ref_index], interval, all_pairs=pairing.all_pairs)
         motion_a = pairs.relative_motion(a, starts, ends)
         motion_b = pairs.relative_motion(b, starts, ends)
-        turn = hamilton(motion_a * _CONJUGATE, motion_b) if relative else None  # evo's E = (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)
+        turn = hamilton(unit_inverse(motion_a), motion_b) if relative else None  # evo's E = (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)
         angles = unit_distance(motion_a, motion_b)
         written = row_index[ends]
     none = np.zeros(0, dtype=np.int64)

@@ -4,7 +4,7 @@ import numpy as np
 from ..io.kinds import reframe_points
 from ..io.literal import LiteralError, parse_numbers
 from ..core.matrix import rotate_points
-from ..core.quaternion import InvalidRotationError, conjugate
+from ..core.quaternion import InvalidRotationError, conjugate, unit_inverse
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options
 from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
@@ -90,7 +90,7 @@ def _rotate_each_row(settings, reporter, stream, inverse: bool, pivot: np.ndarra
         p = reframe_points(finite_points(values[:, :3]), settings.conv)
         q, warnings = quats_of(layout, values[:, 3:], settings.conv)
         if inverse:
-            q = q * np.array([1.0, -1.0, -1.0, -1.0])
+            q = unit_inverse(q)
         return [Block("points", ["x", "y", "z"], rotate_points(q, p - pivot) + pivot)], warnings
 
     run_rows(settings, reporter, stream, role="posed-points", names_for=lambda layout: ["x", "y", "z"], step=step,

@@ -15,7 +15,7 @@ import numpy as np
 from ..io import kinds
 from ..io.literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
 from ..core.euler import SEQUENCES
-from ..core.quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last
+from ..core.quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last, unit_inverse
 from ..io.table import Block, write
 
 
@@ -267,7 +267,7 @@ def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[Floa
     """--inverse: each rotation inverted, and with a translation the inverse
     pose [Rᵀ | −Rᵀ·t] (camera-to-world into world-to-camera, and back)."""
     if translation is None:
-        return q * np.array([1.0, -1.0, -1.0, -1.0]), None
+        return unit_inverse(q), None
     from ..core.poses import inverse_pose
 
     return inverse_pose(q, translation, canonical=False)

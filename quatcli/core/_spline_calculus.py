@@ -8,17 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .quaternion import FloatArray, hamilton
-
-
-_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
+from .quaternion import FloatArray, hamilton, unit_inverse
 
 
 _SMALL = 1e-4  # below this angle (radians) the closed forms lose digits: use their series
-
-
-def conj(q: FloatArray) -> FloatArray:
-    return q * _CONJ
 
 
 def log(q: FloatArray) -> FloatArray:
@@ -70,10 +63,10 @@ def dexp(w: FloatArray, dw: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 def dslerp(x, dx, y, dy, h, dh):
     """q = x·(x⁻¹·y)^h on the shortest path, and q̇ when x, y and h move."""
-    r = hamilton(conj(x), y)
+    r = hamilton(unit_inverse(x), y)
     flip = np.where(r[:, :1] < 0, -1.0, 1.0)
     r = r * flip
-    dr = (hamilton(conj(dx), y) + hamilton(conj(x), dy)) * flip
+    dr = (hamilton(unit_inverse(dx), y) + hamilton(unit_inverse(x), dy)) * flip
     u, du = dlog(r, dr)
     e, de = dexp(h[:, None] * u, dh[:, None] * u + h[:, None] * du)
     return hamilton(x, e), hamilton(dx, e) + hamilton(x, de)

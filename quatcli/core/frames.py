@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .quaternion import FloatArray, as_quat, finish, hamilton
+from .quaternion import FloatArray, as_quat, finish, hamilton, unit_inverse
 
 #: Each letter's direction in the reference axes forward, left, up.
 DIRECTIONS = {"F": (0, 1.0), "B": (0, -1.0), "L": (1, 1.0), "R": (1, -1.0), "U": (2, 1.0), "D": (2, -1.0)}
@@ -137,7 +137,7 @@ class FrameChange:
         self.world = change_matrix(source.world, target.world)
         self.body = change_matrix(source.body, target.body)
         self._qw = _proper_quat(self.world)
-        self._qb_inverse = _proper_quat(self.body) * np.array([1.0, -1.0, -1.0, -1.0])
+        self._qb_inverse = unit_inverse(_proper_quat(self.body))
 
     @property
     def identity(self) -> bool:

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike
 
 from . import _spline_calculus as calc
 from .interpolate import check_times, unit_nlerp, unit_slerp
-from .quaternion import FloatArray, as_quat, continuous, finish, hamilton
+from .quaternion import FloatArray, as_quat, continuous, finish, hamilton, unit_inverse
 
 METHODS = ("slerp", "nlerp", "squad", "spline")
 
@@ -98,7 +98,7 @@ class Keyframes:
 
     def _squad_tangents(self) -> None:
         q, t = self.q, self.t
-        log_next = calc.log(hamilton(calc.conj(q[:-1]), q[1:]))  # L_i = log(q_i⁻¹ q_{i+1}), i < K−1
+        log_next = calc.log(hamilton(unit_inverse(q[:-1]), q[1:]))  # L_i = log(q_i⁻¹ q_{i+1}), i < K−1
         ratio = self.dt[1:] / self.dt[:-1]  # (t_{i+1} − t_i)/(t_i − t_{i−1}) at interior keys i
         a = q.copy()
         a[1:-1] = hamilton(q[1:-1], calc.exp(0.25 * (-log_next[1:] + log_next[:-1] * ratio[:, None])))
@@ -113,7 +113,7 @@ class Keyframes:
         solved for continuous angular acceleration (a fixed-point iteration
         on the nonlinear term, at most 10 passes, to 1e-9 relative)."""
         dt = self.dt
-        rotvecs = 2.0 * calc.log(calc.shortest(hamilton(calc.conj(self.q[:-1]), self.q[1:])))
+        rotvecs = 2.0 * calc.log(calc.shortest(hamilton(unit_inverse(self.q[:-1]), self.q[1:])))
         rates = rotvecs / dt[:, None]
         first = rates[0].copy()
         A = calc.rate_to_rotvec_dot(rotvecs)
@@ -275,7 +275,7 @@ class Keyframes:
             body = np.einsum("ijk,ik->ij", calc.rotvec_dot_to_rate(rotvec), rotvec_dot)
             omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
         elif method == "slerp":
-            rel = hamilton(calc.conj(q[i]), q[i + 1])
+            rel = hamilton(unit_inverse(q[i]), q[i + 1])
             if self.shortest:
                 rel = calc.shortest(rel)
             body = 2.0 * calc.log(rel) / h[:, None]
@@ -294,7 +294,7 @@ class Keyframes:
                 outer, d_outer = calc.dslerp(self.a[i], zero, self.b[i], zero, tau, one)
                 path, dq = calc.dslerp(inner, d_inner, outer, d_outer, 2 * tau * (1 - tau), 2 - 4 * tau)
             dq = dq / h[:, None]  # per time unit, not per segment
-            product = hamilton(calc.conj(path), dq) if frame == "body" else hamilton(dq, calc.conj(path))
+            product = hamilton(unit_inverse(path), dq) if frame == "body" else hamilton(dq, unit_inverse(path))
             omega = 2.0 * product[:, 1:]
         return omega
 
@@ -320,7 +320,7 @@ class Keyframes:
 def _turn(q: FloatArray, v: FloatArray) -> FloatArray:
     """v (N, 3) rotated by q (N, 4): body axes to world axes."""
     p = np.concatenate((np.zeros((len(v), 1)), v), axis=1)
-    return hamilton(hamilton(q, p), calc.conj(q))[:, 1:]
+    return hamilton(hamilton(q, p), unit_inverse(q))[:, 1:]
 
 
 def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *, method: str = "slerp",

@@ -14,7 +14,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .matrix import quat_from_matrix, rotate_points
-from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm, unit_distance
+from .quaternion import (FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm, unit_distance,
+                         unit_inverse)
 
 
 # --- mean -------------------------------------------------------------------
@@ -242,6 +243,6 @@ def delta(q: ArrayLike, *, body: bool = False, previous: ArrayLike | None = None
                  else as_quat(previous, scalar_last=scalar_last, name="previous"))
         before[0] = first
         before[1:] = q[:-1]
-    inverse = before * np.array([1.0, -1.0, -1.0, -1.0])
+    inverse = unit_inverse(before)
     out = hamilton(inverse, q) if body else hamilton(q, inverse)
     return finish(unit_and_norm(out)[0] if len(out) else out, canonical=canonical, scalar_last=scalar_last)

@@ -13,10 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .quaternion import FloatArray, hamilton, unit_distance
+from .quaternion import FloatArray, hamilton, unit_distance, unit_inverse
 
 IndexArray = NDArray[np.int64]
-_CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
 
 
 def nearest_in_time(stamps: FloatArray, targets: FloatArray) -> tuple[IndexArray, FloatArray]:
@@ -135,7 +134,7 @@ def _orbit(step: IndexArray, start: int) -> IndexArray:
 
 def relative_motion(q: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
     """q_i⁻¹·q_j for each pair: the motion from pose i to pose j, in i's frame."""
-    return hamilton(q[starts] * _CONJUGATE, q[ends])
+    return hamilton(unit_inverse(q[starts]), q[ends])
 
 
 def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:

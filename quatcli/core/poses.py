@@ -18,9 +18,8 @@ from numpy.typing import ArrayLike
 
 from .matrix import rotate_points
 from .measures import cumulative, delta
-from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm
+from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm, unit_inverse
 
-_CONJ = np.array([1.0, -1.0, -1.0, -1.0])
 
 
 def _pose(q: ArrayLike, t: ArrayLike, name: str = "", scalar_last: bool = False) -> tuple[FloatArray, FloatArray]:
@@ -34,7 +33,7 @@ def inverse_pose(q: ArrayLike, t: ArrayLike, *, canonical: bool = True,
     """P⁻¹ = [Rᵀ | −Rᵀ·t] of poses ``q`` (..., 4) and ``t`` (..., 3): a
     camera-to-world pose into world-to-camera, and back."""
     q, t = _pose(q, t, scalar_last=scalar_last)
-    inverse = q * _CONJ
+    inverse = unit_inverse(q)
     return finish(inverse, canonical=canonical, scalar_last=scalar_last), -rotate_points(inverse, t) + 0.0
 
 
@@ -72,7 +71,7 @@ def cumulative_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
     else:
         running = cumulative(q, canonical=False)
         rotations = unit_and_norm(hamilton(running, pq))[0]
-        translations = rotate_points(running, pt + np.cumsum(rotate_points(running * _CONJ, t), axis=0))
+        translations = rotate_points(running, pt + np.cumsum(rotate_points(unit_inverse(running), t), axis=0))
     return finish(rotations, canonical=canonical), translations + 0.0
 
 
@@ -90,7 +89,7 @@ def delta_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
     before_t = np.concatenate((pt[None], t[:-1])) if len(t) else t
     rotations = delta(q, body=body, previous=pq, canonical=False)
     if body:
-        translations = rotate_points(before_q * _CONJ, t - before_t)
+        translations = rotate_points(unit_inverse(before_q), t - before_t)
     else:
         translations = t - rotate_points(rotations, before_t)
     return finish(rotations, canonical=canonical), translations + 0.0

@@ -178,6 +178,15 @@ def hamilton(p: FloatArray, q: FloatArray) -> FloatArray:
     )
 
 
+_CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def unit_inverse(q: FloatArray) -> FloatArray:
+    """The inverse of unit quaternions (..., 4), unchecked: their conjugate
+    (w, −x, −y, −z), as :func:`inverse` gives it without its checks."""
+    return q * _CONJUGATE
+
+
 def multiply(p: ArrayLike, q: ArrayLike, *, canonical: bool = True, scalar_last: bool = False) -> FloatArray:
     """The rotation "first q, then p": the Hamilton product p·q of unit
     quaternions, renormalised.

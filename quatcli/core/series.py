@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .quaternion import FloatArray, as_quat, hamilton
+from .quaternion import FloatArray, as_quat, hamilton, unit_inverse
 
 
 class MinMaxBins:
@@ -72,7 +72,7 @@ def segment_rates(q: ArrayLike, t: ArrayLike, *, previous: tuple[ArrayLike, floa
     else:
         before_q = np.concatenate((np.full((1, 4), np.nan), q[:-1]))
         before_t = np.concatenate(([np.nan], t[:-1]))
-    rel = hamilton(before_q * np.array([1.0, -1.0, -1.0, -1.0]), q)
+    rel = hamilton(unit_inverse(before_q), q)
     rel = np.where(rel[:, :1] < 0, -rel, rel)  # the shortest way
     s = np.linalg.norm(rel[:, 1:], axis=1)
     angle = 2 * np.arctan2(s, rel[:, 0])
