@@ -315,3 +315,23 @@ def test_keys_that_share_a_time_are_an_error_naming_the_line_and_dedupe():
     out = run("slerp", "--step", "1", input="t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n1,0,0,0,1\n")
     assert out.exit_code == 1 and "line 4" in out.stderr and "--dedupe first|last" in out.stderr
     assert out.stdout.splitlines()[:2] == ["t,qw,qx,qy,qz", "0,1,0,0,0"]  # the samples before it are out
+
+
+def test_to_writes_evos_error_rotation_with_a_delta_and_the_turn_without(tmp_path):
+    reference, estimate = kitti_pair(tmp_path)
+    ref, est = numbers(reference.read_text()), numbers(estimate.read_text())
+
+    def rotations(m):
+        return Rotation.from_matrix(m[:, [0, 1, 2, 4, 5, 6, 8, 9, 10]].reshape(-1, 3, 3))
+    a, b = rotations(ref), rotations(est)
+    i, j = np.arange(0, 395, 5), np.arange(5, 400, 5)
+    cases = {("--delta", "5"): (a[i].inv() * a[j]).inv() * (b[i].inv() * b[j]),  # evo's E
+             (): b * a.inv()}  # B·A⁻¹, row by row
+    for args, expected in cases.items():
+        out = run("distance", "--against", str(reference), *args, "--to", "quat", "--precision", "exact",
+                  str(estimate))
+        assert out.exit_code == 0, out.stderr
+        got = numbers(out.stdout)
+        np.testing.assert_allclose(got[:, 0], np.degrees(expected.magnitude()), atol=1e-9)
+        dots = np.abs(np.sum(got[:, 1:] * expected.as_quat(scalar_first=True), axis=1))
+        np.testing.assert_allclose(dots, 1, atol=1e-12)

@@ -7,7 +7,8 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from ..core.quaternion import hamilton, unit_distance, unit_inverse
+from ..core.pairs import turn_between
+from ..core.quaternion import unit_distance
 from ..io.literal import INPUT_KINDS
 from ..io.table import Block
 from .keyframe_columns import parse_duration
@@ -89,7 +90,7 @@ def distance(rotations, against, match_time, against_columns, against_from, agai
         q = read_rotations(literals, settings, reporter)
         angles = _angles(q[:1], q[1:], settings)
         blocks = [Block("angle", [_angle_name(settings)], angles[:, None])]
-        rel, notes = representation_blocks(_relative(q[1:], q[:1]), targets, settings.conv)
+        rel, notes = representation_blocks(turn_between(q[:1], q[1:]), targets, settings.conv)
         for note in notes:
             reporter.note("result", note)
         if summary:
@@ -121,11 +122,6 @@ def _angles(reference: np.ndarray, q: np.ndarray, settings) -> np.ndarray:
     return np.rad2deg(angles) if settings.conv.degrees else angles
 
 
-def _relative(q: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """B·A⁻¹: the rotation that takes the reference A to the row B."""
-    return hamilton(q, unit_inverse(reference))
-
-
 def _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading: Reading) -> None:
     """Rows streamed: each against REF, or against the same row of FILE."""
     from .streaming import evaluated, open_sources, quats_of
@@ -139,7 +135,7 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         q, notes = quats_of(layout, values, conv)
         base = np.broadcast_to(reference, q.shape) if ref is None else values[:, -4:]
         angles = _angles(base, q, settings)
-        rel, more = representation_blocks(_relative(q, base), targets, conv)
+        rel, more = representation_blocks(turn_between(base, q), targets, conv)
         return [Block("angle", [own[0]], angles[:, None]), *rel], notes + more
 
     def pair(chunk):

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..core import pairs
-from ..core.quaternion import FloatArray, hamilton, unit_distance, unit_inverse
+from ..core.quaternion import FloatArray, unit_distance
 from ..io.kinds import Note
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
@@ -211,8 +211,8 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
         ref_index = row_index = np.arange(n_rows)
     a, b = ref_q[ref_index], rows.q[row_index]
     if pairing.frames is None and pairing.interval is None:
-        turn = hamilton(b, unit_inverse(a)) if relative else None  # B·A⁻¹: the turn taking the reference to the row
         angles = unit_distance(b, a)
+        turn = pairs.turn_between(a, b) if relative else None
         written = row_index
     else:
         if pairing.frames is not None:
@@ -220,10 +220,8 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
         else:
             interval = parse_duration(pairing.interval, "s", "--delta-time")
             starts, ends = pairs.time_pairs(ref_seconds[ref_index], interval, all_pairs=pairing.all_pairs)
-        motion_a = pairs.relative_motion(a, starts, ends)
-        motion_b = pairs.relative_motion(b, starts, ends)
-        turn = hamilton(unit_inverse(motion_a), motion_b) if relative else None  # evo's E = (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)
-        angles = unit_distance(motion_a, motion_b)
+        angles, motion_a, motion_b = pairs.relative_errors(a, b, starts, ends)
+        turn = pairs.error_rotation(motion_a, motion_b) if relative else None
         written = row_index[ends]
     none = np.zeros(0, dtype=np.int64)
     return Evaluation(angles, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,

@@ -137,8 +137,24 @@ def relative_motion(q: FloatArray, starts: IndexArray, ends: IndexArray) -> Floa
     return hamilton(unit_inverse(q[starts]), q[ends])
 
 
-def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
-    """The angle (radians) of (A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j) for each pair (i, j):
-    how far the estimate's motion from i to j is from the reference's
-    (evo's RPE with ``--pose_relation angle_rad``)."""
-    return unit_distance(relative_motion(reference, starts, ends), relative_motion(estimate, starts, ends))
+def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray
+                    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """How far the estimate's motion from pose i to pose j is from the
+    reference's, for each pair (i, j): the angle (radians) of E = (A_i⁻¹·A_j)⁻¹·
+    (B_i⁻¹·B_j), evo's RPE with ``--pose_relation angle_rad``, and the motions
+    A_i⁻¹·A_j and B_i⁻¹·B_j (:func:`error_rotation` of the two is E)."""
+    motion_a, motion_b = relative_motion(reference, starts, ends), relative_motion(estimate, starts, ends)
+    return unit_distance(motion_a, motion_b), motion_a, motion_b
+
+
+def error_rotation(reference: FloatArray, estimate: FloatArray) -> FloatArray:
+    """A⁻¹·B for unit quaternions: the rotation that takes the reference A to
+    the estimate B in A's own frame, evo's error E (its angle is
+    ``unit_distance(A, B)``)."""
+    return hamilton(unit_inverse(reference), estimate)
+
+
+def turn_between(reference: FloatArray, q: FloatArray) -> FloatArray:
+    """B·A⁻¹ for unit quaternions: the turn that takes the reference A to B
+    in the fixed axes (what ``distance --to`` writes for a pair of rows)."""
+    return hamilton(q, unit_inverse(reference))
