@@ -13,13 +13,12 @@ from ..io.literal import INPUT_KINDS
 from ..io.table import Block
 from .keyframe_columns import parse_duration
 from .evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
-from .options import ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
+from .options import IN_FORMATS, ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
 from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
 #: evo's statistics, with the line of the largest (SPEC §12).
 SUMMARY = ["n", "mean", "rms", "median", "p95", "min", "max", "std", "max_line"]
-IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "json", "csv")
 
 
 @click.command(cls=QuatcliCommand, epilog="""\b
@@ -179,24 +178,23 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
     stream.extra_time = pairing.timed
     ref = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column, reading=reading)
     own = [_angle_name(settings), *representation_names(targets, conv)]
-    units = []
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
         if pairing.timed:
-            units.append(layout.schema.time_unit if layout.schema is not None else "s")
-            seconds = values[:, layout.rotation_width] * TIME_UNITS[units[-1]]
+            seconds = values[:, layout.rotation_width] * TIME_UNITS[layout.time_unit]
         else:
             seconds = np.zeros(len(q))
         # The angle's place, and the rotation and time the pairing needs (not written).
         return [Block("angle", [own[0]], np.zeros((len(q), 1))), Block("pair-quat", [], q),
                 Block("pair-time", [], seconds[:, None])], notes
 
-    results, failed, accounting = [], None, None
+    results, failed, accounting, unit = [], None, None, None
     with closing(open_sources(settings, reporter, stream, "rotation", lambda layout: own,
                               writes_rows=not summary)) as sources:
         writer = None
         for reader, layout, writer, accounting in sources:
+            unit = unit or layout.time_unit  # the unit --match-time's bare number is in: the first file's
             for result in evaluated(reader, layout, accounting, step, settings):
                 results.append(result)
                 if result.bad and accounting.on_error == "fail":
@@ -212,7 +210,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
         rows = Rows(blocks, blocks[kinds_at["pair-quat"]].values if blocks else np.zeros((0, 4)),
                     blocks[kinds_at["pair-time"]].values[:, 0] if blocks else np.zeros(0),
                     np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64),
-                    units[0] if units else "s")
+                    unit or "s")
         found = evaluate(rows, ref, pairing, relative=bool(targets))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
         angles = np.rad2deg(found.angles) if conv.degrees else found.angles

@@ -73,8 +73,7 @@ class Reference:
         def step(layout, values):
             q, notes = quats_of(layout, values, settings.conv)
             if timed:
-                self.unit = layout.schema.time_unit if layout.schema is not None else "s"
-                seconds = values[:, -1:] * TIME_UNITS[self.unit]
+                seconds = values[:, -1:] * TIME_UNITS[layout.time_unit]
             else:
                 seconds = np.zeros((len(q), 1))
             return [Block("quat", [], q), Block("time", [], seconds)], notes
@@ -89,6 +88,7 @@ class Reference:
     def _read(self, evaluated, step, settings):
         with self._sources as sources:
             for reader, layout, _, accounting in sources:
+                self.unit = layout.time_unit
                 for result in evaluated(reader, layout, accounting, step, settings, on_error="fail"):
                     if result.bad:
                         line, message = result.bad[0]

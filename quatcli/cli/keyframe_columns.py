@@ -59,8 +59,7 @@ class Clock:
     kept relative to."""
 
     def __init__(self, layout, *, step_text: str | None, fps: float | None):
-        schema = layout.schema
-        self.unit = schema.time_unit if schema is not None else "s"
+        self.unit = layout.time_unit
         self.per_second = 1.0 / TIME_UNITS[self.unit]   # ticks a second
         self.name = layout.header[layout.value_columns[0]] if layout.header else "time"
         self.integer = bool(layout.exact) and layout.exact[0] == layout.value_columns[0]

@@ -17,6 +17,9 @@ from ..io.literal import ALIASES, INPUT_KINDS, KINDS
 from ..io.table import FORMATS
 from .runtime import Settings, StreamOptions
 
+#: What --in-format (and distance's --against-in-format) can name: the readers of io.reader.
+IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "json", "csv")
+
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
 # space makes it a positional argument, and every number parser here
 # ignores surrounding whitespace.
@@ -276,7 +279,7 @@ def stream_options(func=None, *, holds: str = "the rotation"):
                        "(integers above 1e17 are ns, 1e14 µs, 1e11 ms), else s].")
     @click.option("--explain", is_flag=True,
                   help="Say on stderr how each column is read (role, group, unit), then stop.")
-    @click.option("--in-format", type=click.Choice(("tum", "kitti", "euroc", "colmap", "json", "csv")),
+    @click.option("--in-format", type=click.Choice(IN_FORMATS),
                   help="Read the rows as this format whatever their header says (tum: timestamp tx ty tz qx qy qz qw "
                        "by position) [default: found from the first bytes and the header].")
     @functools.wraps(func)

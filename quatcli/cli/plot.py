@@ -126,7 +126,7 @@ class Rows:
             q, notes = quats_of(layout, values, settings.conv)
             if self.timed is None:
                 self.timed = layout.written is not None
-                self.time_unit = layout.schema.time_unit if layout.schema is not None and self.timed else "s"
+                self.time_unit = layout.time_unit if self.timed else "s"
                 if stream.wants_translation and layout.translation_at is None:
                     raise click.UsageError("--triads draws each pose at its position: the rows name none "
                                            "(tx,ty,tz, x,y,z, a pose row)")

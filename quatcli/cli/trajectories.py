@@ -33,7 +33,7 @@ def picker(trajectory: Trajectory, layout: Layout) -> Picker:
         position = layout.translation_names or kinds.TRANSLATION_NAMES
     else:
         position = [names[c] for c in layout.position] if layout.position is not None else None
-    pick = Picker(trajectory, time, position, schema.time_unit if schema is not None else "s")
+    pick = Picker(trajectory, time, position, layout.time_unit)
     missing = pick.missing()
     if missing is not None:
         raise click.UsageError(f"--format {trajectory.name} writes a time, a position and a rotation by position; "

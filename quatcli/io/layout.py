@@ -116,6 +116,11 @@ class Layout:
         return f"column {self.header[index]!r}" if self.header else f"column {index + 1}"
 
     @property
+    def time_unit(self) -> str:
+        """The unit of the time column the schema found (s without one)."""
+        return self.schema.time_unit if self.schema is not None else "s"
+
+    @property
     def time_name(self) -> str:
         return self.column_name(self.value_columns[0]) if self.has_time else ""
 
