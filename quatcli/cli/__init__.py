@@ -178,15 +178,12 @@ def main(argv: list[str] | None = None) -> None:
     except (click.exceptions.Abort, KeyboardInterrupt):
         click.echo("", err=True)
         code = ExitStatus.INTERRUPTED
-    except OSError as exc:
-        if exc.errno not in _WRITE_ERRNOS:
+    except Exception as exc:
+        if isinstance(exc, OSError) and exc.errno in _WRITE_ERRNOS:
+            _silence_stdout()  # the output's own failure (> /dev/full, a disk quota), not quatcli's
+            click.echo(f"quatcli: error: cannot write the output: {exc.strerror or exc}", file=sys.stderr)
+        else:  # never a traceback: say what broke, as a bug
             click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it",
                        file=sys.stderr)
-            sys.exit(int(ExitStatus.BAD_DATA))
-        _silence_stdout()  # the output's own failure (> /dev/full, a disk quota), not quatcli's
-        click.echo(f"quatcli: error: cannot write the output: {exc.strerror or exc}", file=sys.stderr)
-        code = ExitStatus.BAD_DATA
-    except Exception as exc:  # never a traceback: say what broke, as a bug
-        click.echo(f"quatcli: error: internal error ({type(exc).__name__}: {exc}); please report it", file=sys.stderr)
         code = ExitStatus.BAD_DATA
     sys.exit(int(code))

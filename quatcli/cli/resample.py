@@ -209,7 +209,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     check_trajectory_targets(settings, targets)
     stream.targets = tuple(targets)
     conv = settings.conv
-    at = parse_at(at_text) if at_text else at_file  # --at-file: io.stamps.Stamps, put in the keys' unit later
+    at = parse_at(at_text) if at_text else None
 
     accounting = None
     with closing(open_sources(settings, reporter, stream, "keyframes",
@@ -217,13 +217,14 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         for reader, layout, writer, accounting in sources:
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
                              long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
-                             rates=rates, method=method, dedupe=dedupe)
+                             rates=rates, method=method, at_file=at_file, dedupe=dedupe)
     if accounting is not None:
         accounting.finish()
 
 
 def _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere, *, long_path, at,
-                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp", dedupe=None):
+                     step, fps, extrapolate, bounds=(None, None), rates=None, method="slerp", at_file=None,
+                     dedupe=None):
     from ..io.writer import STATELESS_FORMATS
     from .parallel import workers_wanted
     from .streaming import evaluated
@@ -236,8 +237,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                         f"{UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
     extras = Extras(layout, conv, clock)
     steps = KeyframeSteps(conv, dedupe)
-    if at is not None and not isinstance(at, list):
-        at = at.texts_in(clock.unit)
+    if at_file is not None:  # another file's stamps (io.stamps.Stamps), in the keys' unit
+        at = at_file.texts_in(clock.unit)
     # slerp and nlerp need only the segment's two keys: the grid streams
     # through a chunk of keys at a time. squad's tangents and the spline's
     # solve need the neighbours (all of them, for the spline): those keep
@@ -349,8 +350,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if kept:
                     kept[-1] = kept[-1]._slice(slice(0, -1))
             seg = keys if last is None else Keys.join([last, keys])
-            warn_pairs(reporter, seg.q[len(last) - 1 if last is not None else 0:],
-                       seg.lines[len(last) - 1 if last is not None else 0:], long_path, accounting.prefix)
+            new_pairs = len(last) - 1 if last is not None else 0  # --dedupe last's second held key: warned already
+            warn_pairs(reporter, seg.q[new_pairs:], seg.lines[new_pairs:], long_path, accounting.prefix)
             if keeps_keys:
                 kept.append(keys)
             else:
