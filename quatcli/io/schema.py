@@ -297,8 +297,7 @@ def bind_positions(groups: list[Group], positions: list[tuple[str, list[int]]]) 
     ``p_RS_R_`` and ``q_RS_``)."""
     unbound = list(positions)
     for group in groups:
-        body = _body(group.prefix, _ROTATION_WORDS)
-        match = [p for p in unbound if _body(p[0], _POSITION_WORDS) == body]
+        match = [p for p in unbound if _body(p[0], _POSITION_WORDS) == group.body]
         if len(match) == 1:
             group.position = match[0][1]
             unbound.remove(match[0])
@@ -325,7 +324,7 @@ def _is_time_name(name: str) -> tuple[bool, str | None]:
     return False, None
 
 
-def _unit_of_values(text: str) -> str | None:
+def unit_of_values(text: str) -> str | None:
     """The unit integer stamps imply: ns since 1970 above 1e17, µs above
     1e14, ms above 1e11 (SPEC §11)."""
     t = text.strip()
@@ -376,13 +375,13 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
             schema.time_unit, schema.time_unit_from = time_unit, "--time-unit"
         elif named_unit:
             schema.time_unit, schema.time_unit_from = named_unit, "its name"
-        elif time < len(first) and _unit_of_values(first[time]):
-            schema.time_unit, schema.time_unit_from = _unit_of_values(first[time]), "its values"
+        elif time < len(first) and unit_of_values(first[time]):
+            schema.time_unit, schema.time_unit_from = unit_of_values(first[time]), "its values"
         elif _px4_shape(names, groups, time):
             schema.time_unit, schema.time_unit_from = "us", "the file's shape (PX4's ulog CSV stamps µs)"
         roles[time] = Role(time, names[time], "time", None, schema.time_unit)
     for i, unit in time_like:
-        roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (_unit_of_values(first[i]) or "")))
+        roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (unit_of_values(first[i]) or "")))
     for i, name in enumerate(names):
         if i in roles:
             continue

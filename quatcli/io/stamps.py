@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from .lines import StreamError, is_number, split_rows
 from .reader import open_reader
-from .schema import TIME_UNITS, _unit_of_values, decide
+from .schema import TIME_UNITS, decide, unit_of_values
 
 
 @dataclass
@@ -58,5 +58,5 @@ def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | Non
                                       f"({names[column]}), found {text!r}")
                 texts.append(text)
                 lines.append(line)
-    unit = schema.time_unit if schema.time is not None else time_unit or _unit_of_values(first[column]) or "s"
+    unit = schema.time_unit if schema.time is not None else time_unit or unit_of_values(first[column]) or "s"
     return Stamps(texts, unit, names[column], lines)
