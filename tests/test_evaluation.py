@@ -275,7 +275,9 @@ def test_slerp_at_file_samples_at_the_files_stamps_in_its_unit(tmp_path):
     ns.write_text("t_ns\n" + "".join(f"{int(s * 1e9)}\n" for s in (0.5, 2.25, 4.75)))
     from scipy.spatial.transform import Slerp
     expected = Slerp(t, keys)([0.5, 2.25, 4.75]).as_quat(scalar_first=True)
-    for path in (camera, ns):
+    bare = tmp_path / "estimate.txt"  # a TUM file without its comment: the stamps come first, as evo reads them
+    bare.write_text("".join(f"{s} 0 0 0 0 0 0 1\n" for s in (0.5, 2.25, 4.75)))
+    for path in (camera, ns, bare):
         out = run("slerp", "--at-file", str(path), "--precision", "exact",
                   input=keyframes_text(t, keys.as_quat(scalar_first=True)))
         assert out.exit_code == 0, out.stderr
@@ -286,6 +288,23 @@ def test_slerp_at_file_samples_at_the_files_stamps_in_its_unit(tmp_path):
     many.write_text("".join(f"{k * 5e-5!r}\n" for k in range(100_000)))
     out = run("slerp", "--at-file", str(many), input=keyframes_text(t, keys.as_quat(scalar_first=True)))
     assert out.exit_code == 0 and len(out.stdout.splitlines()) == 100_001
+
+
+def test_at_file_stamps_are_converted_exactly_from_their_digits(tmp_path):
+    # EuRoC-like keys in ns, and a camera's stamps in s: 1403715608.412143517 s is the last key's own
+    # ns, which a float (a multiple of 256 ns there) would put 157 ns before it.
+    keys = "t_ns,qw,qx,qy,qz\n1403715607412143517,1,0,0,0\n1403715608412143517,0,0,0,1\n"
+    camera = tmp_path / "camera.txt"
+    camera.write_text("1403715607.912143517 0 0 0 0 0 0 1\n1403715608.412143517 0 0 0 0 0 0 1\n")
+    out = run("slerp", "--at-file", str(camera), "--precision", "exact", input=keys)
+    assert out.exit_code == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert [line.split(",")[0] for line in lines[1:]] == ["1403715607912143517", "1403715608412143517"]
+    assert numbers(lines[2])[0, 1:].tolist() == [0, 0, 0, 1]  # the last key as written
+    late = tmp_path / "late.txt"
+    late.write_text("1403715608.412143518\n")
+    outside = run("slerp", "--at-file", str(late), input=keys)
+    assert outside.exit_code == 1 and "--at-file: query time" in outside.stderr
 
 
 @pytest.mark.parametrize("chunk_rows", [3, 4096])

@@ -385,7 +385,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         outside = (query < every.t[0]) | (query > every.t[-1])
         if extrapolate == "error" and outside.any():
             first = at[int(np.flatnonzero(outside)[0])]
-            raise DataError(f"--at: query time {first} is outside the keyframes' "
+            raise DataError(f"{'--at-file' if at_file is not None else '--at'}: query time {first} is outside the keyframes' "
                             f"[{clock.text(every.t[0])}, {clock.text(every.t[-1])}]")
         emit(query, path, every)
         return

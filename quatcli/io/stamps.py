@@ -1,15 +1,17 @@
 """The times of another file's rows, as written (slerp --at-file, SPEC
 §12): another sensor's stamps, found by the schema's rule for a time column
-(its name, else the first time-like column; a file of one bare column is
-its times), in that file's unit."""
+(its name, else the first time-like column; a file without a header,
+TUM's or one of bare times, has them first), in that file's unit."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .lines import StreamError, is_number, split_rows
 from .reader import open_reader
 from .schema import TIME_UNITS, decide, unit_of_values
+from .trajectory import decimal_ticks, shifted_decimal
 
 
 @dataclass
@@ -23,15 +25,12 @@ class Stamps:
     lines: list[int]
 
     def texts_in(self, unit: str) -> list[str]:
-        """The times in ``unit``: as written when it is theirs; integers
-        into a finer unit stay exact (µs into ns); the rest as floats."""
-        if unit == self.unit:
-            return self.texts
-        ratio = TIME_UNITS[self.unit] / TIME_UNITS[unit]
-        whole = round(ratio)
-        if ratio >= 1 and abs(ratio - whole) < 1e-9:
-            return [str(int(t) * whole) if t.lstrip("+-").isdigit() else repr(float(t) * ratio) for t in self.texts]
-        return [repr(float(t) * ratio) for t in self.texts]
+        """The times in ``unit``, exactly from their digits (s into ns, ns
+        into s), as a trajectory's stamps are converted when written."""
+        digits = round(math.log10(TIME_UNITS[self.unit] / TIME_UNITS[unit]))
+        if digits > 0:
+            return [str(decimal_ticks(t, digits)) for t in self.texts]
+        return [shifted_decimal(t, -digits) for t in self.texts] if digits else self.texts
 
 
 def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | None = None) -> Stamps:
@@ -44,10 +43,11 @@ def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | Non
             raise StreamError(f"--at-file {path}: no rows, so no times to sample at")
         names = reader.header or [f"column{i + 1}" for i in range(len(first))]
         schema = decide(names, first, time_unit=time_unit)
-        column = schema.time if schema.time is not None else 0 if len(first) == 1 else None
+        column = schema.time if schema.time is not None else 0 if reader.header is None else None
         if column is None:
             raise StreamError(f"--at-file {path}: cannot tell its time column among {', '.join(names)}: expected "
-                              "one named t, time, timestamp, stamp (or with a unit, t_ns), or a file of times alone")
+                              "one named t, time, timestamp, stamp (or with a unit, t_ns), or rows without a header "
+                              "whose first column is the time")
         texts, lines = [], []
         for raw in reader.chunks():
             raw.split()

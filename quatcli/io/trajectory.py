@@ -90,12 +90,12 @@ class Picker:
         texts = [r[0] for r in block.values] if block.kind == "text" else [repr(float(v)) for v in block.values[:, 0]]
         shift = round(np.log10(TIME_UNITS[self.time_unit] / TIME_UNITS[self.trajectory.time_unit]))
         if shift < 0:
-            return Block("text", [self.time], [[_shifted(text, -shift)] for text in texts])
-        stamps = np.array([_ticks(text, shift) for text in texts], dtype=np.int64)
+            return Block("text", [self.time], [[shifted_decimal(text, -shift)] for text in texts])
+        stamps = np.array([decimal_ticks(text, shift) for text in texts], dtype=np.int64)
         return Block("text", [self.time], TextSlots([integer_slots(stamps)]))
 
 
-def _shifted(text: str, digits: int) -> str:
+def shifted_decimal(text: str, digits: int) -> str:
     """A decimal divided by 10^digits, in its own digits: ``1403715524907143168``
     ns is ``1403715524.907143168`` s."""
     t = text.strip()
@@ -108,7 +108,7 @@ def _shifted(text: str, digits: int) -> str:
     return sign + head + ("." + tail if tail else "")
 
 
-def _ticks(text: str, digits: int) -> int:
+def decimal_ticks(text: str, digits: int) -> int:
     """A decimal written in seconds (or ms, µs) as an integer of 10^-digits of
     it, exact from its digits, rounded half up past them."""
     t = text.strip()
