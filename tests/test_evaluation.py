@@ -301,6 +301,10 @@ def test_at_file_stamps_are_converted_exactly_from_their_digits(tmp_path):
     lines = out.stdout.splitlines()
     assert [line.split(",")[0] for line in lines[1:]] == ["1403715607912143517", "1403715608412143517"]
     assert numbers(lines[2])[0, 1:].tolist() == [0, 0, 0, 1]  # the last key as written
+    written = tmp_path / "numpy.txt"  # as np.savetxt writes them (%.18e): still their digits, not a float's
+    written.write_text("1.403715607912143517e+09\n")
+    out = run("slerp", "--at-file", str(written), input=keys)
+    assert out.exit_code == 0 and out.stdout.splitlines()[1].startswith("1403715607912143517,"), out.stderr
     late = tmp_path / "late.txt"
     late.write_text("1403715608.412143518\n")
     outside = run("slerp", "--at-file", str(late), input=keys)

@@ -12,6 +12,7 @@ the format's own order and form, and nothing else.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from decimal import ROUND_HALF_UP, Decimal
 
 import numpy as np
 
@@ -99,8 +100,8 @@ def shifted_decimal(text: str, digits: int) -> str:
     """A decimal divided by 10^digits, in its own digits: ``1403715524907143168``
     ns is ``1403715524.907143168`` s."""
     t = text.strip()
-    if "e" in t.lower():
-        return repr(float(t) / 10**digits)
+    if "e" in t.lower():  # 1.403715529112143517e+09: its digits, not a float's
+        return _plain(Decimal(t).scaleb(-digits))
     sign = "-" if t.startswith("-") else ""
     whole, _, fraction = t.lstrip("+-").partition(".")
     whole = whole.rjust(digits + 1, "0")
@@ -108,12 +109,18 @@ def shifted_decimal(text: str, digits: int) -> str:
     return sign + head + ("." + tail if tail else "")
 
 
+def _plain(value: Decimal) -> str:
+    """A decimal in positional digits, without trailing zeros."""
+    text = format(value, "f")
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
 def decimal_ticks(text: str, digits: int) -> int:
     """A decimal written in seconds (or ms, µs) as an integer of 10^-digits of
     it, exact from its digits, rounded half up past them."""
     t = text.strip()
     if "e" in t.lower():
-        return round(float(t) * 10**digits)
+        return int(Decimal(t).scaleb(digits).to_integral_value(ROUND_HALF_UP))
     sign = -1 if t.startswith("-") else 1
     whole, _, fraction = t.lstrip("+-").partition(".")
     kept, rest = (fraction + "0" * digits)[:digits], fraction[digits:]
