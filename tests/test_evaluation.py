@@ -358,3 +358,28 @@ def test_to_writes_evos_error_rotation_with_a_delta_and_the_turn_without(tmp_pat
         np.testing.assert_allclose(got[:, 0], np.degrees(expected.magnitude()), atol=1e-9)
         dots = np.abs(np.sum(got[:, 1:] * expected.as_quat(scalar_first=True), axis=1))
         np.testing.assert_allclose(dots, 1, atol=1e-12)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])  # FILE parsed in this process, or in a helper beside the rows
+def test_against_file_read_in_chunks_is_the_same_and_its_bad_row_is_named(workers, tmp_path, monkeypatch):
+    import quatcli.io.reader
+
+    monkeypatch.setenv("QUATCLI_WORKERS", workers)
+    monkeypatch.setattr(quatcli.io.reader.RowReader.__init__, "__kwdefaults__",
+                        {**quatcli.io.reader.RowReader.__init__.__kwdefaults__, "chunk_rows": 3, "line_buffered": False})
+    truth, est = Rotation.random(10, random_state=20), Rotation.random(10, random_state=21)
+
+    def text(r, bad=None):
+        rows = [",".join(map(repr, q)) for q in r.as_quat(scalar_first=True).tolist()]
+        if bad is not None:
+            rows[bad] = "1,0,0"
+        return "name,qw,qx,qy,qz\n" + "".join(f"k{i},{row}\n" for i, row in enumerate(rows))
+    path = tmp_path / "truth.csv"
+    path.write_text(text(truth))
+    out = run("distance", "--against", str(path), "--precision", "exact", input=text(est))
+    assert out.exit_code == 0, out.stderr
+    got = numbers(out.stdout.split("\n", 1)[1].replace("k", ""))  # name,angle: k0 → 0
+    np.testing.assert_allclose(got[:, 1], np.degrees((est * truth.inv()).magnitude()), atol=1e-9)
+    path.write_text(text(truth, bad=6))
+    bad = run("distance", "--against", str(path), input=text(est))
+    assert bad.exit_code == 1 and f"{path}: line 8:" in bad.stderr and "Traceback" not in bad.stderr

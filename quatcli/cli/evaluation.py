@@ -89,7 +89,9 @@ class Reference:
         with self._sources as sources:
             for reader, layout, _, accounting in sources:
                 self.unit = layout.time_unit
-                for result in evaluated(reader, layout, accounting, step, settings, on_error="fail"):
+                # Only FILE's rotations and times are used: its other columns are not even cut out.
+                layout = replace(layout, passthrough=[], trailer=False, exact=[])
+                for result in evaluated(reader, layout, accounting, step, settings, on_error="fail", helper=True):
                     if result.bad:
                         line, message = result.bad[0]
                         raise DataError(f"{self.path}: line {line}: {message} (--against needs every row sound)")

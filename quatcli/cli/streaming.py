@@ -273,19 +273,41 @@ def rows_of(settings: Settings, reporter: Reporter, options: StreamOptions, role
 
 
 def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step, settings: Settings, *,
-              prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None):
+              prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None, helper: bool = False):
     """Each chunk of a source parsed, counted and evaluated through ``step``,
     with its warnings reported: for commands that use the rows themselves
     (a mean, keyframes) rather than write one row per row. The caller uses
     each result's rows, then calls ``accounting.report_bad(result)``.
-    ``prepare`` may add values to a chunk before it is evaluated."""
+    ``prepare`` may add values to a chunk before it is evaluated. ``helper``:
+    a forked process parses and evaluates the chunks while this one works
+    on its own (distance parses FILE so, beside the rows); ``step`` then
+    keeps no state, and there is no ``prepare``."""
+    on_error = on_error or accounting.on_error
+    if helper and prepare is None and not getattr(reader, "line_buffered", False):
+        from .parallel import in_order, workers_wanted
+
+        if workers_wanted() > 1:
+            strict = settings.strict
+
+            def work(raw):
+                chunk = parse(raw, layout)
+                return len(chunk.lines), evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
+
+            sys.stdout.flush()
+            sys.stderr.flush()
+            with closing(in_order(reader.chunks(), work, 1)) as results:
+                for seen, result in results:
+                    accounting.seen += seen
+                    for line, note in result.warnings:
+                        accounting.reporter.note(accounting.where(line), note)
+                    yield result
+            return
     for raw in reader.chunks():
         chunk = parse(raw, layout)
         accounting.seen += len(chunk.lines)
         if prepare is not None:
             prepare(chunk)
-        result = evaluate_chunk(chunk, layout, step, strict=settings.strict,
-                                on_error=on_error or accounting.on_error)
+        result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=on_error)
         for line, note in result.warnings:
             accounting.reporter.note(accounting.where(line), note)
         yield result
