@@ -19,8 +19,13 @@ import os
 import pickle
 import signal
 import struct
+import sys
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
+from contextlib import closing
+
+from ..io.fastparse import parse
+from .chunks import evaluate_chunk
 
 _HEADER = struct.Struct("<Q")
 
@@ -151,6 +156,25 @@ def in_order(tasks: Iterable, work: Callable, workers: int) -> Iterator:
         finished = True
     finally:
         pool.close(kill=not finished)
+
+
+def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: bool, on_error: str,
+                         render: Callable | None = None) -> Iterator:
+    """Each raw chunk of rows parsed and evaluated through ``step`` (and with
+    ``render`` rendered, its blocks then dropped) by ``workers`` forked
+    processes, in chunk order: (rows seen, result, rendered bytes or None)."""
+    def work(raw):
+        chunk = parse(raw, layout)
+        result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
+        rendered = None
+        if render is not None:
+            rendered, result.blocks = render(result.blocks), []
+        return len(chunk.lines), result, rendered
+
+    sys.stdout.flush()  # nothing buffered here is written twice, or out of order
+    sys.stderr.flush()
+    with closing(in_order(chunks, work, workers)) as results:
+        yield from results
 
 
 def _serve(task_fd: int, result_fd: int, work: Callable) -> None:

@@ -284,23 +284,14 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
     keeps no state, and there is no ``prepare``."""
     on_error = on_error or accounting.on_error
     if helper and prepare is None and not getattr(reader, "line_buffered", False):
-        from .parallel import in_order, workers_wanted
+        from .parallel import evaluated_in_workers, workers_wanted
 
         if workers_wanted() > 1:
-            strict = settings.strict
-
-            def work(raw):
-                chunk = parse(raw, layout)
-                return len(chunk.lines), evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
-
-            sys.stdout.flush()
-            sys.stderr.flush()
-            with closing(in_order(reader.chunks(), work, 1)) as results:
-                for seen, result in results:
-                    accounting.seen += seen
-                    for line, note in result.warnings:
-                        accounting.reporter.note(accounting.where(line), note)
-                    yield result
+            for seen, result, _ in evaluated_in_workers(reader.chunks(), 1, layout, step, settings.strict, on_error):
+                accounting.seen += seen
+                for line, note in result.warnings:
+                    accounting.reporter.note(accounting.where(line), note)
+                yield result
             return
     for raw in reader.chunks():
         chunk = parse(raw, layout)
@@ -415,23 +406,13 @@ def translation_anchor(layout: Layout) -> int | None:
 
 def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings, writer: Writer,
                   accounting: RowAccounting) -> None:
-    from .parallel import in_order
-
-    strict, on_error = settings.strict, accounting.on_error
-
-    def work(raw):
-        chunk = parse(raw, layout)
-        result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
-        rendered = writer.render(result.blocks)
-        result.blocks = []
-        return len(chunk.lines), result, rendered
+    from .parallel import evaluated_in_workers
 
     writer.out.flush()
-    sys.stderr.flush()
-    with closing(in_order(chunks, work, workers)) as results:
-        for seen, result, rendered in results:
-            accounting.seen += seen
-            apply_result(result, writer, accounting, rendered)
+    for seen, result, rendered in evaluated_in_workers(chunks, workers, layout, step, settings.strict,
+                                                       accounting.on_error, writer.render):
+        accounting.seen += seen
+        apply_result(result, writer, accounting, rendered)
 
 
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
