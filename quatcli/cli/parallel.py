@@ -29,6 +29,9 @@ from .chunks import evaluate_chunk
 
 _HEADER = struct.Struct("<Q")
 
+#: The parent's ends of every live worker's pipes: a new worker closes its copies.
+_PARENT_ENDS: set[int] = set()
+
 
 def workers_wanted() -> int:
     """QUATCLI_WORKERS if set (1 turns workers off), else one per core, at most 2."""
@@ -92,12 +95,15 @@ class WorkerPool:
             if pid == 0:
                 os.close(task_write)
                 os.close(result_read)
-                for _, fd_task, fd_result in self.workers:  # siblings' pipes are not ours
-                    os.close(fd_task)
-                    os.close(fd_result)
+                # Every other worker's pipes, of this pool or of another alive at once
+                # (distance parses FILE and the rows in two), are not ours: a copy held
+                # here would keep that worker from ever seeing the end of its tasks.
+                for fd in _PARENT_ENDS:
+                    os.close(fd)
                 _serve(task_read, result_write, work)
             os.close(task_read)
             os.close(result_write)
+            _PARENT_ENDS.update((task_write, result_read))
             self.workers.append((pid, task_write, result_read))
 
     def submit(self, worker: int, task) -> None:
@@ -114,6 +120,7 @@ class WorkerPool:
 
     def close(self, *, kill: bool = False) -> None:
         for pid, task_fd, result_fd in self.workers:
+            _PARENT_ENDS.difference_update((task_fd, result_fd))
             os.close(task_fd)  # end of tasks: an idle worker exits
             if kill:
                 try:
