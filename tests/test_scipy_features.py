@@ -16,6 +16,11 @@ from quatcli import (Keyframes, align, davenport_from_quat, mrp_from_quat, quat_
                      reduce, rotation_group)
 from tests.rotations import adversarial_quats, assert_same_rotation, random_quats
 
+def angle_gap(a, b):
+    """a − b in degrees, wrapped into [−180, 180): 180° and −180° are one angle."""
+    return (np.asarray(a) - np.asarray(b) + 180.0) % 360.0 - 180.0
+
+
 QUATS = np.concatenate((random_quats(500, seed=21), adversarial_quats()))
 
 
@@ -95,7 +100,8 @@ def test_davenport_about_coordinate_axes_is_euler(seq):
     ours, degenerate = davenport_from_quat(q, axes, order, return_degenerate=True)
     euler = quatcli.euler_from_quat(q, seq=seq)
     fine = ~degenerate & (quatcli.gimbal_margin(euler, seq=seq) > 1e-6)
-    np.testing.assert_allclose(ours[fine], euler[fine], atol=1e-9)
+    # An angle of exactly ±180° may come out as either end (the adversarial half turns).
+    np.testing.assert_allclose(euler[fine] + angle_gap(ours[fine], euler[fine]), euler[fine], atol=1e-9)
     assert_same_rotation(quat_from_davenport(axes, order, ours), q, atol=2e-9)  # at lock too
 
 
