@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.quaternion import FloatArray
+from . import floats
 from .layout import Layout
 from .rows import Chunk, RawRows, TextSlots, parse_rows
 
@@ -47,10 +48,9 @@ def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> Non
         ends[back] -= 1
 
 
-def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int, *, bounds: bool = True):
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int):
     """(starts, ends) of every field of a blob of n lines, n·k each, or None
-    unless every line holds exactly k fields. ``bounds=False`` only checks
-    (True when every line is right): the common case, with no passthrough."""
+    unless every line holds exactly k fields."""
     newline = codes == 10
     if delimiter is None:
         space = newline | (codes == 32) | (codes == 9) | (codes == 13)
@@ -66,8 +66,6 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
     # Well-formed rows put a newline at every k-th separator, and only there.
     if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
         return None
-    if not bounds:
-        return True
     starts = np.concatenate(([0], separators[:-1] + 1))
     ends = separators.copy()
     _trim(codes, starts, ends)
@@ -92,21 +90,35 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     if b'"' in blob:
         return None
     codes = np.frombuffer(blob, dtype=np.uint8)
-    bounds = _field_bounds(codes, layout.delimiter, n, k, bounds=bool(layout.passthrough))
+    bounds = _field_bounds(codes, layout.delimiter, n, k)
     if bounds is None:
         return None
+    starts, ends = (b.reshape(n, k) for b in bounds)
+    values = _values(blob, codes, starts, ends, layout)
+    if values is None or values.shape != (n, len(layout.value_columns)):
+        return None
+    if not layout.passthrough:
+        return values, None
+    return values, TextSlots([_slots(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])
+
+
+def _values(blob: bytes, codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray,
+            layout: Layout) -> FloatArray | None:
+    """The value columns of a block of well-formed rows, in their order:
+    plain decimals by :mod:`.floats`, anything else (nan, inf, a long
+    significand) by numpy's parser; None when a value is no number."""
+    columns = np.asarray(layout.value_columns, dtype=np.int64)
+    in_place = np.unique(columns)
+    values = floats.parse_fields(codes, starts[:, in_place].ravel(), ends[:, in_place].ravel())
+    if values is not None:
+        values = values.reshape(len(starts), len(in_place))
+        return values if np.array_equal(in_place, columns) else values[:, np.searchsorted(in_place, columns)]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             # loadtxt's C parser reads only the value columns (a time or a
             # position passed through is not parsed at all), in their order.
-            values = np.loadtxt(io.BytesIO(blob), delimiter=layout.delimiter, usecols=layout.value_columns,
-                                comments=None, quotechar=None, ndmin=2, dtype=np.float64)
+            return np.loadtxt(io.BytesIO(blob), delimiter=layout.delimiter, usecols=layout.value_columns,
+                              comments=None, quotechar=None, ndmin=2, dtype=np.float64)
         except ValueError:
             return None
-    if values.shape != (n, len(layout.value_columns)):
-        return None
-    if not layout.passthrough:
-        return values, None
-    starts, ends = (b.reshape(n, k) for b in bounds)
-    return values, TextSlots([_slots(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])

@@ -1,0 +1,145 @@
+"""The block parser's decimals (quatcli.io.floats) against Python's float(),
+which rounds correctly (David Gay's dtoa): every value must be the same
+double, bit for bit, and anything the fast road does not read must be left
+to numpy's parser (None), never read wrong."""
+
+from __future__ import annotations
+
+import io
+import struct
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from quatcli.io import floats
+from quatcli.io.fastparse import parse
+from quatcli.io.layout import Layout
+from quatcli.io.rows import RawRows
+
+
+def read(texts: list[str]) -> np.ndarray | None:
+    """The fields as one comma-separated line, through parse_fields."""
+    blob = (",".join(texts) + "\n").encode()
+    codes = np.frombuffer(blob, dtype=np.uint8)
+    ends = np.flatnonzero((codes == 44) | (codes == 10))
+    starts = np.concatenate(([0], ends[:-1] + 1))
+    return floats.parse_fields(codes, starts, ends)
+
+
+def same_bits(got: np.ndarray, texts: list[str]) -> None:
+    want = np.array([float(t) for t in texts])
+    bad = np.flatnonzero(got.view(np.uint64) != want.view(np.uint64))
+    assert not len(bad), [(texts[i], got[i], want[i]) for i in bad[:5]]
+
+
+normal_doubles = st.floats(min_value=-1e300, max_value=1e300, allow_nan=False, allow_subnormal=False).filter(
+    lambda x: x == 0 or abs(x) >= 1e-300)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(normal_doubles, min_size=1, max_size=40),
+       st.sampled_from(["%r", "%.17g", "%.16g", "%.15g", "%.9g", "%.6e", "%.3E", "%.1g"]))
+def test_every_printed_double_reads_back_as_float_reads_it(values, fmt):
+    texts = [repr(v) if fmt == "%r" else fmt % v for v in values]
+    got = read(texts)
+    assert got is not None, texts
+    same_bits(got, texts)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 10**19 - 1), st.integers(-60, 40)), min_size=1, max_size=40))
+def test_any_significand_of_up_to_19_digits_at_any_point(pairs):
+    """Digits placed anywhere about the point: the cases where the
+    significand needs all 64 bits and the second half of 5^q decides."""
+    texts = []
+    for digits, point in pairs:
+        text = str(digits)
+        if point < 0:
+            text = "0." + "0" * (-point) + text if -point + len(text) <= 24 else text + f"e{point}"
+        else:
+            text = text + f"e{point}"
+        texts.append(text)
+    got = read(texts)
+    if got is None:  # only a significand past 24 digits may be left to numpy
+        assert any(sum(c.isdigit() for c in t.split("e")[0]) > 19 for t in texts)
+        return
+    same_bits(got, texts)
+
+
+def test_halfway_cases_round_to_even():
+    # 2^53 + 1 and 2^53 + 3 lie halfway between doubles: ties go to the even one.
+    texts = ["9007199254740993", "9007199254740995", "9007199254740993e0", "90071992547409930e-1",
+             "4.5", "0.5", "1.5", "2.5", "5e-1", "7205759403792794e1"]
+    same_bits(read(texts), texts)
+    assert read(["9007199254740993"])[0] == 9007199254740992.0
+
+
+def test_extremes_of_the_normal_range():
+    texts = ["1.7976931348623157e308", "2.2250738585072014e-308", "-1.7976931348623157E+308",
+             "1e308", "1e-307", "4.9406564584124654e-300", "123456789012345678e-324"]
+    same_bits(read(texts), texts)
+
+
+@pytest.mark.parametrize("text", ["5e-324", "2.2250738585072011e-308", "1e-320", "1.8e308", "1e309", "2e400"])
+def test_subnormal_or_infinite_values_are_left_to_numpy(text):
+    assert read(["1.5", text]) is None
+
+
+def test_signs_zeros_and_the_forms_strtod_takes():
+    texts = ["-0.0", "0", "+0", "-0e5", "1.", ".5", "+.5", "-.5e1", "007", "1E+05", "1e-05", "1e5",
+             "-2.5", "000000000000000000001.5", "0.00000000000000000000001"]
+    got = read(texts)
+    same_bits(got, texts)
+    assert np.signbit(got[0]) and np.signbit(got[3]) and not np.signbit(got[1])
+
+
+@pytest.mark.parametrize("text", ["", ".", "-", "+", "e5", ".e5", "1e", "1e+", "1e-", "1.2.3", "--1", "+-1",
+                                  "1-2", "1e5.0", "1e5e5", "1e5-", "nan", "NaN", "inf", "-Infinity", " 1",
+                                  "1 ", "0x10", "1_000", "1,5", "١", "1e12345", "12345678901234567890123456"])
+def test_anything_else_is_left_to_numpy(text):
+    codes = np.frombuffer(b"1.5|" + text.encode() + b"|2\n", dtype=np.uint8)
+    bars = np.flatnonzero((codes == ord("|")) | (codes == 10))
+    starts, ends = np.concatenate(([0], bars[:-1] + 1)), bars
+    assert floats.parse_fields(codes, starts, ends) is None
+
+
+def test_the_tables_powers_of_five_match_fast_float():
+    """Spot values of fast_float's include/fast_float/fast_table.h
+    (power_of_five_128: 5^-342, 5^-1, 5^0, 5^1, 5^308)."""
+    high, low = floats._powers_of_five()
+    q = {-342: 0, -1: 341, 0: 342, 1: 343, 308: 650}
+    assert (int(high[q[-342]]), int(low[q[-342]])) == (0xeef453d6923bd65a, 0x113faa2906a13b3f)
+    assert (int(high[q[-1]]), int(low[q[-1]])) == (0xcccccccccccccccc, 0xcccccccccccccccd)
+    assert (int(high[q[0]]), int(low[q[0]])) == (0x8000000000000000, 0x0)
+    assert (int(high[q[1]]), int(low[q[1]])) == (0xa000000000000000, 0x0)
+    assert (int(high[q[308]]), int(low[q[308]])) == (0x8e679c2f5e44ff8f, 0x570f09eaa7ea7648)
+
+
+def blob_layout(n_fields: int, value_columns: list[int], passthrough: list[int]) -> Layout:
+    return Layout(delimiter=",", n_fields=n_fields, header=None, kind="quat", seq=None,
+                  value_columns=value_columns, passthrough=passthrough)
+
+
+def test_blocks_read_as_numpy_reads_them_with_columns_in_any_order():
+    rng = np.random.default_rng(7)
+    rows = rng.normal(size=(500, 5)) * 10.0 ** rng.integers(-8, 12, size=(500, 5))
+    text = "".join(",".join(f"{v:.17g}" for v in row) + "\r\n" for row in rows)
+    for columns in ([1, 2, 3, 4], [4, 3, 2, 1], [0, 2, 2]):
+        layout = blob_layout(5, columns, [c for c in range(5) if c not in columns])
+        chunk = parse(RawRows(1, blob=text.encode(), count=500), layout)
+        want = np.loadtxt(io.StringIO(text), delimiter=",", usecols=columns)
+        assert chunk.values.view(np.uint64).tolist() == want.view(np.uint64).tolist()
+
+
+def test_a_block_with_a_nan_is_read_by_numpy_to_the_same_values():
+    text = "1.5,nan,2\n0.1,0.2,1e-5\n"
+    chunk = parse(RawRows(1, blob=text.encode(), count=2), blob_layout(3, [0, 1, 2], []))
+    assert np.isnan(chunk.values[0, 1]) and chunk.values[1].tolist() == [0.1, 0.2, 1e-5]
+
+
+def test_eight_digit_packing():
+    words = np.array([struct.unpack("<Q", bytes(int(c) for c in digits))[0]
+                      for digits in ("12345678", "00000001", "99999999", "10000000")], dtype=np.uint64)
+    assert floats._eight_digits(words).tolist() == [12345678, 1, 99999999, 10000000]
