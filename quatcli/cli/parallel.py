@@ -25,6 +25,7 @@ from collections.abc import Callable, Iterable, Iterator
 from contextlib import closing
 
 from ..io.fastparse import parse
+from ..io.memory import keep_freed_memory
 from .chunks import evaluate_chunk
 
 _HEADER = struct.Struct("<Q")
@@ -185,6 +186,7 @@ def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: b
 
 
 def _serve(task_fd: int, result_fd: int, work: Callable) -> None:
+    keep_freed_memory()  # a worker exists only for a long stream
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     code = 0

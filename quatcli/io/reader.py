@@ -11,6 +11,7 @@ import numpy as np
 from ..core import names as _names
 from . import formats
 from .lines import BYTES_KEPT, comment_header, detect_delimiter, is_header, is_number, split
+from .memory import keep_freed_memory
 from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
 from .trajectory import READ_AS
 
@@ -86,7 +87,7 @@ class RowReader:
                 if not line:
                     return
                 yield line if line.endswith(b"\n") else line + b"\n"
-        tail = b""
+        tail, blocks = b"", 0
         while True:
             block = self.stream.read(self.BLOCK_BYTES)
             if not block:
@@ -95,6 +96,9 @@ class RowReader:
             cut = block.rfind(b"\n") + 1
             block, tail = block[:cut], block[cut:]
             if block:
+                blocks += 1
+                if blocks == 2:  # a long stream
+                    keep_freed_memory()
                 yield block
         if tail:
             yield tail + b"\n"
