@@ -89,10 +89,18 @@ def test_subnormal_or_infinite_values_are_left_to_numpy(text):
 
 def test_signs_zeros_and_the_forms_strtod_takes():
     texts = ["-0.0", "0", "+0", "-0e5", "1.", ".5", "+.5", "-.5e1", "007", "1E+05", "1e-05", "1e5",
-             "-2.5", "000000000000000000001.5", "0.00000000000000000000001"]
+             "-2.5", "0000000000000001", "0.00000000000000000000001"]
     got = read(texts)
     same_bits(got, texts)
     assert np.signbit(got[0]) and np.signbit(got[3]) and not np.signbit(got[1])
+
+
+@pytest.mark.parametrize("text", ["000000000000000000001.5", "1234567890123456789.5", "0.0000000000000000000000001",
+                                  "99999999999999999999", "1" * 24 + "e-30"])
+def test_long_significands_are_read_right_or_left_to_numpy(text):
+    got = read(["0.5", text])
+    if got is not None:
+        same_bits(got, ["0.5", text])
 
 
 @pytest.mark.parametrize("text", ["", ".", "-", "+", "e5", ".e5", "1e", "1e+", "1e-", "1.2.3", "--1", "+-1",

@@ -33,10 +33,10 @@ _U64 = np.uint64
 _Q_MIN, _Q_MAX = -342, 308
 #: Up to three words of eight digits make a significand; more is left to numpy.
 _MAX_DIGITS = 24
-_ZERO_DIGITS = np.full(_MAX_DIGITS, ord("0"), dtype=np.uint8)
-_ASCII_ZEROS = _U64(0x3030303030303030)
+_PAD = np.zeros(_MAX_DIGITS, dtype=np.uint8)
 #: _KEEP[v]: the top v bytes of a little-endian word (the last v digits read).
 _KEEP = np.array([((1 << 64) - 1) ^ ((1 << (8 * (8 - v))) - 1) for v in range(9)], dtype=_U64)
+_KEPT_ZEROS = _KEEP & _U64(0x3030303030303030)
 _LOW32 = _U64(0xFFFFFFFF)
 
 
@@ -82,32 +82,25 @@ def _eight_digits(words: NDArray[np.uint64]) -> NDArray[np.uint64]:
     return (((words & _U64(0x0000FFFF0000FFFF)) * _U64(42949672960001)) >> _U64(32)) & _LOW32
 
 
-def _digits_before(stream: NDArray[np.uint8], end: np.ndarray, count: np.ndarray, word: int) -> NDArray[np.uint64]:
-    """The value of digits [end - 8·(word+1), end - 8·word) of the digit
-    stream, only the last ``count - 8·word`` of them kept (0 when none)."""
-    view = np.ndarray((len(stream) - 7,), dtype="<u8", buffer=stream, strides=(1,))
-    words = view[end - 8 * (word + 1)] - _ASCII_ZEROS  # every byte of the stream is a digit: no borrow
-    kept = np.clip(count - 8 * word, 0, 8)
-    return _eight_digits(words & _KEEP[kept])
+_POW10 = np.array([10**k for k in range(20)], dtype=_U64)
 
 
-def _fields_holding(positions: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(field index, position) of each position that falls inside a field."""
-    field = np.searchsorted(starts, positions, side="right") - 1
-    inside = field >= 0
-    inside[inside] = positions[inside] < ends[field[inside]]
-    return field[inside], positions[inside]
-
-
-def _one_per_field(positions: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """(whether each field holds the character, its position or -1), or
-    None when a field holds it twice."""
-    field, where = _fields_holding(positions, starts, ends)
-    at = np.full(len(starts), -1, dtype=np.int64)
-    if len(field) and np.any(np.diff(field) == 0):
-        return None
-    at[field] = where
-    return at >= 0, at
+def _run_values(padded: NDArray[np.uint8], end: np.ndarray, length: np.ndarray) -> NDArray[np.uint64] | None:
+    """The number each run of digits ``padded[end - length:end]`` spells
+    (runs of all digits, at most 24 long), or None when one would not fit
+    in 64 bits. ``padded`` has 24 bytes before the text, so no word read
+    here starts before it."""
+    view = np.ndarray((len(padded) - 7,), dtype="<u8", buffer=padded, strides=(1,))
+    value = np.zeros(len(end), dtype=_U64)
+    longest = int(length.max(initial=0))
+    for word in range((longest + 7) // 8):
+        kept = np.clip(length - 8 * word, 0, 8)
+        # Bytes before the run are masked off before the '0's are taken away: no borrow.
+        digits = _eight_digits((view[end - 8 * (word + 1)] & _KEEP[kept]) - _KEPT_ZEROS[kept])
+        if word == 2 and digits.max() > 1843:  # 1844·10^16 passes 2^64
+            return None
+        value += digits * _U64(10 ** (8 * word))
+    return value
 
 
 def parse_fields(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> FloatArray | None:
@@ -127,48 +120,65 @@ def parse_fields(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray)
     # digits_before[p]: the digits in codes[:p]; int32, since a wider sum costs several times more.
     digits_before = np.zeros(len(codes) + 1, dtype=np.int32)
     np.cumsum(is_digit.view(np.uint8), dtype=np.int32, out=digits_before[1:])
+    # Every byte that is no digit, in order: field i's are the n_others[i] from first_other[i].
+    others = np.flatnonzero(~is_digit)
+    if not len(others):
+        others = np.zeros(1, dtype=np.int64)
+    first_other = starts - digits_before[starts]
+    n_others = (ends - starts) - (digits_before[ends] - digits_before[starts])
+    if n_others.max() > 4:
+        return None
 
-    first = codes[starts]
-    negative = first == 45
-    signed = negative | (first == 43)
-    dots = _one_per_field(np.flatnonzero(codes == 46), starts, ends)
-    exps = _one_per_field(np.flatnonzero((codes | np.uint8(0x20)) == 101), starts, ends)
-    if dots is None or exps is None:
-        return None
-    has_dot, dot_at = dots
-    has_exp, exp_at = exps
-    exp_signed = np.zeros(m, dtype=bool)
-    after_exp = np.minimum(exp_at + 1, len(codes) - 1)  # a field's last byte may end the buffer
-    if has_exp.any():
-        exp_signed[has_exp] = np.isin(codes[after_exp[has_exp]], (43, 45)) & (after_exp[has_exp] < ends[has_exp])
-        if np.any(has_dot & has_exp & (dot_at > exp_at)):
-            return None
-    # Every byte that is no digit must be the sign, the point, the e or the exponent's sign.
-    others = (ends - starts) - (digits_before[ends] - digits_before[starts])
-    if not np.array_equal(others, signed.astype(np.int64) + has_dot + has_exp + exp_signed):
-        return None
+    # Walk [sign] [.] [e [sign]]: each step takes the field's next non-digit if it is the one due.
+    taken = np.zeros(m, dtype=np.int64)
+    last = len(others) - 1
+
+    def next_other() -> tuple[np.ndarray, np.ndarray]:
+        at = others[np.minimum(first_other + taken, last)]
+        return at, np.where(taken < n_others, codes[at], np.uint8(0))
+
+    at, char = next_other()
+    signed = ((char == 43) | (char == 45)) & (at == starts)
+    negative = signed & (char == 45)
+    taken += signed
+    dot_at, char = next_other()
+    has_dot = char == 46
+    taken += has_dot
+    exp_at, char = next_other()
+    has_exp = (char | np.uint8(0x20)) == 101
+    taken += has_exp
+    at, char = next_other()
+    exp_signed = has_exp & ((char == 43) | (char == 45)) & (at == exp_at + 1)
+    taken += exp_signed
+    if not np.array_equal(taken, n_others):
+        return None  # a non-digit out of place: a space, a second point, a letter
 
     significand_end = np.where(has_exp, exp_at, ends)
-    digit_end = digits_before[significand_end]  # in the stream of digits alone
-    n_digits = digit_end - digits_before[starts]
-    if n_digits.min() < 1 or n_digits.max() > _MAX_DIGITS:
+    whole_end = np.where(has_dot, dot_at, significand_end)
+    whole_length = whole_end - starts - signed
+    fraction_length = np.where(has_dot, significand_end - dot_at - 1, 0)
+    if whole_length.max() > _MAX_DIGITS or fraction_length.max() > _MAX_DIGITS:
         return None
-    stream = np.concatenate((_ZERO_DIGITS, codes[is_digit]))
-    end = digit_end + _MAX_DIGITS
-    top = _digits_before(stream, end, n_digits, 2)
-    if top.max() > 1843:  # w would not fit in 64 bits
+    n_digits = whole_length + fraction_length
+    if n_digits.min() < 1:
         return None
-    w = top * _U64(10**16) + _digits_before(stream, end, n_digits, 1) * _U64(10**8) + _digits_before(stream, end, n_digits, 0)
+    padded = np.concatenate((_PAD, codes, _PAD[:8]))
+    whole = _run_values(padded, whole_end + len(_PAD), whole_length)
+    fraction = _run_values(padded, significand_end + len(_PAD), fraction_length)
+    if whole is None or fraction is None:
+        return None
+    if np.any((n_digits > 19) & (whole != 0)):
+        return None  # the significand itself would not fit in 64 bits
+    w = whole * _POW10[np.minimum(fraction_length, 19)] + fraction
 
-    q = -np.where(has_dot, digit_end - digits_before[np.maximum(dot_at, 0)], 0)
+    q = -fraction_length
     if has_exp.any():
         rows = np.flatnonzero(has_exp)
-        exp_end = digits_before[ends[rows]]
-        exp_digits = exp_end - digits_before[exp_at[rows]]
-        if exp_digits.min() < 1 or exp_digits.max() > 4:
+        exp_length = ends[rows] - exp_at[rows] - 1 - exp_signed[rows]
+        if exp_length.min() < 1 or exp_length.max() > 4:
             return None
-        exponent = _digits_before(stream, exp_end + _MAX_DIGITS, exp_digits, 0).astype(np.int64)
-        q[rows] += np.where(codes[after_exp[rows]] == 45, -exponent, exponent)
+        exponent = _run_values(padded, ends[rows] + len(_PAD), exp_length).astype(np.int64)
+        q[rows] += np.where(codes[exp_at[rows] + 1] == 45, -exponent, exponent)
 
     nonzero = w != 0
     bits = np.zeros(m, dtype=_U64)
