@@ -1,7 +1,7 @@
 """Worker processes for long streams.
 
-Parsing text into floats is most of a stream's cost, and numpy's parser (the
-only correctly rounded one to hand) runs on one core. For stateless commands
+Parsing text into floats is most of a stream's cost, even with the block
+parser of :mod:`quatcli.io.floats`, and it runs on one core. For stateless commands
 quatcli forks workers that each parse, convert and render whole chunks; the
 parent only reads stdin, hands chunks out in turn, and writes the rendered
 results back in input order, so output, warnings and errors come out exactly
