@@ -151,3 +151,16 @@ def test_eight_digit_packing():
     words = np.array([struct.unpack("<Q", bytes(int(c) for c in digits))[0]
                       for digits in ("12345678", "00000001", "99999999", "10000000")], dtype=np.uint64)
     assert floats._eight_digits(words).tolist() == [12345678, 1, 99999999, 10000000]
+
+
+def test_the_forms_real_logs_print_take_the_fast_road():
+    """Fields as evo's KITTI_00_gt.txt, TUM files, EuRoC's data.csv (stamps
+    in ns, 19 digits) and pyulog's ulog2csv print them: None here would
+    send every such block back to loadtxt, correct but twice as slow."""
+    texts = ["1.000000e+00", "9.043680e-12", "-2.066935e-03", "5.551115e-17",  # KITTI
+             "1305031102.175304", "1.3563", "-0.6305", "0.1261",  # TUM
+             "1403715273262142976", "4.688319", "-0.829794",  # EuRoC
+             "112574307", "-0.00042592664", "0.9545906"]  # PX4 via ulog2csv
+    got = read(texts)
+    assert got is not None
+    same_bits(got, texts)
