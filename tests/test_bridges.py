@@ -170,3 +170,28 @@ def test_conventions_of_a_pair_names_its_converter():
     for a in PRESET_NAMES:  # every pair can be asked
         for b in PRESET_NAMES:
             assert run("conventions", a, b).exit_code == 0
+
+
+PX4_ATTITUDE = ("timestamp,q[0],q[1],q[2],q[3],rollspeed,pitchspeed,yawspeed,delta_q_reset[0],delta_q_reset[1],"
+                "delta_q_reset[2],delta_q_reset[3],gyro_x,gyro_y,gyro_z\n"
+                "1,0.9545906,0.041478634,0.0481749,-0.29105952,0.1,0.2,0.3,1,0,0,0,0.4,0.5,0.6\n")
+
+
+def test_named_vectors_that_pass_through_a_change_of_axes_are_named_in_a_warning():
+    """PX4's body rates (FRD) beside quaternions re-expressed for ROS (FLU)
+    would silently mix two sets of axes: SPEC §4 passes them through
+    unchanged, so one warning names each such group."""
+    result = run("convert", "--in-convention", "px4", "--out-convention", "ros", "--to", "quat", input=PX4_ATTITUDE)
+    assert result.exit_code == 0
+    warnings = [line for line in result.stderr.splitlines() if "pass through unchanged" in line]
+    assert len(warnings) == 1
+    assert "rollspeed, pitchspeed, yawspeed; gyro_x, gyro_y, gyro_z" in warnings[0]
+    assert "delta_q_reset" not in warnings[0]  # four parts: no vector of three
+    assert "(FRD)" in warnings[0] and "RFU/FLU" in warnings[0]
+    # The values themselves are passed through as they were.
+    assert result.stdout.splitlines()[1].split(",")[5:8] == ["0.1", "0.2", "0.3"]
+
+
+def test_no_warning_about_vectors_when_no_axes_change():
+    result = run("convert", "--to", "euler", input=PX4_ATTITUDE)
+    assert result.exit_code == 0 and "pass through unchanged" not in result.stderr

@@ -108,6 +108,35 @@ def groups(names: list[str], wanted: tuple[str, ...]) -> dict[str, list[int]]:
     return {p: [m[w] for w in wanted] for p, m in by_prefix.items() if len(m) == len(wanted)}
 
 
+_COMPONENT = re.compile(r"^(.*?)(?:\[([012])\]|([xyz]))$")
+_ATTITUDE_WORD = re.compile(r"(roll|pitch|yaw)")
+_ATTITUDE_AXIS = {"roll": "x", "pitch": "y", "yaw": "z"}
+
+
+def vector_groups(names: list[str]) -> list[list[int]]:
+    """Groups of three columns named as the x, y, z parts of one vector, in
+    that order: ``gyro_x…``, ``field.angular_velocity.x…``, ``vx, vy, vz``,
+    ``acc[0], acc[1], acc[2]`` (with no ``acc[3]``), and roll, pitch, yaw
+    of one quantity (PX4's ``rollspeed, pitchspeed, yawspeed``).
+
+    >>> vector_groups(["t", "rollspeed", "pitchspeed", "yawspeed", "vx", "vy", "vz", "q[0]", "q[1]", "q[2]", "q[3]"])
+    [[1, 2, 3], [4, 5, 6]]
+    """
+    parts: dict[str, dict[str, int]] = {}
+    for i, name in enumerate(names):
+        k = key(name)
+        attitude = _ATTITUDE_WORD.search(k)
+        if attitude:
+            stem, axis = k[:attitude.start()] + "{}" + k[attitude.end():], _ATTITUDE_AXIS[attitude.group(1)]
+        elif (match := _COMPONENT.match(k)) and match.group(1):
+            stem, axis = match.group(1) + ("[]" if match.group(2) else ""), match.group(3) or "xyz"[int(match.group(2))]
+        else:
+            continue
+        parts.setdefault(stem, {}).setdefault(axis, i)
+    fourth = {match.group(1) + "[]" for k in map(key, names) if (match := re.match(r"^(.*)\[3\]$", k))}
+    return [[found[a] for a in "xyz"] for stem, found in parts.items() if len(found) == 3 and stem not in fourth]
+
+
 def _last_word(prefix: str) -> str:
     return re.split(r"[._/\[]", prefix.rstrip("._/["))[-1] if prefix else ""
 

@@ -25,6 +25,7 @@ from ..core.matrix import (
     split_homogeneous,
     unit_matrix,
 )
+from ..core import names as _names
 from ..core.frames import written_order
 from ..core.quaternion import (
     UNIT_ULPS,
@@ -124,6 +125,23 @@ class Conventions:
         conventions write its angles in another order (:func:`written_order`);
         only their own sequence has one."""
         return written_order(seq, self.angle_order) if seq == self.seq else None
+
+
+def vectors_left_alone(header: list[str] | None, passthrough: list[int], conv: Conventions) -> str | None:
+    """The warning for columns that name a vector (body rates, a velocity)
+    and pass through unchanged (SPEC §4) while the axes change: only
+    rotations and positions are re-expressed, so such a vector stays in the
+    input's axes beside rotations in the output's. None when no axes change."""
+    frame = conv.frame
+    if header is None or frame is None or frame.identity:
+        return None
+    names = [header[i] for i in passthrough if i < len(header)]
+    groups = _names.vector_groups(names)
+    if not groups:
+        return None
+    listed = "; ".join(", ".join(names[i] for i in group) for group in groups)
+    return (f"{listed} pass through unchanged, still in the input's axes ({frame.source}): only rotations "
+            f"and pose positions are re-expressed in {frame.target}")
 
 
 def reframe_points(p: FloatArray | None, conv: Conventions) -> FloatArray | None:

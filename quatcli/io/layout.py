@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 from ..core import names as _names
 from .columns import find_time_column, group_seq, header_unit, kind_by_count, named_columns, resolve_columns
 from .schema import Group, Schema, decide, position_groups, preferred
-from .kinds import Conventions, count
+from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
 
 
@@ -162,6 +162,8 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
         _add_sub(layout, group, kwargs["conv"], wants_translation)
     if extra is not None:
         _read_extra(layout, extra, kwargs.get("time_column"))
+    if note := vectors_left_alone(header, layout.passthrough + layout.extras, kwargs["conv"]):
+        layout.warnings.append(note)
     return layout
 
 
