@@ -383,3 +383,29 @@ def test_against_file_read_in_chunks_is_the_same_and_its_bad_row_is_named(worker
     path.write_text(text(truth, bad=6))
     bad = run("distance", "--against", str(path), input=text(est))
     assert bad.exit_code == 1 and f"{path}: line 8:" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_paired_rows_past_one_block_are_written_whole_and_right(tmp_path):
+    """Pairs by time are written a block of rows at a time: more rows than
+    one block (65,536) must come out once each, under one header, with the
+    angle and the relative rotation of their own pair (scipy as the oracle)."""
+    n = 70_000
+    rng = np.random.default_rng(19)
+    truth, est = rng.normal(size=(n, 4)), rng.normal(size=(n, 4))
+    truth /= np.linalg.norm(truth, axis=1, keepdims=True)
+    est /= np.linalg.norm(est, axis=1, keepdims=True)
+    times = np.arange(n) * 0.01
+    for path, q in ((tmp_path / "truth.csv", truth), (tmp_path / "est.csv", est)):
+        np.savetxt(path, np.column_stack((times, q)), fmt="%.17g", delimiter=",", header="time,qw,qx,qy,qz",
+                   comments="")
+    result = run("distance", "--against", str(tmp_path / "truth.csv"), "--match-time", "0.001", "--to", "quat",
+                 str(tmp_path / "est.csv"))
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0] == "time,angle,qw,qx,qy,qz" and len(lines) == n + 1
+    got = numbers("\n".join(lines[1:]))
+    np.testing.assert_allclose(got[:, 0], times, atol=1e-12)
+    a, b = Rotation.from_quat(est, scalar_first=True), Rotation.from_quat(truth, scalar_first=True)
+    np.testing.assert_allclose(got[:, 1], np.degrees((a * b.inv()).magnitude()), atol=1e-7)
+    relative = Rotation.from_quat(got[:, 2:], scalar_first=True)
+    assert np.degrees((relative * (a * b.inv()).inv()).magnitude()).max() < 1e-6

@@ -10,6 +10,7 @@ import numpy as np
 from ..core.pairs import turn_between
 from ..core.quaternion import unit_distance
 from ..io.literal import INPUT_KINDS
+from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
 from .keyframe_columns import parse_duration
 from .evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
@@ -221,13 +222,18 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             rel, notes = representation_blocks(found.relative, targets, conv) if targets else ([], [])
             for note in notes:
                 reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
-            out = []
-            for block in taken(blocks, found.rows):
-                if block.kind == "angle":
-                    out += [replace(block, values=angles[:, None]), *rel]
-                elif not block.kind.startswith("pair-"):
-                    out.append(block)
-            writer.write(out)
+            # Written a block of rows at a time: formatting a million rows at once
+            # held several times their text in memory.
+            for start in range(0, len(found.rows), CHUNK_ROWS):
+                part = slice(start, start + CHUNK_ROWS)
+                out = []
+                for block in taken(blocks, found.rows[part]):
+                    if block.kind == "angle":
+                        out += [replace(block, values=angles[part, None]),
+                                *(replace(r, values=r.values[part]) for r in rel)]
+                    elif not block.kind.startswith("pair-"):
+                        out.append(block)
+                writer.write(out)
     if failed is not None:
         accounting.report_bad(failed)
     accounting.finish()
