@@ -164,3 +164,54 @@ def test_the_forms_real_logs_print_take_the_fast_road():
     got = read(texts)
     assert got is not None
     same_bits(got, texts)
+
+
+QUOTED_ROWS = [
+    '"Shot 1",0.5,0.5,0.5,0.5',          # a spreadsheet's quoted label
+    '"cube","0.7071","0","0","0.7071"',  # every field quoted ("quote all")
+    ' "spaced" ,  0.5 ,0.5,0.5,0.5',     # spaces outside the quotes
+    '" inner ",0.5,0.5,0.5,0.5',         # and inside them
+    '"",1,0,0,0',                        # an empty label
+    'plain,1,0,0,0',
+    '"row 7, a",1,0,0,"0"',           # the delimiter inside quotes
+]
+LEFT_TO_ROWS = [
+    '"say ""hi""",1,0,0,0',   # doubled quotes
+    'x"y",1,0,0,0',           # a quote inside a field
+    '\t"tabbed",1,0,0,0',     # the csv reader keeps a tab before a quote
+    '"open,1,0,0,0',          # a quote never closed
+]
+
+
+def test_a_line_break_inside_quotes_is_left_to_the_row_path():
+    from quatcli.io.fastparse import _parse_blob
+
+    assert _parse_blob(b'"Shot 1",1,0,0,0\n"two\nlines",1,0,0,0\n', quoted_layout(), 3) is None
+
+
+def quoted_layout() -> Layout:
+    return blob_layout(5, [1, 2, 3, 4], [0])
+
+
+@pytest.mark.parametrize("ending", ["\n", "\r\n"])
+def test_quoted_fields_take_the_fast_road_and_read_as_the_csv_reader_reads_them(ending):
+    """The row path (csv.reader, then strip) is the oracle: the same values
+    and the same text, with the fast road taken."""
+    text = "".join(row + ending for row in QUOTED_ROWS)
+    raw = RawRows(1, blob=text.encode(), count=len(QUOTED_ROWS))
+    fast = parse(raw, quoted_layout())
+    assert fast.text is not None and not isinstance(fast.text, list)  # byte slots: the fast road
+    rows = parse(RawRows(1, rows=list(QUOTED_ROWS), lines=np.arange(1, len(QUOTED_ROWS) + 1)), quoted_layout())
+    assert fast.values.tolist() == rows.values.tolist()
+    assert [list(t) for t in fast.text] == [list(t) for t in rows.text] == [
+        ["Shot 1"], ["cube"], ["spaced"], ["inner"], [""], ["plain"], ["row 7, a"]]
+
+
+@pytest.mark.parametrize("row", LEFT_TO_ROWS)
+def test_quotes_anywhere_else_are_left_to_the_row_path(row):
+    text = QUOTED_ROWS[0] + "\n" + row + "\n"
+    raw = RawRows(1, blob=text.encode(), count=2)
+    chunk = parse(raw, quoted_layout())
+    assert isinstance(chunk.text, list)  # the row path's strings
+    want = parse(RawRows(1, rows=[QUOTED_ROWS[0], row], lines=np.arange(1, 3)), quoted_layout())
+    assert chunk.text == want.text and chunk.errors == want.errors

@@ -48,9 +48,10 @@ def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> Non
         ends[back] -= 1
 
 
-def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int):
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int, *, quoted: bool = False):
     """(starts, ends) of every field of a blob of n lines, n·k each, or None
-    unless every line holds exactly k fields."""
+    unless every line holds exactly k fields. ``quoted``: the blob holds
+    double quotes, and a delimiter inside them separates nothing."""
     newline = codes == 10
     if delimiter is None:
         space = newline | (codes == 32) | (codes == 9) | (codes == 13)
@@ -62,7 +63,15 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
         if not np.array_equal(row, np.repeat(np.arange(n), k)):
             return None
         return starts, ends
-    separators = np.flatnonzero((codes == ord(delimiter)) | newline)
+    delimiters = codes == ord(delimiter)
+    if quoted:
+        # A delimiter between an odd number of quotes is inside a quoted field
+        # (a doubled quote "" counts twice); a line must end outside quotes.
+        inside = (np.cumsum(codes == 34, dtype=np.int32) & 1).astype(bool)
+        if np.any(inside & newline):
+            return None
+        delimiters &= ~inside
+    separators = np.flatnonzero(delimiters | newline)
     # Well-formed rows put a newline at every k-th separator, and only there.
     if len(separators) != n * k or not np.all(codes[separators[k - 1::k]] == 10):
         return None
@@ -70,6 +79,27 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
     ends = separators.copy()
     _trim(codes, starts, ends)
     return starts, ends
+
+
+def _unquoted(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray, delimiter: str | None) -> bool:
+    """Move the bounds of fields in double quotes (a spreadsheet's export:
+    ``"Shot 1",0.7071,…``) inside the quotes, in place, to what the row
+    path's csv reader reads. False when a quote stands anywhere but at both
+    edges of a field (a doubled quote), or the block holds what that reader
+    treats apart (a tab, a CR not ending a line, space-delimited fields):
+    the row path reads the block then."""
+    if delimiter is None or np.any(codes == 9):
+        return False
+    returns = np.flatnonzero(codes == 13)
+    if len(returns) and (returns[-1] + 1 >= len(codes) or not np.all(codes[returns + 1] == 10)):
+        return False
+    quoted = (ends - starts >= 2) & (codes[starts] == 34) & (codes[ends - 1] == 34)
+    if 2 * int(np.count_nonzero(quoted)) != int(np.count_nonzero(codes == 34)):
+        return False
+    starts[quoted] += 1
+    ends[quoted] -= 1
+    _trim(codes, starts, ends)  # the row path strips inside the quotes too
+    return True
 
 
 def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
@@ -81,17 +111,19 @@ def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> ND
 
 def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
     """All rows of a blob at once: the value columns as floats, and the
-    passthrough columns as :class:`TextSlots`, their bytes as they are;
-    None when any line is not exactly n_fields fields with numbers where
-    the values are - a comment, a blank line, a bad row, a quote - and the
-    row-by-row path then reads, skips or names it. A CR before the newline
-    is whitespace to the parser, so CRLF files stay on this path."""
+    passthrough columns as :class:`TextSlots`, their bytes as they are
+    (inside their quotes, when quoted); None when any line is not exactly
+    n_fields fields with numbers where the values are - a comment, a blank
+    line, a bad row, a quote inside a field - and the row-by-row path then
+    reads, skips or names it. A CR before the newline is whitespace to the
+    parser, so CRLF files stay on this path."""
     k = layout.n_fields
-    if b'"' in blob:
-        return None
     codes = np.frombuffer(blob, dtype=np.uint8)
-    bounds = _field_bounds(codes, layout.delimiter, n, k)
+    quoted = b'"' in blob
+    bounds = _field_bounds(codes, layout.delimiter, n, k, quoted=quoted)
     if bounds is None:
+        return None
+    if quoted and not _unquoted(codes, *bounds, layout.delimiter):
         return None
     starts, ends = (b.reshape(n, k) for b in bounds)
     values = _values(blob, codes, starts, ends, layout)

@@ -81,12 +81,13 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
     None when some block cannot go this way (text as strings, huge values)."""
     n = len(blocks[0]) if blocks else 0
     sep = np.uint8(ord(delimiter))
+    needs_quotes = [sep, ord('"'), ord("\n")] + ([ord("\t")] if delimiter == " " else [])
     parts = []
     for b in blocks:
         if b.kind == "text":
             columns = getattr(b.values, "columns", None)
-            if columns is None:
-                return None
+            if columns is None or any(np.isin(col, needs_quotes).any() for col in columns):
+                return None  # text as strings, or a field that must be quoted (read from inside quotes)
             for col in columns:
                 parts += [col, np.full((n, 1), sep)]
         elif b.kind == "trailer":
