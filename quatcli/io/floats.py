@@ -38,6 +38,7 @@ _PAD = np.zeros(_MAX_DIGITS, dtype=np.uint8)
 _KEEP = np.array([((1 << 64) - 1) ^ ((1 << (8 * (8 - v))) - 1) for v in range(9)], dtype=_U64)
 _KEPT_ZEROS = _KEEP & _U64(0x3030303030303030)
 _LOW32 = _U64(0xFFFFFFFF)
+_POW10 = np.array([10**k for k in range(20)], dtype=_U64)
 
 
 @lru_cache(maxsize=1)
@@ -49,7 +50,7 @@ def _powers_of_five() -> tuple[NDArray[np.uint64], NDArray[np.uint64]]:
     for q in range(_Q_MIN, _Q_MAX + 1):
         if q < 0:
             power5 = 5 ** -q
-            z = power5.bit_length() if power5 & (power5 - 1) else power5.bit_length() - 1
+            z = power5.bit_length()  # the least z with 2^z > 5^-q: no power of 5 is one of 2
             c = 2 ** (z + 127 if q >= -27 else 2 * z + 128) // power5 + 1
             c >>= max(0, c.bit_length() - 128)
         else:
@@ -80,9 +81,6 @@ def _eight_digits(words: NDArray[np.uint64]) -> NDArray[np.uint64]:
     words = (words * _U64(2561)) >> _U64(8)
     words = ((words & _U64(0x00FF00FF00FF00FF)) * _U64(6553601)) >> _U64(16)
     return (((words & _U64(0x0000FFFF0000FFFF)) * _U64(42949672960001)) >> _U64(32)) & _LOW32
-
-
-_POW10 = np.array([10**k for k in range(20)], dtype=_U64)
 
 
 def _run_values(padded: NDArray[np.uint8], end: np.ndarray, length: np.ndarray) -> NDArray[np.uint64] | None:
