@@ -85,3 +85,24 @@ def test_a_column_spelled_in_python_leaves_the_rest_vectorised_and_the_text_unch
     assert text.splitlines() == expected
     for line, r in zip(text.splitlines(), rows):
         assert float(line.split(",")[0]) == r[0]  # the shortest form round-trips
+
+
+@given(st.lists(st.text(alphabet="ab ,\t;x1é", max_size=8), min_size=1, max_size=30),
+       st.sampled_from([",", " ", ";", "\t"]))
+def test_text_slots_are_quoted_as_the_string_writer_quotes_them(labels, delimiter):
+    """Text read from inside quotes may hold the delimiter: the byte-slot
+    writer must put it in quotes exactly where quote() does (the oracle)."""
+    from quatcli.io.rows import TextSlots
+    from quatcli.io.table import delimited_lines, slot_lines
+
+    encoded = [label.encode() for label in labels]
+    width = max(1, max(len(e) for e in encoded))
+    cells = np.zeros((len(labels), width), dtype=np.uint8)
+    for i, e in enumerate(encoded):
+        cells[i, :len(e)] = np.frombuffer(e, dtype=np.uint8)
+    values = np.arange(len(labels), dtype=float)[:, None]
+    as_slots = [Block("text", ["label"], TextSlots([cells])), Block("t", ["t"], values)]
+    as_strings = [Block("text", ["label"], [[label] for label in labels]), Block("t", ["t"], values)]
+    got = slot_lines(as_slots, None, delimiter)
+    assert got is not None
+    assert got.decode() == "".join(line + "\n" for line in delimited_lines(as_strings, None, delimiter))

@@ -81,15 +81,15 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
     None when some block cannot go this way (text as strings, huge values)."""
     n = len(blocks[0]) if blocks else 0
     sep = np.uint8(ord(delimiter))
-    needs_quotes = [sep, ord('"'), ord("\n")] + ([ord("\t")] if delimiter == " " else [])
+    separators = [sep] + ([ord("\t")] if delimiter == " " else [])
     parts = []
     for b in blocks:
         if b.kind == "text":
             columns = getattr(b.values, "columns", None)
-            if columns is None or any(np.isin(col, needs_quotes).any() for col in columns):
-                return None  # text as strings, or a field that must be quoted (read from inside quotes)
+            if columns is None or any(np.isin(col, (ord('"'), ord("\n"))).any() for col in columns):
+                return None  # text as strings, or a quote or line break to escape
             for col in columns:
-                parts += [col, np.full((n, 1), sep)]
+                parts += [_quoted_where_needed(col, separators), np.full((n, 1), sep)]
         elif b.kind == "trailer":
             return None
         else:
@@ -102,6 +102,21 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
     rows[:, -1] = ord("\n")
     flat = rows.reshape(-1)
     return flat[flat != ZERO].tobytes()
+
+
+def _quoted_where_needed(cells: np.ndarray, separators: list[int]) -> np.ndarray:
+    """Byte slots (n, W) with each cell that holds a separator put in
+    double quotes, as :func:`quote` writes it (the cells hold no quote: a
+    field read from inside quotes); the slots as they are when none does."""
+    needs = np.isin(cells, separators).any(axis=1)
+    if not needs.any():
+        return cells
+    out = np.zeros((len(cells), cells.shape[1] + 2), dtype=np.uint8)
+    out[:, 1:-1] = cells
+    rows = np.flatnonzero(needs)
+    out[rows, 0] = ord('"')
+    out[rows, np.count_nonzero(cells[rows], axis=1) + 1] = ord('"')
+    return out
 
 
 def delimited_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -> list[str]:
