@@ -215,3 +215,41 @@ def test_quotes_anywhere_else_are_left_to_the_row_path(row):
     assert isinstance(chunk.text, list)  # the row path's strings
     want = parse(RawRows(1, rows=[QUOTED_ROWS[0], row], lines=np.arange(1, 3)), quoted_layout())
     assert chunk.text == want.text and chunk.errors == want.errors
+
+
+numbers_printed = st.one_of(
+    st.floats(allow_nan=False, allow_infinity=False).map(repr),
+    st.floats(min_value=-1e6, max_value=1e6).map(lambda v: f"{v:.6f}"),
+    st.floats(allow_nan=False, allow_infinity=False).map(lambda v: f"{v:.17e}"),
+    st.integers(-10**20, 10**20).map(str),
+)
+field_text = st.one_of(
+    numbers_printed, numbers_printed, numbers_printed,
+    numbers_printed.map(lambda t: f'"{t}"'),
+    numbers_printed.map(lambda t: f" {t} "),
+    st.text(alphabet="ab ,x1", max_size=6).map(lambda t: f'"{t}"'),
+    st.text(alphabet='0123456789+-.eE ",\tab\r', max_size=8),
+)
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.one_of(st.lists(st.lists(field_text, min_size=5, max_size=5), min_size=1, max_size=4),
+                 st.lists(st.lists(numbers_printed, min_size=5, max_size=5), min_size=1, max_size=8)),
+       st.sampled_from([[1, 2, 3, 4], [4, 3, 2, 1], [0, 1, 2, 3]]))
+def test_any_block_reads_as_the_row_path_reads_it(rows, columns):
+    """Differential: a block the fast road takes gives the row path's values
+    (bit for bit), text and errors; any other block is the row path's."""
+    lines = [",".join(fields) for fields in rows]
+    if any("\n" in line or "\r" in line.rstrip("\r")[:-1] for line in lines):
+        return
+    layout = blob_layout(5, columns, [c for c in range(5) if c not in columns])
+    blob = "".join(line + "\n" for line in lines).encode()
+    fast = parse(RawRows(1, blob=blob, count=len(lines)), layout)
+    raw = RawRows(1, blob=blob, count=len(lines)).split()
+    slow = parse(RawRows(1, rows=raw.rows, lines=raw.lines), layout)
+    assert fast.lines.tolist() == slow.lines.tolist()
+    assert fast.errors == slow.errors
+    good = [i for i in range(len(slow.lines)) if i not in slow.errors]
+    assert fast.values[good].view(np.uint64).tolist() == slow.values[good].view(np.uint64).tolist()
+    if slow.text is not None:
+        assert [list(fast.text[i]) for i in good] == [list(slow.text[i]) for i in good]
