@@ -247,6 +247,23 @@ def test_json_lines_with_bad_lines_keep_the_accounting():
     assert "skipped 3 bad rows of 5" in skip.stderr
 
 
+def test_json_lines_read_as_one_block_keep_each_lines_number():
+    """A block of good lines is decoded at once, a block with a blank line,
+    a comment or a bad line line by line: rows, their line numbers and the
+    accounting are the same either way (scipy as the oracle)."""
+    q = random_quats(300, seed=41)
+    lines = [json.dumps({"label": f"row {i}", "quat": row.tolist()}) for i, row in enumerate(q)]
+    want = Rotation.from_quat(q, scalar_first=True).as_rotvec(degrees=True)
+    whole = ok("convert", "--to", "rotvec", input="\n".join(lines) + "\n")
+    np.testing.assert_allclose(named(whole.stdout, "rx,ry,rz"), want, atol=1e-7)
+    bad = list(lines)
+    bad[150] = '{"label": "row 150", "quat": [0, 0, 0, 0]}'
+    spaced = bad[:100] + ["", "# a comment"] + bad[100:]
+    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", input="\n".join(spaced) + "\n")
+    np.testing.assert_allclose(named(skip.stdout, "rx,ry,rz"), np.delete(want, 150, axis=0), atol=1e-7)
+    assert re.findall(r"line (\d+):", skip.stderr) == ["153"] and "skipped 1 bad row of 300" in skip.stderr
+
+
 # --- poses ---------------------------------------------------------------------------
 
 def kitti(n=20, seed=73, homogeneous=False):

@@ -161,8 +161,17 @@ def row_blocks(pending: list[tuple[int, str]], rows: Iterator[tuple[int, str]], 
 
 
 def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
+    """Rows on consecutive lines, none of them empty, a comment, a reader's
+    error or holding a line break (a JSON string's, in quotes), go on as one
+    blob, so the block parser can take them (JSON lines); others as the
+    list of rows they are."""
     lines = np.array([n for n, _ in block], dtype=np.int64)
-    return RawRows(int(lines[0]), rows=[r for _, r in block], lines=lines)
+    rows = [r for _, r in block]
+    if lines[-1] - lines[0] == len(rows) - 1 and all(
+            is_data_line(r) and not r.startswith(ROW_ERROR) and "\n" not in r and "\r" not in r for r in rows):
+        blob = "".join(r + "\n" for r in rows).encode("utf-8", BYTES_KEPT)
+        return RawRows(int(lines[0]), blob=blob, count=len(rows))
+    return RawRows(int(lines[0]), rows=rows, lines=lines)
 
 
 class Peeked:

@@ -50,8 +50,14 @@ def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool)
         out[name] = _text(v)
 
 
+_OWN_KEYS = frozenset(("quat", "matrix", "axis_angle", "rotvec", "euler", "point"))
+
+
 def _own_key(k: str, v, scalar_last: bool) -> dict[str, str] | None:
     """quatcli's own JSON keys as its column names, or None."""
+    if k not in _OWN_KEYS:
+        return None
+
     def numbers(x, n):
         return isinstance(x, list) and len(x) == n and all(isinstance(a, (int, float)) for a in x)
 
@@ -135,15 +141,30 @@ class JsonRowReader:
         buf = text_start
         while True:
             *complete, buf = buf.split(b"\n")
-            for raw in complete:
-                yield from self._line(raw, line_no, decoder)
-                line_no += 1
+            yield from self._lines(complete, line_no, decoder)
+            line_no += len(complete)
             more = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
             if not more:
                 break
             buf += more
         if buf:
             yield from self._line(buf, line_no, decoder)
+
+    @classmethod
+    def _lines(cls, raws: list[bytes], first_line: int, decoder) -> Iterator[tuple[int, object]]:
+        """(line, value) of each line of a block: decoded as one JSON array
+        when every line is one JSON value (JSON lines, the common case: no
+        Python call per line), else line by line, each bad line named."""
+        if len(raws) > 1 and all((raw.strip() or b"#")[:1] != b"#" for raw in raws):
+            try:
+                values = json.loads(b"[" + b",".join(raws) + b"]")
+            except (json.JSONDecodeError, UnicodeDecodeError):
+                values = None
+            if values is not None and len(values) == len(raws):
+                yield from enumerate(values, start=first_line)
+                return
+        for i, raw in enumerate(raws):
+            yield from cls._line(raw, first_line + i, decoder)
 
     @staticmethod
     def _line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
@@ -190,14 +211,16 @@ class JsonRowReader:
             return line, f"{ROW_ERROR}{exc}"
         if self.header is None:
             self.header = list(fields)
-        if list(fields) != self.header:
-            missing = [k for k in self.header if k not in fields]
-            extra = [k for k in fields if k not in self.header]
-            if missing or extra:
-                what = (f"missing {', '.join(missing)}" if missing else "") + \
-                       ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
-                return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
-        return line, ",".join(quote(fields[k], ",") for k in self.header)
+        names = list(fields)
+        if names == self.header:  # the common case: the first object's keys, in its order
+            return line, ",".join([quote(text, ",") for text in fields.values()])
+        missing = [k for k in self.header if k not in fields]
+        extra = [k for k in fields if k not in self.header]
+        if missing or extra:
+            what = (f"missing {', '.join(missing)}" if missing else "") + \
+                   ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
+            return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
+        return line, ",".join(quote(fields[k], ",") for k in self.header)  # the same keys in another order
 
     def start(self) -> list[str] | None:
         from ..lines import split
