@@ -409,3 +409,20 @@ def test_paired_rows_past_one_block_are_written_whole_and_right(tmp_path):
     np.testing.assert_allclose(got[:, 1], np.degrees((a * b.inv()).magnitude()), atol=1e-7)
     relative = Rotation.from_quat(got[:, 2:], scalar_first=True)
     assert np.degrees((relative * (a * b.inv()).inv()).magnitude()).max() < 1e-6
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(2, 60), st.integers(1, 5), st.integers(1, 9), st.booleans())
+def test_relative_angles_a_block_at_a_time_are_the_relative_errors(n, delta, block, all_pairs):
+    """RPE angles computed a block of pairs at a time (memory bounded) equal
+    the whole computation, and each is the angle of scipy's
+    (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)."""
+    a = Rotation.random(n, random_state=n).as_quat(scalar_first=True)
+    b = Rotation.random(n, random_state=n + 1).as_quat(scalar_first=True)
+    i, j = pairs.frame_pairs(n, delta, all_pairs=all_pairs)
+    blocked = pairs.relative_angles(a, b, i, j, block=block)
+    whole, _, _ = pairs.relative_errors(a, b, i, j)
+    np.testing.assert_array_equal(blocked, whole)
+    A, B = Rotation.from_quat(a, scalar_first=True), Rotation.from_quat(b, scalar_first=True)
+    want = ((A[i].inv() * A[j]).inv() * (B[i].inv() * B[j])).magnitude() if len(i) else np.zeros(0)
+    np.testing.assert_allclose(blocked, want, atol=1e-12)

@@ -211,7 +211,8 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
             raise DataError(f"--against {reference.path} has {n_ref:,} rows and the input {n_rows:,}: rows are "
                             "paired by position without --match-time TOL")
         ref_index = row_index = np.arange(n_rows)
-    a, b = ref_q[ref_index], rows.q[row_index]
+    # Paired by position, the rotations are used as they are: no copy of either file's.
+    a, b = (ref_q, rows.q) if pairing.tolerance is None else (ref_q[ref_index], rows.q[row_index])
     if pairing.frames is None and pairing.interval is None:
         angles = unit_distance(b, a)
         turn = pairs.turn_between(a, b) if relative else None
@@ -222,8 +223,11 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
         else:
             interval = parse_duration(pairing.interval, "s", "--delta-time")
             starts, ends = pairs.time_pairs(ref_seconds[ref_index], interval, all_pairs=pairing.all_pairs)
-        angles, motion_a, motion_b = pairs.relative_errors(a, b, starts, ends)
-        turn = pairs.error_rotation(motion_a, motion_b) if relative else None
+        if relative:
+            angles, motion_a, motion_b = pairs.relative_errors(a, b, starts, ends)
+            turn = pairs.error_rotation(motion_a, motion_b)
+        else:
+            angles, turn = pairs.relative_angles(a, b, starts, ends), None
         written = row_index[ends]
     none = np.zeros(0, dtype=np.int64)
     return Evaluation(angles, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,

@@ -147,6 +147,19 @@ def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexAr
     return unit_distance(motion_a, motion_b), motion_a, motion_b
 
 
+def relative_angles(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray, *,
+                    block: int = 65536) -> FloatArray:
+    """The angles of :func:`relative_errors` alone (radians), a block of
+    pairs at a time: the memory the motions take is a block's, not the
+    trajectory's (each (1e6, 4) array is 32 MB)."""
+    angles = np.empty(len(starts))
+    for first in range(0, len(starts), block):
+        pair = slice(first, first + block)
+        angles[pair] = unit_distance(relative_motion(reference, starts[pair], ends[pair]),
+                                     relative_motion(estimate, starts[pair], ends[pair]))
+    return angles
+
+
 def error_rotation(reference: FloatArray, estimate: FloatArray) -> FloatArray:
     """A⁻¹·B for unit quaternions: the rotation that takes the reference A to
     the estimate B in A's own frame, evo's error E (its angle is
