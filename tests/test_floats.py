@@ -222,12 +222,14 @@ numbers_printed = st.one_of(
     st.floats(min_value=-1e6, max_value=1e6).map(lambda v: f"{v:.6f}"),
     st.floats(allow_nan=False, allow_infinity=False).map(lambda v: f"{v:.17e}"),
     st.integers(-10**20, 10**20).map(str),
+    st.sampled_from(["nan", "-inf"]),  # numpy's parser reads these: the block leaves the fast road
 )
 field_text = st.one_of(
     numbers_printed, numbers_printed, numbers_printed,
     numbers_printed.map(lambda t: f'"{t}"'),
     numbers_printed.map(lambda t: f" {t} "),
     st.text(alphabet="ab ,x1", max_size=6).map(lambda t: f'"{t}"'),
+    st.lists(st.integers(0, 9).map(str), min_size=2, max_size=4).map(lambda d: '"' + ",".join(d) + '"'),
     st.text(alphabet='0123456789+-.eE ",\tab\r', max_size=8),
 )
 
@@ -253,3 +255,13 @@ def test_any_block_reads_as_the_row_path_reads_it(rows, columns):
     assert fast.values[good].view(np.uint64).tolist() == slow.values[good].view(np.uint64).tolist()
     if slow.text is not None:
         assert [list(fast.text[i]) for i in good] == [list(slow.text[i]) for i in good]
+
+
+def test_a_quoted_block_that_needs_numpys_parser_goes_row_by_row():
+    """A nan in a block whose label holds commas: numpy's parser would split
+    the label and read 7, 8, 9 from it; the row path reads 1, 2, nan."""
+    layout = blob_layout(4, [1, 2, 3], [0])
+    blob = b'"x,7,8,9,y",1,2,nan\n"plain",4,5,6\n'
+    chunk = parse(RawRows(1, blob=blob, count=2), layout)
+    np.testing.assert_array_equal(chunk.values, [[1, 2, np.nan], [4, 5, 6]])
+    assert [list(t) for t in chunk.text] == [["x,7,8,9,y"], ["plain"]]

@@ -126,7 +126,7 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     if quoted and not _unquoted(codes, *bounds, layout.delimiter):
         return None
     starts, ends = (b.reshape(n, k) for b in bounds)
-    values = _values(blob, codes, starts, ends, layout)
+    values = _values(blob, codes, starts, ends, layout, quoted=quoted)
     if values is None or values.shape != (n, len(layout.value_columns)):
         return None
     if not layout.passthrough:
@@ -135,16 +135,20 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
 
 
 def _values(blob: bytes, codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray,
-            layout: Layout) -> FloatArray | None:
+            layout: Layout, *, quoted: bool) -> FloatArray | None:
     """The value columns of a block of well-formed rows, in their order:
     plain decimals by :mod:`.floats`, anything else (nan, inf, a long
-    significand) by numpy's parser; None when a value is no number."""
+    significand) by numpy's parser; None when a value is no number, or
+    when numpy's parser would have to read a block with quotes (it would
+    split a quoted field at its delimiters and read the wrong columns)."""
     columns = np.asarray(layout.value_columns, dtype=np.int64)
     in_place = np.unique(columns)
     values = floats.parse_fields(codes, starts[:, in_place].ravel(), ends[:, in_place].ravel())
     if values is not None:
         values = values.reshape(len(starts), len(in_place))
         return values if np.array_equal(in_place, columns) else values[:, np.searchsorted(in_place, columns)]
+    if quoted:
+        return None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
