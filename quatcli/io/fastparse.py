@@ -48,10 +48,12 @@ def _trim(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> Non
         ends[back] -= 1
 
 
-def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int, *, quoted: bool = False):
+def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: int,
+                  quotes: NDArray[np.bool_] | None = None):
     """(starts, ends) of every field of a blob of n lines, n·k each, or None
-    unless every line holds exactly k fields. ``quoted``: the blob holds
-    double quotes, and a delimiter inside them separates nothing."""
+    unless every line holds exactly k fields. ``quotes``: where the blob's
+    double quotes are, when it has any; a delimiter inside them separates
+    nothing."""
     newline = codes == 10
     if delimiter is None:
         space = newline | (codes == 32) | (codes == 9) | (codes == 13)
@@ -64,10 +66,10 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
             return None
         return starts, ends
     delimiters = codes == ord(delimiter)
-    if quoted:
+    if quotes is not None:
         # A delimiter between an odd number of quotes is inside a quoted field
         # (a doubled quote "" counts twice); a line must end outside quotes.
-        inside = (np.cumsum(codes == 34, dtype=np.int32) & 1).astype(bool)
+        inside = (np.cumsum(quotes, dtype=np.int32) & 1).astype(bool)
         if np.any(inside & newline):
             return None
         delimiters &= ~inside
@@ -81,7 +83,8 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
     return starts, ends
 
 
-def _unquoted(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray, delimiter: str | None) -> bool:
+def _unquoted(codes: NDArray[np.uint8], quotes: NDArray[np.bool_], starts: np.ndarray, ends: np.ndarray,
+              delimiter: str | None) -> bool:
     """Move the bounds of fields in double quotes (a spreadsheet's export:
     ``"Shot 1",0.7071,…``) inside the quotes, in place, to what the row
     path's csv reader reads. False when a quote stands anywhere but at both
@@ -94,7 +97,7 @@ def _unquoted(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray, de
     if len(returns) and (returns[-1] + 1 >= len(codes) or not np.all(codes[returns + 1] == 10)):
         return False
     quoted = (ends - starts >= 2) & (codes[starts] == 34) & (codes[ends - 1] == 34)
-    if 2 * int(np.count_nonzero(quoted)) != int(np.count_nonzero(codes == 34)):
+    if 2 * int(np.count_nonzero(quoted)) != int(np.count_nonzero(quotes)):
         return False
     starts[quoted] += 1
     ends[quoted] -= 1
@@ -119,14 +122,14 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     parser, so CRLF files stay on this path."""
     k = layout.n_fields
     codes = np.frombuffer(blob, dtype=np.uint8)
-    quoted = b'"' in blob
-    bounds = _field_bounds(codes, layout.delimiter, n, k, quoted=quoted)
+    quotes = (codes == 34) if b'"' in blob else None
+    bounds = _field_bounds(codes, layout.delimiter, n, k, quotes)
     if bounds is None:
         return None
-    if quoted and not _unquoted(codes, *bounds, layout.delimiter):
+    if quotes is not None and not _unquoted(codes, quotes, *bounds, layout.delimiter):
         return None
     starts, ends = (b.reshape(n, k) for b in bounds)
-    values = _values(blob, codes, starts, ends, layout, quoted=quoted)
+    values = _values(blob, codes, starts, ends, layout, quoted=quotes is not None)
     if values is None or values.shape != (n, len(layout.value_columns)):
         return None
     if not layout.passthrough:
