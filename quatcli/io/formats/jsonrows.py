@@ -50,14 +50,8 @@ def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool)
         out[name] = _text(v)
 
 
-_OWN_KEYS = frozenset(("quat", "matrix", "axis_angle", "rotvec", "euler", "point"))
-
-
 def _own_key(k: str, v, scalar_last: bool) -> dict[str, str] | None:
     """quatcli's own JSON keys as its column names, or None."""
-    if k not in _OWN_KEYS:
-        return None
-
     def numbers(x, n):
         return isinstance(x, list) and len(x) == n and all(isinstance(a, (int, float)) for a in x)
 
@@ -155,7 +149,8 @@ class JsonRowReader:
         """(line, value) of each line of a block: decoded as one JSON array
         when every line is one JSON value (JSON lines, the common case: no
         Python call per line), else line by line, each bad line named."""
-        if len(raws) > 1 and all((raw.strip() or b"#")[:1] != b"#" for raw in raws):
+        # A blank or comment line (is_data_line's rule, on bytes) is skipped line by line.
+        if len(raws) > 1 and all(raw.strip() and not raw.lstrip().startswith(b"#") for raw in raws):
             try:
                 values = json.loads(b"[" + b",".join(raws) + b"]")
             except (json.JSONDecodeError, UnicodeDecodeError):
@@ -211,16 +206,14 @@ class JsonRowReader:
             return line, f"{ROW_ERROR}{exc}"
         if self.header is None:
             self.header = list(fields)
-        names = list(fields)
-        if names == self.header:  # the common case: the first object's keys, in its order
-            return line, ",".join([quote(text, ",") for text in fields.values()])
-        missing = [k for k in self.header if k not in fields]
-        extra = [k for k in fields if k not in self.header]
-        if missing or extra:
-            what = (f"missing {', '.join(missing)}" if missing else "") + \
-                   ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
-            return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
-        return line, ",".join(quote(fields[k], ",") for k in self.header)  # the same keys in another order
+        if list(fields) != self.header:
+            missing = [k for k in self.header if k not in fields]
+            extra = [k for k in fields if k not in self.header]
+            if missing or extra:
+                what = (f"missing {', '.join(missing)}" if missing else "") + \
+                       ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
+                return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
+        return line, ",".join(quote(fields[k], ",") for k in self.header)
 
     def start(self) -> list[str] | None:
         from ..lines import split
