@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-#: SPEC §6's status for an interrupted run; quatcli.cli.runtime.ExitStatus.INTERRUPTED
+#: SPEC §6's status for an interrupted run; quatcli.engine.runtime.ExitStatus.INTERRUPTED
 #: once the command line has loaded.
 INTERRUPTED = 130
 

@@ -13,8 +13,8 @@ import click
 
 from .. import __version__
 from ..core.quaternion import InvalidRotationError
-from . import runtime
-from .runtime import DataError, ExitStatus
+from ..engine import runtime
+from ..engine.runtime import DataError, ExitStatus
 
 #: Each command lives in its own module, imported only when it runs (or when
 #: help and completion list them): a one-liner pays for one command's imports.

@@ -5,7 +5,7 @@ from ..core.measures import AlignSum
 from ..core.quaternion import InvalidRotationError
 from ..io.table import Block
 from .options import QuatcliCommand, shared_options, stream_options, to_option
-from .runtime import DataError, Reporter, emit_rotations, wants_stream
+from ..engine.runtime import DataError, Reporter, emit_rotations, wants_stream
 from ..io.spool import Spool
 
 
@@ -26,7 +26,7 @@ def align(files, targets, stream, settings):
     Writes the rotation, then n and the rmsd √(Σ w‖v − R·u‖² / Σ w). A
     warning says when the vectors do not fix the rotation (all parallel).
     """
-    from .streaming import rows_of
+    from ..engine.streaming import rows_of
 
     reporter = Reporter(settings)
     if files and not wants_stream(files, stream, what="a file of rows"):

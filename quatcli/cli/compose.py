@@ -3,7 +3,7 @@ import click
 from ..core import measures, poses
 from ..core.quaternion import multiply
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .runtime import Hemisphere, Reporter, emit_rotations, read_poses, read_rotations, wants_stream
+from ..engine.runtime import Hemisphere, Reporter, emit_rotations, read_poses, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Compose rotations into one: A B C is C·B·A.", epilog="""\b
@@ -63,7 +63,7 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
         return q, translation
 
     if wants_stream(rotations, stream):
-        from .streaming import run_rotation_rows  # only streams pay for the reader
+        from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
 
         series = [name for name, on in (("--cumulative", cumulative), ("--delta", delta)) if on]
         if len(series) > 1:

@@ -6,7 +6,7 @@ from ..core.frames import preset as find_preset
 from ..io.kinds import Conventions
 from ..io.table import FORMATS, Block
 from .options import PRESET_CHOICE, QuatcliCommand
-from .runtime import Settings, _no_color
+from ..engine.runtime import Settings, _no_color
 
 
 @click.command(cls=QuatcliCommand, short_help="The conventions each ecosystem's presets stand for.", epilog="""\b
@@ -44,7 +44,7 @@ def conventions(name, other, fmt):
     if settings.output_format == "table":
         _print_presets(names, rows)
         return
-    from .runtime import emit
+    from ..engine.runtime import emit
 
     emit([Block("text", names, rows)], settings)
 

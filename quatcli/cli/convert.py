@@ -2,7 +2,7 @@ import click
 
 from .options import (ROTATION, QuatcliCommand, continuous_option, inverse_option, shared_options, stream_options,
                       to_option)
-from .runtime import Hemisphere, Reporter, emit_rotations, inverted, read_rotations, wants_stream
+from ..engine.runtime import Hemisphere, Reporter, emit_rotations, inverted, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Write rotations in other representations.", epilog="""\b
@@ -32,7 +32,7 @@ def convert(rotations, targets, inverse, continuous, stream, settings):
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     if wants_stream(rotations, stream):
-        from .streaming import run_rotation_rows  # only streams pay for the reader
+        from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
 
         run_rotation_rows(settings, reporter, stream, targets, hemisphere, inverted if inverse else None,
                           moves_poses=inverse)

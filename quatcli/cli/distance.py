@@ -12,10 +12,10 @@ from ..core.quaternion import unit_distance
 from ..io.literal import INPUT_KINDS
 from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
-from .keyframe_columns import parse_duration
-from .evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
+from ..engine.keyframe_columns import parse_duration
+from ..engine.evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
 from .options import IN_FORMATS, ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
-from .runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
+from ..engine.runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
 #: evo's statistics, with the line of the largest (SPEC §12).
@@ -125,7 +125,7 @@ def _angles(reference: np.ndarray, q: np.ndarray, settings) -> np.ndarray:
 
 def _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading: Reading) -> None:
     """Rows streamed: each against REF, or against the same row of FILE."""
-    from .streaming import evaluated, open_sources, quats_of
+    from ..engine.streaming import evaluated, open_sources, quats_of
 
     conv = settings.conv
     ref = Reference(against, settings, reporter, timed=False, time_column=None, reading=reading) if against else None
@@ -174,7 +174,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
     the relative error. Each written row is the input row of the pair (the
     row ending the interval, with a delta), its columns passed through."""
     from ..io.schema import TIME_UNITS
-    from .streaming import evaluated, open_sources, quats_of
+    from ..engine.streaming import evaluated, open_sources, quats_of
 
     conv = settings.conv
     stream.extra_time = pairing.timed

@@ -8,7 +8,8 @@ from ..io.kinds import euler_with_notes, input_gimbal_notes
 from ..io.literal import parse_rotation
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
-from .runtime import (
+from ..engine.keyframe_columns import Unwrapper
+from ..engine.runtime import (
     Reporter,
     argument_label,
     emit,
@@ -50,7 +51,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
     if wants_stream(rotations, stream):
-        from .streaming import (group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
+        from ..engine.streaming import (group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
                                 wanted_translation)
 
         if all_seqs:
@@ -111,24 +112,3 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
         numbers = np.repeat(np.arange(1.0, len(q) + 1), len(SEQUENCES))[:, None]
         blocks.insert(0, Block("input", ["input"], numbers))
     emit(blocks, settings, label=lambda row: argument_label(row // len(SEQUENCES)))
-
-
-class Unwrapper:
-    """--unwrap: adds whole turns so that no angle jumps by more than half a
-    turn from one row to the next, across the chunks of a stream."""
-
-    def __init__(self, period: float):
-        self.period = period
-        self.last = None
-
-    def __call__(self, angles):
-        if len(angles) == 0:
-            return angles
-        series = angles if self.last is None else np.vstack((self.last, angles))
-        # np.unwrap keeps the first row as it is: here the previous chunk's
-        # last row, already unwrapped, so the chunks join without a jump.
-        out = np.unwrap(series, period=self.period, axis=0)
-        if self.last is not None:
-            out = out[1:]
-        self.last = out[-1]
-        return out

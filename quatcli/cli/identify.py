@@ -7,7 +7,7 @@ from ..io.kinds import Conventions
 from ..io.literal import LiteralError, parse_numbers
 from ..io.table import FORMATS, Block
 from .options import QuatcliCommand
-from .runtime import DataError, Settings, emit
+from ..engine.runtime import DataError, Settings, emit
 
 _BRACKETS = str.maketrans({c: " " for c in "[](){}"})
 
@@ -101,7 +101,7 @@ def identify(texts, tol, radians, fmt):
         from rich.markup import escape
         from rich.table import Table
 
-        from .runtime import _no_color
+        from ..engine.runtime import _no_color
 
         unit = " rad" if radians else "°"
         table = Table(box=None, header_style="bold", pad_edge=False)

@@ -5,7 +5,7 @@ from ..core.measures import MeanSum
 from ..core.quaternion import InvalidRotationError, unit_distance
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options, to_option
-from .runtime import DataError, Reporter, emit_rotations, read_rotations, wants_stream
+from ..engine.runtime import DataError, Reporter, emit_rotations, read_rotations, wants_stream
 from ..io.spool import Spool
 
 
@@ -60,7 +60,7 @@ def mean(rotations, weights, targets, stream, settings):
 
 
 def _read_rows(settings, reporter, stream, weighted: bool):
-    from .streaming import quats_of, rows_of
+    from ..engine.streaming import quats_of, rows_of
 
     acc, spool = MeanSum(), Spool(4)
 

@@ -15,7 +15,7 @@ from ..core.frames import PRESET_NAMES, Axes, FrameChange, pair_axes, preset
 from ..io.kinds import Conventions
 from ..io.literal import ALIASES, INPUT_KINDS, KINDS
 from ..io.table import FORMATS
-from .runtime import Settings, StreamOptions
+from ..engine.runtime import Settings, StreamOptions
 
 #: What --in-format (and distance's --against-in-format) can name: the readers of io.reader.
 IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "json", "csv")

@@ -15,7 +15,7 @@ from ..io import kinds
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, reference_options, shared_options, stream_options
-from .runtime import DataError, Hemisphere, Reporter, wants_stream
+from ..engine.runtime import DataError, Hemisphere, Reporter, wants_stream
 
 SERIES = ("euler", "quat", "rotvec", "rates", "angle")
 SUFFIXES = (".png", ".svg", ".pdf")
@@ -113,7 +113,7 @@ class Rows:
 
     def __init__(self, settings, reporter, stream):
         from ..io.spool import Spool
-        from .streaming import quats_of, rows_of, translation_of
+        from ..engine.streaming import quats_of, rows_of, translation_of
 
         self.timed: bool | None = None
         self.time_unit = "s"
@@ -194,7 +194,7 @@ def _series_values(rows: Rows, series, conv, against, match_time, time_column, s
     """Each spooled block's (x, y), y the series asked for."""
     reference = None
     if against is not None:
-        from .evaluation import Pairing, Reference, tolerance_seconds
+        from ..engine.evaluation import Pairing, Reference, tolerance_seconds
 
         reference = Reference(against, settings, reporter, timed=match_time is not None, time_column=time_column)
         tolerance = tolerance_seconds(Pairing(match_time), rows.time_unit) if match_time is not None else None

@@ -3,7 +3,7 @@ import numpy as np
 
 from ..core import measures
 from .options import QuatcliCommand, shared_options, to_option
-from .runtime import Reporter, representation_blocks, representation_names
+from ..engine.runtime import Reporter, representation_blocks, representation_names
 
 #: Rotations made and written at once: any -n streams in flat memory.
 BLOCK = 65536

@@ -7,7 +7,7 @@ from ..core.matrix import rotate_points
 from ..core.quaternion import InvalidRotationError, conjugate, unit_inverse
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options
-from .runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
+from ..engine.runtime import DataError, Reporter, emit, read_points, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Apply a rotation to points.", epilog="""\b
@@ -49,7 +49,7 @@ def rotate(rotation, points, inverse, about, stream, settings):
 
     if wants_stream(points, stream, literal=parse_numbers, what="a point x,y,z"):
 
-        from .streaming import run_rows  # only streams pay for the reader
+        from ..engine.streaming import run_rows  # only streams pay for the reader
 
         def step(layout, values):
             return moved(finite_points(values)), []
@@ -84,7 +84,7 @@ def finite_points(values: np.ndarray) -> np.ndarray:
 def _rotate_each_row(settings, reporter, stream, inverse: bool, pivot: np.ndarray) -> None:
     """Rows that carry a rotation and a point: each point turned by its own
     rotation (the rotation columns pass through unchanged)."""
-    from .streaming import quats_of, run_rows
+    from ..engine.streaming import quats_of, run_rows
 
     def step(layout, values):
         p = reframe_points(finite_points(values[:, :3]), settings.conv)

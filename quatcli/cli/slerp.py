@@ -6,9 +6,9 @@ from ..core.interpolate import ambiguous, nlerp as nlerp_core, opposite, slerp a
 from ..core.keyframes import METHODS
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from .keyframe_columns import time_text
-from .resample import resample_stream
-from .runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
+from ..engine.keyframe_columns import time_text
+from ..engine.resample import resample_stream
+from ..engine.runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Interpolate between two rotations, or resample keyframes.", epilog="""\b
@@ -128,7 +128,7 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
 def _stamps(path: str):
     from ..io.lines import StreamError
     from ..io.stamps import read_stamps
-    from .runtime import DataError
+    from ..engine.runtime import DataError
 
     try:
         return read_stamps(path)

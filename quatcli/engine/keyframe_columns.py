@@ -15,7 +15,6 @@ from ..io.numbers import integer_slots
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from .euler import Unwrapper
 from .runtime import representation_names
 
 
@@ -222,3 +221,24 @@ def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[
     parts += [(c, [names[c]]) for c in layout.extras]
     parts += [(c, [names[c]]) for sub in layout.subs for c in sub.rotation_columns]
     return parts
+
+
+class Unwrapper:
+    """--unwrap: adds whole turns so that no angle jumps by more than half a
+    turn from one row to the next, across the chunks of a stream."""
+
+    def __init__(self, period: float):
+        self.period = period
+        self.last = None
+
+    def __call__(self, angles):
+        if len(angles) == 0:
+            return angles
+        series = angles if self.last is None else np.vstack((self.last, angles))
+        # np.unwrap keeps the first row as it is: here the previous chunk's
+        # last row, already unwrapped, so the chunks join without a jump.
+        out = np.unwrap(series, period=self.period, axis=0)
+        if self.last is not None:
+            out = out[1:]
+        self.last = out[-1]
+        return out
