@@ -26,6 +26,9 @@ def ok(*args, input=None):
 ])
 def test_every_kind_and_alias_reads_a_quarter_turn_about_z(literal):
     q = numbers(ok("convert", literal, "--to", "quat").output)
+    if q.shape[1] == 7:  # a 4×4 is a pose (SPEC §16): its translation, zero here, is written before the rotation
+        np.testing.assert_array_equal(q[:, :3], [[0, 0, 0]])
+        q = q[:, 3:]
     np.testing.assert_allclose(q, [[S, 0, 0, S]], atol=1e-9)
 
 

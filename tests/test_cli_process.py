@@ -51,10 +51,11 @@ def test_success_and_warnings_to_stderr():
     assert quiet.returncode == 0 and quiet.stderr == b""
 
 
-def test_homogeneous_translation_warns_and_orthonormalize_repairs():
+def test_homogeneous_matrix_is_a_pose_and_orthonormalize_repairs():
+    # SPEC §16: a 4×4 argument is a pose; its translation is written before the rotation, as rows write it.
     result = process("convert", "m:0,-1,0,5,1,0,0,6,0,0,1,7,0,0,0,1")
-    assert result.returncode == 0 and b"translation 5,6,7 ignored" in result.stderr
-    assert result.stdout == b"0.707106781,0,0,0.707106781\n"
+    assert result.returncode == 0 and result.stderr == b""
+    assert result.stdout == b"5,6,7,0.707106781,0,0,0.707106781\n"
     fixed = process("convert", "m:1,0.01,0,0,1,0,0,0,1", "--orthonormalize", "--to", "axis-angle")
     assert fixed.returncode == 0
     ax, ay, az, angle = map(float, fixed.stdout.decode().split(","))
@@ -86,10 +87,10 @@ def test_interrupt_exits_130_without_traceback():
     # A command made to block mid-run, so that SIGINT arrives inside it.
     code = ("import sys, time\n"
             "from quatcli.cli import main\n"
-            "import quatcli.cli.convert as conv\n"
+            "import quatcli.engine.arguments as arguments\n"
             "def slow(*a, **k):\n"
             "    print('ready', flush=True); time.sleep(30)\n"
-            "conv.read_rotations = slow\n"
+            "arguments.read_poses = slow\n"
             "main(['convert', 'identity'])\n")
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert p.stdout.readline() == b"ready\n"

@@ -1,9 +1,8 @@
 import click
 
-from ..core import measures, poses
-from ..core.quaternion import multiply
+from ..core import poses
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
-from ..engine.runtime import Hemisphere, Reporter, emit_rotations, read_poses, read_rotations, wants_stream
+from ..engine.runtime import Hemisphere, Reporter, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Compose rotations into one: A B C is C·B·A.", epilog="""\b
@@ -18,9 +17,11 @@ Examples:
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @click.option("--body", is_flag=True, help="Each next rotation is about the moving (body) axes: A·B·C.")
 @click.option("--before", "before_text", metavar="ROT", type=ROTATION,
-              help="On stdin rows: applied before each row (row·B); a 4×4 m: of 16 numbers is a pose [R|t].")
+              help="On stdin rows: applied before each row (row·B), in the input's axes; a pose (m: of 12 or 16 "
+                   "numbers, pose:…) moves the rows' positions too.")
 @click.option("--after", "after_text", metavar="ROT", type=ROTATION,
-              help="On stdin rows: applied after each row (A·row); a 4×4 m: of 16 numbers is a pose [R|t].")
+              help="On stdin rows: applied after each row (A·row), in the input's axes; a pose or a similarity "
+                   "(a 4×4 whose 3×3 is s·R: positions become s·R·t + t_A).")
 @click.option("--cumulative", is_flag=True,
               help="On rows: the running composition, r_k·…·r_1 (--body: r_1·…·r_k), one row out per row in.")
 @click.option("--delta", is_flag=True,
@@ -39,28 +40,27 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
     --after A gives A·row·B for each row (B first, then the row, then A: a
     sensor's mounting offset, a change of frame); --cumulative chains the
     rows (gyro increments into an attitude), --delta takes them apart.
+    Poses (m: of 12 or 16 numbers, pose:…, rows with positions) compose
+    whole: [R|t] products.
+
+    Order of operations (SPEC §16): read → --before/--after, --cumulative/
+    --delta (in the input's axes) → axes in → out → --scale → --to.
     """
+    from ..engine.arguments import read_argument_poses, write_results
+    from ..engine.plan import Chain, Compose, build_plan
+
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
-    wrappers = [t for t in (before_text, after_text) if t is not None]
-    fixed = read_poses(wrappers, settings, reporter) if wrappers else None
-    before = (fixed[0][0], fixed[1][0]) if before_text is not None else None
-    after = (fixed[0][-1], fixed[1][-1]) if after_text is not None else None
-
-    def wrap(q, translation=None):
-        # A·P·B with poses: a row's position moves with it (SPEC §11); rows of
-        # rotations alone take the rotations of A and B.
-        if translation is None:
-            if before is not None:
-                q = multiply(q, before[0], canonical=False)
-            if after is not None:
-                q = multiply(after[0], q, canonical=False)
-            return q, None
-        if before is not None:
-            q, translation = poses.compose_poses(q, translation, *before, canonical=False)
-        if after is not None:
-            q, translation = poses.compose_poses(*after, q, translation, canonical=False)
-        return q, translation
+    wrappers = [(side, text) for side, text in (("before", before_text), ("after", after_text)) if text is not None]
+    fixed = {}
+    if wrappers:
+        q, t, s, _ = read_argument_poses([text for _, text in wrappers], settings, reporter, similarity=True)
+        for k, (side, text) in enumerate(wrappers):
+            if side == "before" and s[k] != 1.0:
+                raise click.UsageError(f"--before {text}: a similarity (scale {s[k]:g}) scales positions, which "
+                                       "only --after may do (the row's pose P becomes s·A·P); give it to --after")
+            fixed[side] = Compose(side, q[k], t[k], text.strip(), float(s[k]))
+    chain = Chain(delta, body) if cumulative or delta else None
 
     if wants_stream(rotations, stream):
         from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
@@ -75,8 +75,8 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
             raise click.UsageError("compose on stdin rows needs --before ROT and/or --after ROT, which each row "
                                    "is composed with, or --cumulative or --delta, which compose the rows with each "
                                    "other; to compose rotations, give them as arguments: compose A B C")
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere,
-                          Series(body, delta) if series else wrap, stateless=not series, moves_poses=True)
+        plan = build_plan(settings.conv, targets, before=fixed.get("before"), after=fixed.get("after"), chain=chain)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan)
         return
     if cumulative or delta:
         raise click.UsageError("--cumulative and --delta compose rows of a stream; with ROTATIONS as arguments, "
@@ -86,43 +86,14 @@ def compose(rotations, body, before_text, after_text, cumulative, delta, targets
     if wrappers:
         raise click.UsageError("--before and --after compose each row of a stream on stdin; with ROTATIONS as "
                                "arguments, list them in order instead: compose B A")
-    q = read_rotations(rotations, settings, reporter)
-    result = q[:1]
-    for nxt in q[1:]:
-        # multiply renormalises: a long chain does not drift off unit length.
-        result = multiply(result, nxt, canonical=False) if body else multiply(nxt, result, canonical=False)
-    emit_rotations(result, targets, settings, reporter, hemisphere=hemisphere)
+    plan = build_plan(settings.conv, targets)
+    if stream.explain:
+        from ..engine.arguments import explain_arguments
 
-
-class Series:
-    """--cumulative and --delta over a stream read in chunks: the row (or
-    running product) before each chunk is carried to the next. Rows skipped
-    as bad are not part of the series."""
-
-    def __init__(self, body: bool, delta: bool):
-        self.body, self.delta = body, delta
-        self.previous = None
-
-    def __call__(self, q, translation=None):
-        if translation is not None:
-            return self._poses(q, translation)
-        if self.delta:
-            out = measures.delta(q, body=self.body, previous=self.previous, canonical=False)
-            carry = q[-1] if len(q) else self.previous
-        else:
-            out = measures.cumulative(q, body=self.body, previous=self.previous, canonical=False)
-            carry = out[-1] if len(out) else self.previous
-        self.previous = carry
-        return out, translation
-
-    def _poses(self, q, translation):
-        """Rows with a position: the series of poses (P_{k−1}⁻¹·P_k with
-        --body, evo's relative pose), positions moving with the rotations."""
-        if self.delta:
-            out = poses.delta_poses(q, translation, body=self.body, previous=self.previous, canonical=False)
-            carry = (q[-1], translation[-1]) if len(q) else self.previous
-        else:
-            out = poses.cumulative_poses(q, translation, body=self.body, previous=self.previous, canonical=False)
-            carry = (out[0][-1], out[1][-1]) if len(q) else self.previous
-        self.previous = carry
-        return out
+        explain_arguments(plan)
+        return
+    q, t, _, posed = read_argument_poses(rotations, settings, reporter)
+    # One pose each: the chain of poses (SPEC §16), rotations alone when none has a translation.
+    q, t = poses.cumulative_poses(q, t, body=body, canonical=False)
+    q, t = plan(q[-1:], t[-1:] if posed else None)
+    write_results(q, t, targets, settings, reporter, hemisphere)

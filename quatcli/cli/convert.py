@@ -2,7 +2,7 @@ import click
 
 from .options import (ROTATION, QuatcliCommand, continuous_option, inverse_option, shared_options, stream_options,
                       to_option)
-from ..engine.runtime import Hemisphere, Reporter, emit_rotations, inverted, read_rotations, wants_stream
+from ..engine.runtime import Hemisphere, Reporter, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Write rotations in other representations.", epilog="""\b
@@ -27,17 +27,24 @@ def convert(rotations, targets, inverse, continuous, stream, settings):
     their aliases q, m, aa, rv, e; euler:SEQ:NUMBERS names a sequence),
     bare NUMBERS with --from KIND, or identity. Quaternions are w,x,y,z
     (Hamilton, active); angles in degrees. With no ROTATION (or -), rows
-    are read from stdin and other columns are passed through.
+    are read from stdin and other columns are passed through. A pose (m:
+    of 12 or 16 numbers [R|t], or rows with positions) keeps its position.
+
+    Order of operations (SPEC §16): read → --inverse → axes in → out →
+    --scale → --to (--explain prints the steps).
     """
+    from ..engine.plan import build_plan
+
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
+    plan = build_plan(settings.conv, targets, inverse=inverse)
     if wants_stream(rotations, stream):
         from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
 
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere, inverted if inverse else None,
-                          moves_poses=inverse)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-    q = read_rotations(rotations, settings, reporter)
-    emit_rotations(inverted(q)[0] if inverse else q, targets, settings, reporter, hemisphere=hemisphere)
+    from ..engine.arguments import run_arguments
+
+    run_arguments(rotations, plan, targets, settings, reporter, hemisphere, explain=stream.explain)

@@ -9,12 +9,12 @@ from ..io.literal import parse_rotation
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
 from ..engine.keyframe_columns import Unwrapper
+from ..engine.plan import build_plan, reading
 from ..engine.runtime import (
     Reporter,
     argument_label,
     emit,
     emit_rotations,
-    inverted,
     read_rotations,
     representation_blocks,
     wants_stream,
@@ -50,6 +50,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     reporter = Reporter(settings)
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
     writes_euler = "euler" in targets
+    plan = build_plan(conv, targets, inverse=inverse)
+    read_in = reading(conv)
     if wants_stream(rotations, stream):
         from ..engine.streaming import (group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
                                 wanted_translation)
@@ -59,10 +61,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
         unwrapper = Unwrapper(360.0 if conv.degrees else 2 * np.pi) if unwrap else None
 
         def step(layout, values):
-            q, warnings = quats_of(layout, values, conv)
-            translation = translation_of(layout, values, conv)
-            if inverse:
-                q, translation = inverted(q, translation)
+            q, warnings = quats_of(layout, values, read_in)
+            q, translation = plan(q, translation_of(layout, values, read_in))
             if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
                 rotation = values[:, 1:] if layout.has_time else values
                 warnings += input_gimbal_notes(rotation, layout.seq, conv)
@@ -78,16 +78,15 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
                         block.values = unwrapper(block.values)
             return blocks, warnings + notes
 
-        stream.wants_translation = wanted_translation(targets, conv, moves_poses=inverse)
+        stream.wants_translation = wanted_translation(targets, conv, moves_poses=plan.moves_poses)
+        stream.plan = plan
         run_rows(settings, reporter, stream, role="rotation",
                  names_for=lambda layout: output_columns(layout, targets, conv), step=step,
                  stateless=unwrapper is None)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-    q = read_rotations(rotations, settings, reporter)
-    if inverse:
-        q = inverted(q)[0]
+    q = plan(read_rotations(rotations, replace(settings, conv=read_in), reporter))[0]
     if writes_euler or all_seqs:
         for i, text in enumerate(rotations):
             lit = parse_rotation(text)

@@ -263,8 +263,8 @@ def shared_options(func=None, *, writes_rotations: bool = True):
                   help="Write Euler angles in (−180, 180] or in [0, 360) (a heading) [default: 180, or the "
                        "convention's: ardupilot's yaw in [0, 360)].")
     @click.option("--scale", type=float, default=1.0, metavar="K",
-                  help="Multiply positions (tx,ty,tz, points) by K on output, after the presets' length units "
-                       "(unreal's centimetres against metres).")
+                  help="Multiply positions (tx,ty,tz, points) by K on output, after every other step and the "
+                       "presets' length units (unreal's centimetres against metres).")
     @click.option("--passive/--active", default=None,
                   help="Matrices transform coordinates (passive, the aerospace DCM: Rᵀ) or rotate points "
                        "(active), in and out [default: active, or the convention's].")
@@ -339,7 +339,8 @@ def stream_options(func=None, *, holds: str = "the rotation"):
                   help="The time column's unit [default: from its name (TimeUS, t_ns, time [ms]) or its values "
                        "(integers above 1e17 are ns, 1e14 µs, 1e11 ms), else s].")
     @click.option("--explain", is_flag=True,
-                  help="Say on stderr how each column is read (role, group, unit), then stop.")
+                  help="Say on stderr how each column is read (role, group, unit) and the steps applied to each "
+                       "row, in order, then stop.")
     @click.option("--in-format", type=click.Choice(IN_FORMATS), metavar="FORMAT",
                   help=f"Read the rows as {', '.join(IN_FORMATS)} whatever their header says (tum: timestamp tx ty "
                        "tz qx qy qz qw by position) [default: found from the first bytes and the header].")
@@ -361,7 +362,8 @@ continuous_option = click.option(
 
 inverse_option = click.option(
     "--inverse", is_flag=True,
-    help="Invert each rotation first (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world into world-to-camera.")
+    help="Invert each rotation first, before any axes change (a pose [R|t] becomes [Rᵀ|−Rᵀt]): camera-to-world "
+         "into world-to-camera. --explain prints the order of the steps.")
 
 
 def reference_options(against_help: str, time_help: str):

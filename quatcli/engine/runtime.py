@@ -85,6 +85,10 @@ class StreamOptions:
     decimal: str = "."
     #: What the command writes (a TUM file in is a TUM file out for quaternions).
     targets: tuple[str, ...] = ()
+    #: The order of operations applied to each row (engine.plan.Plan), shown by --explain.
+    plan: object | None = None
+    #: --position-columns: the headerless rows' position x, y, z (names or 1-based indices).
+    position_columns: str | None = None
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,

@@ -5,10 +5,10 @@ or warnings (``skip``), always with their line numbers."""
 
 from __future__ import annotations
 
-import copy
 import itertools
 import sys
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 from contextlib import closing, nullcontext
 from dataclasses import replace
 
@@ -27,6 +27,8 @@ from ..io.writer import STATELESS_FORMATS, Writer
 from .chunks import ChunkResult, evaluate_chunk
 from .trajectories import check_trajectory_targets, picker, trajectory_for
 from . import runtime
+if TYPE_CHECKING:
+    from .plan import Plan
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
                       representation_blocks, representation_names)
 
@@ -183,7 +185,9 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                 for message in layout.warnings:
                     reporter.warn(f"{label}{message}")
                 if options.explain:
-                    explain(layout, label)
+                    from .explain import explain
+
+                    explain(layout, label, options.plan)
                     continue
                 if not writes_rows:
                     yield reader, layout, None, accounting
@@ -218,23 +222,6 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
     finally:
         if writer is not None:
             writer.close()
-
-
-def explain(layout: Layout, label: str = "") -> None:
-    """--explain: one line a column on stderr, how it is read (SPEC §11)."""
-    schema = layout.schema
-    click.echo(f"quatcli: {label}how the columns are read:", file=sys.stderr)
-    for line in schema.explain() if schema is not None else []:
-        click.echo(f"  {line}", file=sys.stderr)
-    if layout.kind is not None:
-        cols = layout.rotation_columns
-        seq = f" {layout.seq}" if layout.kind == "euler" else ""
-        click.echo(f"  acts on: {', '.join(layout.header[c] if layout.header else f'column{c + 1}' for c in cols)} "
-                   f"({layout.kind}{seq})" + "".join(f"; and {g.label or g.kind} ({g.kind})" for g in layout.also),
-                   file=sys.stderr)
-    if schema is not None and schema.time is not None:
-        source = schema.time_unit_from or "assumed: no name or value says"
-        click.echo(f"  time: {schema.names[schema.time]!r} in {schema.time_unit} ({source})", file=sys.stderr)
 
 
 def run_rows(
@@ -328,29 +315,30 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
 
 
 def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
-                      transform: Callable | None = None, *, stateless: bool = True, moves_poses: bool = False) -> None:
-    """Rows of rotations in, each ``transform``-ed (or as it is), out in the
-    asked representations: the stream form of convert and compose.
-    ``transform(q, translation)`` returns both (translation None when the
-    rows carry none). ``moves_poses``: the transform moves a pose's position
-    with its rotation (--inverse, --after, --delta: SPEC §11)."""
+                      plan: "Plan") -> None:
+    """Rows of rotations (or poses) in, each through ``plan`` (SPEC §16's
+    order of operations), out in the asked representations: the stream
+    form of convert and compose. Rows are read in the input's axes; the
+    plan's own steps change them. Each group of --group all runs its own
+    copy of the plan (a --cumulative series per group)."""
+    from .plan import reading
+
     if settings.fmt == "kitti" and tuple(targets) == ("quat",):
-        targets = ("pose",)  # KITTI is [R|t]
+        targets = plan.writes = ("pose",)  # KITTI is [R|t]
     check_trajectory_targets(settings, targets)
     options.targets = tuple(targets)
-    options.wants_translation = wanted_translation(targets, settings.conv, moves_poses)
-
-    transforms: dict[int, Callable | None] = {}
+    options.wants_translation = wanted_translation(targets, settings.conv, plan.moves_poses)
+    options.plan = plan
+    read_in = reading(settings.conv)
+    plans: dict[int, "Plan"] = {}
 
     def step(layout, values):
         blocks, warnings = [], []
         for k, group in enumerate([layout, *layout.subs]):
-            q, notes = quats_of(group, values, settings.conv)
-            translation = translation_of(group, values, settings.conv)
-            if transform is not None:
-                # A series (--cumulative) carries each group's own state.
-                own = transforms.setdefault(k, transform if k == 0 else copy.deepcopy(transform))
-                q, translation = own(q, translation)
+            q, notes = quats_of(group, values, read_in)
+            translation = translation_of(group, values, read_in)
+            own = plans.setdefault(k, plan if k == 0 else plan.fresh())
+            q, translation = own(q, translation)
             out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
                                               translation_names=group.translation_names,
                                               translation_anchor=translation_anchor(group))
@@ -365,7 +353,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
-             stateless=stateless and hemisphere is None)
+             stateless=plan.stateless and hemisphere is None)
 
 
 def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:
