@@ -16,9 +16,58 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .matrix import rotate_points
+from .matrix import ORTHONORMAL_TOLERANCE, matrix_defects, rotate_points
 from .measures import cumulative, delta
 from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm, unit_inverse
+
+
+def transform_points(q: ArrayLike, t: ArrayLike, points: ArrayLike, *, inverse: bool = False,
+                     scalar_last: bool = False) -> FloatArray:
+    """Apply poses [R | t] to points: p ↦ R·p + t (a point in the child
+    frame, such as a camera's, into the parent's, as tf2's ``doTransform``),
+    or with ``inverse`` p ↦ Rᵀ·(p − t), the parent's point in the child frame.
+    ``q`` (..., 4), ``t`` (..., 3) and ``points`` (..., 3) broadcast; one
+    pose applied to many points is one matrix product.
+
+    >>> import numpy as np
+    >>> z90 = [np.sqrt(0.5), 0, 0, np.sqrt(0.5)]
+    >>> transform_points(z90, [1.0, 2.0, 3.0], [[1.0, 0, 0]]).round(12).tolist()
+    [[1.0, 3.0, 3.0]]
+    >>> transform_points(z90, [1.0, 2.0, 3.0], [[1.0, 3.0, 3.0]], inverse=True).round(12).tolist()
+    [[1.0, 0.0, 0.0]]
+    """
+    q = as_quat(q, scalar_last=scalar_last)
+    t = as_array(t, 3, "t")
+    p = as_array(points, 3, "points")
+    if inverse:
+        return rotate_points(unit_inverse(q), p - t)
+    return rotate_points(q, p) + t + 0.0
+
+
+def similarity_scale(blocks: ArrayLike, *, tol: float = ORTHONORMAL_TOLERANCE
+                     ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """How far 3×3 blocks (..., 3, 3) are from s·R, a rotation R times a
+    uniform scale s > 0 (the block of a similarity x ↦ s·R·x + t).
+
+    Returns ``(s, defect, det)``, each (...): ``s`` is 1 where the block is a
+    rotation already (‖MᵀM − I‖_F ≤ ``tol``, as the matrix checks take it),
+    else det^(1/3); ``defect`` is ‖(M/s)ᵀ(M/s) − I‖_F, within ``tol`` when
+    the scale is uniform; ``det`` < 0 is a reflection, whatever the scale.
+    NaN where a block is not finite.
+
+    >>> import numpy as np
+    >>> s, defect, det = similarity_scale(2 * np.eye(3))
+    >>> float(s), float(defect), float(det)
+    (2.0, 0.0, 8.0)
+    """
+    M = np.asarray(blocks, dtype=np.float64)
+    err, det = matrix_defects(M)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.where(err <= tol, 1.0, np.cbrt(np.abs(det)))
+        scaled = M / np.where(s > 0, s, 1.0)[..., None, None]
+    defect, _ = matrix_defects(scaled)
+    defect = np.where(err <= tol, err, defect)
+    return s, defect, det
 
 
 

@@ -13,8 +13,9 @@ import click
 import numpy as np
 
 from ..io import kinds
+from ..io import arguments
+from ..io.arguments import argument_label
 from ..io.literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
-from ..core.euler import SEQUENCES
 from ..core.quaternion import FloatArray, InvalidRotationError, angle, continuous, to_scalar_last, unit_inverse
 from ..io.table import Block, write
 
@@ -192,69 +193,57 @@ class Reporter:
         self._topics.clear()
 
 
-def argument_label(i: int) -> str:
-    return f"argument {i + 1}"
-
-
-def resolve_kind(numbers: Sequence[float], given: str | None, source_kind: str | None, label: str, text: str) -> str:
-    """The kind of a literal: its own prefix, else --from, else by count."""
-    kind = given or source_kind or kinds.kind_for_count(len(numbers))
-    if kind is None:
-        if len(numbers) == 3:
-            raise click.UsageError(
-                f"{label}: 3 bare numbers ({text.strip()!r}) could be Euler angles or a rotation vector: "
-                "say which with --from euler or --from rotvec, or write e:… or rv:…"
-            )
-        raise DataError(
-            f"{label}: expected a rotation (4 numbers for a quaternion, 9 for a matrix, or KIND:NUMBERS), "
-            f"found {len(numbers)} numbers ({text.strip()!r})"
-        )
-    return kind
-
-
-def check_count(kind: str, numbers: Sequence[float], label: str, text: str) -> None:
-    wanted = kinds.count(kind)
-    if len(numbers) not in wanted:
-        need = " or ".join(str(n) for n in wanted)
-        raise DataError(f'{label}: {kind} needs {need} numbers, found {len(numbers)} ("{text.strip()}")')
+def _read_arguments(texts: Sequence[str], settings: Settings, conv: kinds.Conventions | None,
+                    similarity: bool) -> tuple[list[arguments.Argument], arguments.Poses]:
+    """Rotation or pose arguments parsed and converted, or the first bad one
+    named: bad usage (exit 2) for an unknown kind or sequence, bad data (1)
+    for numbers that are no rotation."""
+    if "-" in texts and len(texts) > 1:
+        raise click.UsageError("'-' reads the rotations from stdin, so it must be the only rotation argument "
+                               f"(given with {len(texts) - 1} other{'s' if len(texts) > 2 else ''})")
+    try:
+        parsed = arguments.parse_arguments(texts, settings.source_kind)
+        return parsed, arguments.convert_arguments(parsed, conv or settings.conv, similarity=similarity)
+    except arguments.ArgumentError as exc:
+        if exc.usage:
+            raise click.UsageError(str(exc)) from None
+        raise DataError(str(exc)) from None
 
 
 def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter) -> FloatArray:
     """Unit quaternions (N, 4) of rotation arguments, in order. Arguments of
-    the same kind are converted together, through the core's vectorised path."""
-    groups: dict[tuple[str, str | None, int], list[int]] = {}
-    rows: list[tuple[float, ...]] = []
-    if "-" in texts and len(texts) > 1:
-        raise click.UsageError("'-' reads the rotations from stdin, so it must be the only rotation argument "
-                               f"(given with {len(texts) - 1} other{'s' if len(texts) > 2 else ''})")
-    for i, text in enumerate(texts):
-        label = argument_label(i)
-        try:
-            lit = parse_rotation(text)
-        except UnknownKindError as exc:
-            raise click.UsageError(f"{label}: {exc}") from None
-        except LiteralError as exc:
-            raise DataError(f"{label}: {exc}") from None
-        kind = resolve_kind(lit.numbers, lit.kind, settings.source_kind, label, text)
-        check_count(kind, lit.numbers, label, text)
-        seq = lit.seq
-        if seq is not None and seq not in SEQUENCES:
-            raise click.UsageError(f"{label}: unknown Euler sequence {seq!r}: expected one of {' '.join(SEQUENCES)}")
-        groups.setdefault((kind, seq, len(lit.numbers)), []).append(i)
-        rows.append(lit.numbers)
-    out = np.empty((len(texts), 4))
-    notes: list[tuple[int, kinds.Note]] = []
-    for (kind, seq, _), members in groups.items():
-        values = np.array([rows[i] for i in members], dtype=np.float64).reshape(len(members), -1)
-        try:
-            q, warnings = kinds.to_quat(kind, values, settings.conv, seq=seq)
-        except InvalidRotationError as exc:
-            raise DataError(f"{argument_label(members[exc.rows[0]])}: {exc.reasons[0]}") from None
-        notes += [(members[n.row], n) for n in warnings]
-        out[members] = q
+    the same kind are converted together, through the core's vectorised path.
+    A pose (an ``m:`` of 12 or 16 numbers, ``pose:…``) gives its rotation, with
+    a warning that its translation is ignored."""
+    parsed, poses = _read_arguments(texts, settings, None, False)
+    notes = list(poses.notes)
+    for i, arg in enumerate(parsed):
+        moved = poses.t[i]
+        if arg.has_translation and np.any(moved != 0):
+            shown = ",".join(f"{v:g}" for v in moved)
+            what = (f"pose: position {shown}" if arg.kind == arguments.POSE_LITERAL else
+                    f"{'4×4' if len(arg.numbers) == 16 else '3×4 [R|t]'} matrix: translation {shown}")
+            notes.append((i, kinds.Note(i, f"{what} ignored", "poses had their translation ignored")))
     for i, note in sorted(notes, key=lambda pair: pair[0]):
         reporter.note(argument_label(i), note)
-    return out
+    return poses.q
+
+
+def read_poses(texts: Sequence[str], settings: Settings, reporter: Reporter, *,
+               conv: kinds.Conventions | None = None,
+               similarity: bool = False) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Every argument as a pose (SPEC §16): unit quaternions (N, 4) scalar
+    first, translations (N, 3) and scales (N,), x ↦ s·R·x + t. An ``m:`` of
+    12 ([R|t]) or 16 numbers (4×4) and ``pose:X,Y,Z,…`` carry a translation;
+    any other rotation is a pose that moves nothing (t = 0, s = 1). ``conv``
+    reads in other conventions than ``settings.conv`` (the input's axes:
+    one with no frame). A 3×3 block s·R (s > 0, uniform) keeps its s with
+    ``similarity``, and is an error naming s otherwise (``--orthonormalize``
+    takes its rotation, t kept); uneven scales and reflections are errors."""
+    _, poses = _read_arguments(texts, settings, conv, similarity)
+    for i, note in poses.notes:
+        reporter.note(argument_label(i), note)
+    return poses.q, poses.t, poses.s
 
 
 def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
@@ -281,25 +270,6 @@ def inverted(q: FloatArray, translation: FloatArray | None = None) -> tuple[Floa
     from ..core.poses import inverse_pose
 
     return inverse_pose(q, translation, canonical=False)
-
-
-def read_poses(texts: Sequence[str], settings: Settings, reporter: Reporter) -> tuple[FloatArray, FloatArray]:
-    """Rotation arguments as poses: a 4×4 ``m:`` of 16 numbers is [R|t] with
-    its translation (SPEC §11, compose --after/--before), any other rotation
-    a pose that moves nothing."""
-    translations = np.zeros((len(texts), 3))
-    plain = list(texts)
-    for i, text in enumerate(texts):
-        try:
-            lit = parse_rotation(text)
-        except LiteralError:
-            continue  # read_rotations names it
-        if (lit.kind or settings.source_kind) == "matrix" and len(lit.numbers) == 16:
-            m = np.array(lit.numbers, dtype=np.float64).reshape(4, 4)
-            if np.all(m[3] == (0.0, 0.0, 0.0, 1.0)):
-                translations[i] = m[:3, 3]
-                plain[i] = "m:" + ",".join(repr(float(v)) for v in m[:3, :3].reshape(-1))
-    return read_rotations(plain, settings, reporter), translations
 
 
 class Hemisphere:

@@ -1,5 +1,7 @@
-"""Rotations and numbers as users type them: ``aa:0,0,1,90``, ``e:ZYX:10,20,30``,
-``[0.5, 0.5, 0.5, 0.5]``, ``identity``."""
+"""Rotations, poses and numbers as users type them: ``aa:0,0,1,90``,
+``e:ZYX:10,20,30``, ``[0.5, 0.5, 0.5, 0.5]``, ``identity``, and poses
+(SPEC §16): ``m:`` with 12 ([R|t]) or 16 numbers (4×4), ``pose:X,Y,Z,Q1…Q4``
+and ``pose:X,Y,Z,A,B,C``."""
 
 from __future__ import annotations
 
@@ -10,6 +12,13 @@ KINDS = ("quat", "matrix", "axis-angle", "rotvec", "euler")
 ALIASES = {"q": "quat", "m": "matrix", "aa": "axis-angle", "rv": "rotvec", "e": "euler"}
 #: Input names: every kind, its alias, and identity (which takes no numbers).
 INPUT_KINDS = KINDS + tuple(ALIASES) + ("identity",)
+#: The prefix of a pose literal: a position x,y,z, then a quaternion (7
+#: numbers) or Euler angles (6), in the convention's order and unit.
+POSE = "pose"
+#: What an argument may start with, as completion offers it.
+PREFIXES = tuple(f"{alias}:" for alias in ALIASES) + tuple(f"{kind}:" for kind in KINDS) + (f"{POSE}:", "identity")
+#: How many numbers a pose literal takes: 6 (x,y,z then Euler angles) or 7 (then a quaternion).
+POSE_COUNTS = (6, 7)
 
 _SEPARATORS = re.compile(r"[\s,]+")
 _BRACKETS = "[]()"
@@ -38,10 +47,10 @@ def kind_name(name: str) -> str:
     """The canonical kind for a name or alias, e.g. ``aa`` → ``axis-angle``."""
     lowered = name.strip().lower()
     lowered = ALIASES.get(lowered, lowered)
-    if lowered not in KINDS and lowered != "identity":
+    if lowered not in KINDS and lowered not in ("identity", POSE):
         raise UnknownKindError(
             f"unknown rotation kind {name!r}: expected one of quat (q), matrix (m), "
-            "axis-angle (aa), rotvec (rv), euler (e), identity"
+            "axis-angle (aa), rotvec (rv), euler (e), identity, or pose"
         )
     return lowered
 
@@ -78,12 +87,16 @@ def parse_numbers(text: str) -> tuple[float, ...]:
 
 
 def parse_rotation(text: str) -> Literal:
-    """Split ``KIND:NUMBERS`` (or ``euler:SEQ:NUMBERS``, or bare numbers).
+    """Split ``KIND:NUMBERS`` (or ``euler:SEQ:NUMBERS``, or bare numbers);
+    ``pose:NUMBERS`` has the kind ``"pose"``. How many numbers a kind
+    takes is the reader's to check.
 
     >>> parse_rotation("aa:0,0,1,90")
     Literal(kind='axis-angle', numbers=(0.0, 0.0, 1.0, 90.0), seq=None)
     >>> parse_rotation("e:xyz:10 20 30").seq
     'xyz'
+    >>> parse_rotation("pose:1,2,3,0,0,0,1").kind
+    'pose'
     """
     stripped = text.strip()
     if stripped.lower() == "identity":
