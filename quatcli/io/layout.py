@@ -129,10 +129,8 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
                 **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags; see :func:`_make_layout`. Names that tie are bad usage. Role
-    ``"posed-points"``: rows that carry a rotation and a point x, y, z (the
-    point's values first, then the rotation's; only the point is written,
-    the rotation passes through). ``extra``: one more value read last,
-    ``"time"`` (the rows' time, which still passes through), ``"time?"``
+    ``"posed-points"``: rotate's rows (:func:`_posed_points`). ``extra``:
+    one more value read last, ``"time"`` (the rows' time, which still passes through), ``"time?"``
     (the time if the rows have one: :attr:`Layout.written` says) or a column
     (a name or 1-based index: a weight, consumed). ``trailer``: the name of
     a reader's last column that goes on its own line (COLMAP's POINTS2D)."""
@@ -239,20 +237,27 @@ def _vectors(first, header, delimiter, n, columns) -> Layout:
 
 
 def _posed_points(first, header, delimiter, **kwargs) -> Layout:
-    kwargs["role"] = "rotation"
-    rotation = make_layout(first, header, delimiter, **kwargs)
+    """rotate's rows: a point x, y, z, a rotation, and for a pose (SPEC §16) a
+    position (bound to it, or tx, ty, tz) or 12 columns [R|t]; values are the
+    point, the rotation, the position. A camera path's only x, y, z is the point."""
+    rotation = make_layout(first, header, delimiter, wants_translation=True, **{**kwargs, "role": "rotation"})
+    turned, position = rotation.rotation_columns, None
+    if rotation.kind != "pose" and header:
+        position = ([rotation.value_columns[i] for i in rotation.translation_at] if rotation.translation_at
+                    else _names.groups(header, ("tx", "ty", "tz")).get(""))
     found = _names.groups(header, _names.POINT_NAMES) if header else {}
-    rotation_columns = set(rotation.value_columns)
-    points = [cols for cols in found.values() if not rotation_columns & set(cols)]
+    points = [cols for cols in found.values() if not set(turned) & set(cols) and cols != position] or \
+        ([position] if position else [])
+    position = None if position in points else position
     if len(points) != 1:
         raise StreamError("rows for rotate without a rotation argument need a header naming the rotation and "
                           "one point x, y, z beside it" + (f" (found {len(points)} x,y,z groups)" if points else ""))
-    point = points[0]
-    n = len(header)
-    return Layout(delimiter, n, header, rotation.kind, rotation.seq, point + rotation.value_columns,
-                  passthrough=[i for i in range(n) if i not in point], degrees=rotation.degrees,
-                  warnings=rotation.warnings, rotation_width=len(rotation.value_columns), written=point,
-                  in_sequence_order=rotation.in_sequence_order)
+    n, w = len(header), len(turned)  # a pose's t is at 3, 7, 11 of its 12, after the point
+    at = [6, 10, 14] if rotation.kind == "pose" else [3 + w, 4 + w, 5 + w] if position else None
+    return Layout(delimiter, n, header, rotation.kind, rotation.seq, points[0] + turned + (position or []),
+                  passthrough=[i for i in range(n) if i not in points[0]], degrees=rotation.degrees,
+                  warnings=rotation.warnings, rotation_width=w, written=points[0],
+                  in_sequence_order=rotation.in_sequence_order, translation_at=at)
 
 
 def _make_layout(
