@@ -12,7 +12,7 @@ from hypothesis import given, settings as hsettings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from quatcli.engine.runtime import Reporter, Settings, read_poses, read_rotations
+from quatcli.engine.runtime import DataError, Reporter, Settings, read_poses, read_rotations
 from quatcli.io.kinds import Conventions
 from tests.cli_helpers import named, numbers, process, run
 from tests.rotations import assert_same_rotation
@@ -165,9 +165,9 @@ def test_uneven_scales_reflections_and_bad_rows_are_errors_saying_so(literal, wo
         assert err.startswith("quatcli: error: argument 1: ") and "Traceback" not in err
         for word in words:
             assert word in err, err
-    with pytest.raises(Exception) as caught:
+    with pytest.raises(DataError) as caught:  # a similarity is no excuse for any of these
         poses([literal], similarity=True)
-    assert all(word in str(caught.value) for word in words)
+    assert caught.value.message.startswith("argument 1: ") and all(word in caught.value.message for word in words)
 
 
 def test_orthonormalize_projects_an_uneven_block_as_it_does_a_3x3():
