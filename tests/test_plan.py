@@ -23,7 +23,6 @@ from scipy.spatial.transform import Rotation
 from tests.cli_helpers import numbers, run
 
 COMBINATIONS = 500
-SIMILARITY = False
 
 #: Axes of both handednesses, some with distinct world and body (ROS's RFU/FLU, COLMAP's RDF).
 AXES = ("FLU", "FRD", "RDF", "RFU", "RUB", "RUF", "LUF", "RFU/FLU", "RDF/RUB", "FRD/FLU", "FRU/LUF", "RUF/RUF")
@@ -174,7 +173,7 @@ def test_compose_plan_against_4x4_reference():
                 args += ["--before", literal(before)]
             if wrappers in ("after", "both"):
                 after = random_poses(rng, 1)[0]
-                if SIMILARITY and rng.random() < 0.4:  # a similarity: x ↦ s·R·x + t
+                if rng.random() < 0.4:  # a similarity: x ↦ s·R·x + t
                     s = float(rng.uniform(0.2, 8))
                     after[:3, :3] *= s
                 args += ["--after", literal(after)]

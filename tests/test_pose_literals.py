@@ -205,11 +205,12 @@ def test_an_unknown_kind_names_pose_among_the_kinds():
     ("pose:5,6,7,0.70710678118654757,0,0,0.70710678118654757", "argument 1: pose: position 5,6,7 ignored"),
 ])
 def test_a_rotation_reader_warns_that_a_pose_translation_is_ignored(literal, warning):
-    result = process("convert", literal, "--to", "axis-angle")
+    # slerp between two rotations reads rotations only (convert and compose carry the pose).
+    result = process("slerp", literal, "aa:0,0,1,90", "--steps", "2", "--to", "axis-angle")
     assert result.returncode == 0
-    assert numbers(result.stdout.decode()).tolist() == [[0, 0, 1, 90]]
+    np.testing.assert_allclose(numbers(result.stdout.decode())[:, 1:], [[0, 0, 1, 90]] * 2, atol=1e-9)
     assert f"quatcli: warning: {warning}" in result.stderr.decode()
-    strict = process("convert", literal, "--strict")
+    strict = process("slerp", literal, "aa:0,0,1,90", "--steps", "2", "--strict")
     assert strict.returncode == 1 and strict.stdout == b""
 
 

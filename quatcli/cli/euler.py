@@ -14,8 +14,6 @@ from ..engine.runtime import (
     Reporter,
     argument_label,
     emit,
-    emit_rotations,
-    read_rotations,
     representation_blocks,
     wants_stream,
 )
@@ -86,7 +84,10 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-    q = plan(read_rotations(rotations, replace(settings, conv=read_in), reporter))[0]
+    from ..engine.arguments import read_argument_poses, write_results
+
+    q, t, _, posed = read_argument_poses(rotations, settings, reporter)
+    q, t = plan(q, t if posed else None)  # a pose's position passes (SPEC §16)
     if writes_euler or all_seqs:
         for i, text in enumerate(rotations):
             lit = parse_rotation(text)
@@ -96,7 +97,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
                 for note in input_gimbal_notes(np.array([lit.numbers]), seq, conv):
                     reporter.note(argument_label(i), note)
     if not all_seqs:
-        emit_rotations(q, targets, settings, reporter)
+        write_results(q, t, targets, settings, reporter)
         return
     results = {}
     for seq in SEQUENCES:

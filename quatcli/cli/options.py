@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from ..core.euler import SEQUENCES
 from ..core.frames import PRESET_NAMES, Axes, FrameChange, pair_axes, preset
 from ..io.kinds import Conventions
-from ..io.literal import ALIASES, INPUT_KINDS, KINDS
+from ..io.literal import ALIASES, INPUT_KINDS, KINDS, PREFIXES
 from ..io.table import FORMATS
 from ..engine.runtime import Settings, StreamOptions
 
@@ -73,7 +73,7 @@ class RotationText(click.ParamType):
             return [CompletionItem(f"{head}:{seq}:") for seq in SEQUENCES if seq.startswith(rest)]
         if colon:
             return []
-        names = [f"{alias}:" for alias in ALIASES] + [f"{kind}:" for kind in KINDS] + ["identity"]
+        names = list(PREFIXES)
         kinds = [CompletionItem(n) for n in names if n.startswith(incomplete.lower())]
         # An argument may also be a file of rows: when no kind fits, the shell completes paths.
         return kinds or [CompletionItem(incomplete, type="file")]
@@ -248,7 +248,7 @@ def shared_options(func=None, *, writes_rotations: bool = True):
 
     @click.option("--from", "source_kind", type=click.Choice(INPUT_KINDS, case_sensitive=False), metavar="KIND",
                   help="Kind of bare numbers: quat, matrix, axis-angle, rotvec, euler (q, m, aa, rv, e), identity "
-                       "[default: 4 are a quat, 9 or 16 a matrix].")
+                       "[default: 4 are a quat, 9 a matrix, 12 or 16 a pose matrix [R|t]].")
     @click.option("--seq", type=SEQ_CHOICE, metavar="SEQ",
                   help="Euler sequence of output, and of input that names none: XYZ … ZYZ (12), "
                        "UPPER = intrinsic (rotating axes), lower = extrinsic (fixed axes) [default: ZYX, "

@@ -7,44 +7,22 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
-from dataclasses import replace
-
 import click
-import numpy as np
-
 from ..core.quaternion import FloatArray
-from ..io.literal import LiteralError, parse_rotation
+from ..io.arguments import parse_arguments
 from .plan import Plan, reading
 from ..io.kinds import TRANSLATION_NAMES
 from ..io.table import Block
 from .runtime import Hemisphere, Reporter, Settings, emit, emit_rotations, read_poses, representation_blocks
 
 
-def is_pose_text(text: str, source_kind: str | None) -> bool:
-    """Whether an argument is written as a pose, with a translation of its
-    own: a matrix of 12 or 16 numbers, or ``pose:…``."""
-    stripped = text.strip()
-    if stripped.lower().startswith("pose:"):
-        return True
-    try:
-        lit = parse_rotation(stripped)
-    except LiteralError:
-        return False
-    return (lit.kind or source_kind) == "matrix" and len(lit.numbers) in (12, 16)
-
-
 def read_argument_poses(texts: Sequence[str], settings: Settings, reporter: Reporter, *,
                         similarity: bool = False) -> tuple[FloatArray, FloatArray, FloatArray, bool]:
-    """Arguments as poses (q (N, 4), t (N, 3), s (N,)) in the input's axes,
-    and whether any was written as a pose."""
-    read = read_poses(texts, replace(settings, conv=reading(settings.conv)), reporter)
-    q, t = read[0], read[1]
-    s = read[2] if len(read) > 2 else np.ones(len(q))
-    if not similarity and np.any(s != 1.0):
-        bad = int(np.flatnonzero(s != 1.0)[0])
-        raise click.UsageError(f"argument {bad + 1}: a similarity (scale {s[bad]:g}) is taken by compose --after "
-                               "only; --orthonormalize takes its rotation")
-    return q, t, s, any(is_pose_text(text, settings.source_kind) for text in texts)
+    """Arguments as poses (q (N, 4), t (N, 3), s (N,)) in the input's axes
+    (a plan changes the axes after its other steps), and whether any was
+    written as a pose."""
+    q, t, s = read_poses(texts, settings, reporter, conv=reading(settings.conv), similarity=similarity)
+    return q, t, s, any(arg.has_translation for arg in parse_arguments(texts, settings.source_kind))
 
 
 def explain_arguments(plan: Plan) -> None:
