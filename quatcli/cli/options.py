@@ -30,7 +30,7 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
 #: command's own (SPEC §14): what a command does comes first, how rows are
 #: read and written after it.
 HELP_SECTIONS = {
-    "Reading rows": ("columns", "no_header", "delimiter", "decimal", "on_error", "line_buffered", "group",
+    "Reading rows": ("columns", "position_columns", "no_header", "delimiter", "decimal", "on_error", "line_buffered", "group",
                      "time_unit", "explain", "in_format"),
     "Conventions": ("source_kind", "seq", "in_seq", "scalar_last", "radians", "passive", "wrap", "scale",
                     "convention", "in_convention", "out_convention", "in_axes", "out_axes", "no_canonical",
@@ -322,6 +322,9 @@ def stream_options(func=None, *, holds: str = "the rotation"):
 
     @click.option("--columns", metavar="A,B,…",
                   help=f"Which input columns hold {holds} (names or 1-based indices; names keep their meaning).")
+    @click.option("--position-columns", metavar="X,Y,Z",
+                  help="Which input columns hold a pose's position (names or 1-based indices), for rows whose "
+                       "header does not say (ros2 topic echo --csv).")
     @click.option("--no-header", is_flag=True, help="The first line is data, not a header.")
     @click.option("--delimiter", metavar="CHAR",
                   help="The input's field delimiter, e.g. ';' (tab, space) [default: comma, tab or spaces, "
@@ -345,11 +348,11 @@ def stream_options(func=None, *, holds: str = "the rotation"):
                   help=f"Read the rows as {', '.join(IN_FORMATS)} whatever their header says (tum: timestamp tx ty "
                        "tz qx qy qz qw by position) [default: found from the first bytes and the header].")
     @functools.wraps(func)
-    def wrapper(*args, columns, no_header, delimiter, decimal, on_error, line_buffered, group, time_unit, explain,
-                in_format, **kwargs):
+    def wrapper(*args, columns, position_columns, no_header, delimiter, decimal, on_error, line_buffered, group,
+                time_unit, explain, in_format, **kwargs):
         options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
                                 delimiter, group=group, time_unit=time_unit, explain=explain, in_format=in_format,
-                                decimal=decimal)
+                                decimal=decimal, position_columns=position_columns)
         return func(*args, stream=options, **kwargs)
 
     return wrapper

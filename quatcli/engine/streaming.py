@@ -19,11 +19,13 @@ from ..core.quaternion import FloatArray
 from ..io.decimal import with_decimal
 from ..io.fastparse import parse
 from ..io.layout import Layout, make_layout
-from ..io.lines import StreamError, delimiter_option, sheet_hint
+from ..io.columns import resolve_columns
+from ..io.lines import StreamError, delimiter_option, is_number, sheet_hint
 from ..io.reader import RowReader, open_reader
 from ..io.rows import Chunk
 from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
+from .accounting import RowAccounting
 from .chunks import ChunkResult, evaluate_chunk
 from .trajectories import check_trajectory_targets, picker, trajectory_for
 from . import runtime
@@ -66,11 +68,40 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
 
 def layout_of(first: list[str], reader: RowReader, settings: Settings, options: StreamOptions, role: str) -> Layout:
     """The layout of a reader's rows under this invocation's flags."""
-    return make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
-                       source_kind=settings.source_kind, columns=options.columns, time_column=options.time_column,
-                       wants_translation=options.wants_translation or trajectory_for(settings, reader, options) is not None,
-                       extra="time" if options.extra_time else options.extra_column,
-                       trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit)
+    positions = None
+    if options.position_columns:
+        positions = resolve_columns(options.position_columns, reader.header, len(reader.header or first),
+                                    "--position-columns")
+        if len(positions) != 3:
+            raise StreamError(f"--position-columns: a position needs 3 columns x,y,z, given {len(positions)}",
+                              usage=True)
+    layout = make_layout(first, reader.header, reader.delimiter, role=role, conv=settings.conv,
+                         source_kind=settings.source_kind, columns=options.columns, time_column=options.time_column,
+                         wants_translation=options.wants_translation or trajectory_for(settings, reader, options) is not None,
+                         extra="time" if options.extra_time else options.extra_column,
+                         trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit,
+                         positions=positions)
+    if positions is not None and set(positions) & set(layout.value_columns[:layout.rotation_at + layout.rotation_width]):
+        raise StreamError(f"--position-columns: {', '.join(str(c + 1) for c in positions)} overlap the columns "
+                          f"read as the rotation or time ({', '.join(str(c + 1) for c in layout.rotation_columns)})",
+                          usage=True)
+    if options.wants_translation and options.plan is not None and layout.translation_at is None:
+        if note := positions_left(layout, first, options.plan):
+            layout.warnings.append(note)
+    return layout
+
+
+def positions_left(layout: Layout, first: list[str], plan) -> str | None:
+    """A plan that moves poses, on headerless rows whose position it cannot
+    find: the numbers it leaves as they are (SPEC §16), said once."""
+    if layout.header is not None or not plan.moves_poses:
+        return None
+    numbers = [c for c in layout.shown if c < len(first) and is_number(first[c])]
+    if len(numbers) < 3:
+        return None
+    listed = ", ".join(str(c + 1) for c in numbers)
+    return (f"the steps ({plan.explain()}) move poses, but these rows name no position: columns {listed} pass "
+            "through unchanged; name the position's x,y,z with --position-columns")
 
 
 def header_only_names(reader: RowReader, settings: Settings, options: StreamOptions, role: str,
@@ -116,41 +147,6 @@ def output_names(layout: Layout, own: list[str] | list[tuple[int | None, list[st
     for what, i, j in layout.arrange([a for a, _ in parts]):
         out += renamed[i] if what == "own" else text[i:j]
     return out
-
-
-class RowAccounting:
-    """Every input data row is written or reported: this counts both, over
-    every source. ``prefix`` names the file being read in messages."""
-
-    def __init__(self, reporter: Reporter, on_error: str):
-        self.reporter = reporter
-        self.on_error = on_error
-        self.seen = 0
-        self.skipped = 0
-        self.prefix = ""
-
-    def where(self, line: int) -> str:
-        return f"{self.prefix}line {line}"
-
-    def bad(self, line: int, message: str) -> None:
-        if self.on_error == "fail":
-            raise DataError(f"{self.where(line)}: {message}")
-        self.skipped += 1
-        self.reporter.warn(f"{self.where(line)}: {message} (row skipped)", strict_applies=False)
-
-    def report_bad(self, result: "ChunkResult") -> None:
-        """A chunk's bad rows, after its good ones were used (stops the
-        stream under --on-error fail)."""
-        for line, message in result.bad:
-            self.bad(line, message)
-
-    def finish(self) -> None:
-        if self.skipped:
-            self.reporter.warn(f"skipped {self.skipped:,} bad row{'s' if self.skipped != 1 else ''} "
-                               f"of {self.seen:,}", strict_applies=False, always=True)
-            if self.reporter.strict:
-                raise DataError(f"{self.skipped:,} row{'s were' if self.skipped != 1 else ' was'} skipped "
-                                "(--strict makes that a failure)")
 
 
 def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,

@@ -126,14 +126,15 @@ class Layout:
 
 
 def make_layout(*args, wants_translation: bool = False, extra: str | None = None, trailer: str | None = None,
-                **kwargs) -> Layout:
+                positions: list[int] | None = None, **kwargs) -> Layout:
     """Decide the columns from the header (or the first data row) and the
     flags; see :func:`_make_layout`. Names that tie are bad usage. Role
     ``"posed-points"``: rotate's rows (:func:`_posed_points`). ``extra``:
     one more value read last, ``"time"`` (the rows' time, which still passes through), ``"time?"``
     (the time if the rows have one: :attr:`Layout.written` says) or a column
     (a name or 1-based index: a weight, consumed). ``trailer``: the name of
-    a reader's last column that goes on its own line (COLMAP's POINTS2D)."""
+    a reader's last column that goes on its own line (COLMAP's POINTS2D).
+    ``positions``: the pose's x, y, z columns, as --position-columns names them."""
     if kwargs.get("role") == "posed-points":
         return _posed_points(*args, **kwargs)
     try:
@@ -145,6 +146,7 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
         layout.trailer = True
     first_rotation = layout.rotation_at = 1 if layout.has_time else 0
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
+    layout.position = positions if positions is not None else layout.position
     if layout.kind == "pose":
         layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
     elif wants_translation and layout.position is not None and not set(layout.position) & set(layout.value_columns):
@@ -152,7 +154,7 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
         # own names) by the commands that move poses: --inverse, --after,
         # --delta, --to pose, axes (SPEC §11).
         found = layout.position
-        layout.translation_names = [header[c] for c in found]
+        layout.translation_names = [header[c] for c in found] if header else ["tx", "ty", "tz"]
         layout.translation_at = list(range(len(layout.value_columns), len(layout.value_columns) + 3))
         layout.value_columns = layout.value_columns + found
         layout.passthrough = [c for c in layout.passthrough if c not in found]
