@@ -13,8 +13,9 @@ Ranges of :func:`euler_from_quat`: the first and third angle in (−180°, 180°
 the middle one in [−90°, 90°] (Tait–Bryan) or [0°, 180°] (proper Euler).
 
 Gimbal lock: when the middle angle is ±90° (Tait–Bryan) or 0°/180° (proper
-Euler) the first and third axes coincide and only their sum (or difference)
-is defined. The decomposition stays exact up to that point; only where the
+Euler) the first and third axes coincide and only one combination of the
+first and third angles, their sum or their difference, is defined: which one
+depends on the sequence and on the lock (:func:`lock_sign` derives it). The decomposition stays exact up to that point; only where the
 middle angle is within :data:`DEGENERATE_RADIANS` of lock, so that the split
 no longer changes the rotation in float64, is the third angle set to 0 and
 the whole turn given to the first (scipy's rule).
@@ -195,3 +196,40 @@ def gimbal_margin(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True) 
     offset = 0.0 if is_proper(seq) else half_turn / 2.0
     m = np.remainder(middle - offset, half_turn)
     return np.minimum(m, half_turn - m)
+
+
+def lock_sign(seq: str, middle: ArrayLike, *, degrees: bool = True) -> NDArray[np.int8]:
+    """The sign s (+1 or −1) such that, at the gimbal lock nearest each middle
+    angle (...), only ``first + s·third`` of the Euler angles is defined.
+
+    Derived, not tabulated: intrinsic ``abc`` is R = Ra(α)·Rb(β)·Rc(γ), and
+    at lock Rb(β) turns the third axis c onto ±a, so Rb(β)·Rc(γ) =
+    Ra(±γ)·Rb(β) and R = Ra(α ± γ)·Rb(β); s = a·Rb(β)c. Extrinsic ``abc`` is
+    R = Rc(γ)·Rb(β)·Ra(α) = Rc(γ ± α)·Rb(β) with s = c·Rb(β)a. For a unit
+    axis b ⟂ c, Rb(β)c = cos β·c + sin β·(b × c).
+
+    >>> int(lock_sign("ZYX", 90)), int(lock_sign("ZYX", -90)), int(lock_sign("ZXZ", 0))
+    (-1, 1, 1)
+    """
+    check_seq(seq)
+    middle = np.asarray(middle, dtype=np.float64)
+    half_turn = 180.0 if degrees else np.pi
+    offset = 0.0 if is_proper(seq) else half_turn / 2.0
+    lock = np.round((middle - offset) / half_turn) * half_turn + offset
+    beta = np.radians(lock) if degrees else lock
+    a, b, c = (np.eye(3)[_AXIS[letter]] for letter in seq.upper())
+    turned, onto = (c, a) if seq.isupper() else (a, c)
+    image = np.cos(beta)[..., None] * turned + np.sin(beta)[..., None] * np.cross(b, turned)
+    return np.where(image @ onto >= 0, 1, -1).astype(np.int8)
+
+
+def lock_combination(seq: str, sign: int) -> str:
+    """The defined combination at lock, by the angles' names (``Z1 − X3``);
+    with ``yaw − roll`` beside it for the aircraft sequences (ZYX, xyz)."""
+    first, third = f"{seq[0]}1", f"{seq[2]}3"
+    text = f"{first} {'+' if sign > 0 else '−'} {third}"
+    if seq in ("ZYX", "xyz"):
+        # ZYX lists (yaw, pitch, roll); extrinsic xyz lists (roll, pitch, yaw).
+        named = ("yaw", "roll") if seq == "ZYX" else ("roll", "yaw")
+        text += f" ({named[0]} {'+' if sign > 0 else '−'} {named[1]})"
+    return text

@@ -15,7 +15,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from ..core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
+from ..core.euler import (check_seq, euler_from_quat, gimbal_margin, is_proper, lock_combination, lock_sign,
+                          quat_from_euler)
 from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
@@ -383,16 +384,31 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
         lock = "0° or 180°" if is_proper(seq) else "±90°"
     else:
         lock = "0 or π" if is_proper(seq) else "±π/2"
+    signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
     notes = []
     for i in np.flatnonzero(near):
         middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
+        survivor = lock_combination(seq, int(signs[i]))
+        at = _lock_name(seq, float(angles[i, 1]), conv.degrees)
         message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
                    f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
         if degenerate is not None and degenerate[i]:
-            message += "; at lock only their sum is defined, so the third angle is set to 0"
+            message += f"; at lock ({at}) only {survivor} is defined, so the third angle is set to 0"
+        else:
+            message += f"; at {at} only {survivor} would be defined"
         notes.append(Note(int(i), message, f"rows were {what}near gimbal lock ({seq})", -float(margin[i]),
                           f"middle angle {middle}"))
     return notes
+
+
+def _lock_name(seq: str, middle: float, degrees: bool) -> str:
+    """The lock nearest a middle angle, as a teacher writes it (+90°, −π/2, 180°)."""
+    quarter = np.radians(middle) / (np.pi / 2) if degrees else middle / (np.pi / 2)
+    step = 2 * round(quarter / 2) if is_proper(seq) else 2 * round((quarter - 1) / 2) + 1
+    step = (step + 1) % 4 - 1  # a quarter-turn count in [−1, 2]
+    if degrees:
+        return {-1: "−90°", 0: "0°", 1: "+90°", 2: "180°"}[step]
+    return {-1: "−π/2", 0: "0", 1: "+π/2", 2: "π"}[step]
 
 
 def _numbers(values: FloatArray) -> str:
