@@ -218,9 +218,24 @@ def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[
     parts = [(time, [names[time] if layout.header else "time"]), (None, own)]
     if rates:
         parts.append((None, rate_names(rates, conv)))
-    parts += [(c, [names[c]]) for c in layout.extras]
+    moved = pose_position(layout, targets)
+    parts += [(c, [names[c]]) for c in layout.extras if c not in moved]
     parts += [(c, [names[c]]) for sub in layout.subs for c in sub.rotation_columns]
     return parts
+
+
+def pose_position(layout, targets) -> list[int]:
+    """--to pose: the keyframes' position columns (tx, ty, tz beside the
+    rotation) that go into the [R|t] rows instead of their own places.
+    Checked here, before any header is written: --to pose without a
+    position is bad usage."""
+    if "pose" not in targets:
+        return []
+    position = layout.position or []
+    if len(position) != 3 or not set(position) <= set(layout.extras):
+        raise click.UsageError("--to pose needs a translation: keyframes with tx,ty,tz (or x,y,z) columns beside "
+                               "the rotation")
+    return list(position)
 
 
 class Unwrapper:

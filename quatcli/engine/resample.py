@@ -26,8 +26,8 @@ from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.kinds import Note
 from ..io.table import Block
-from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, positive_range, rate_names,
-                               sub_conventions, time_text)
+from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, pose_position, positive_range,
+                               rate_names, sub_conventions, time_text)
 from .runtime import DataError, Reporter, representation_blocks
 
 #: The most samples computed and written at once: the grid streams in
@@ -253,16 +253,19 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     text_names = [names[c] for c in layout.shown]
     sub_conv = [sub_conventions(sub, conv) for sub in layout.subs]
     rate_scale = clock.per_second * (180 / np.pi if conv.degrees else 1.0)
+    pose_columns = pose_position(layout, targets)  # --to pose: tx, ty, tz go into [R|t]
+    pose_places = [layout.extras.index(c) for c in pose_columns]
 
     def sample_blocks(times, path: Path, keys: Keys):
         """The output blocks of samples at ``times`` (offsets), and their
         warnings: pure, so a worker process can make them."""
         q, numbers, others = path.sample(times)
-        own, notes = representation_blocks(q, targets, conv, hemisphere)
+        translation = numbers[:, pose_places] if pose_places else None
+        own, notes = representation_blocks(q, targets, conv, hemisphere, translation)
         out = [clock.block(times, layout.value_columns[0]), *own]
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
-        out += extras.blocks(numbers, times, names)
+        out += [b for b in extras.blocks(numbers, times, names) if b.anchor not in pose_columns]
         for sub, own_conv, positive, (q_sub, _) in zip(layout.subs, sub_conv, steps.positive or [], others):
             values = kinds.from_quat(sub.kind, q_sub, own_conv, seq=sub.seq)
             if positive is not None and positive.any():

@@ -288,6 +288,8 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             R = R.copy()
             R[off] = polar_rotation(R[off])
         return quat_from_matrix(R, check=False, canonical=False), warnings
+    if kind in ("euler", "axis-angle") and conv.degrees:
+        warnings += _radians_read_as_degrees(values[:, 3:] if kind == "axis-angle" else values, kind)
     if kind == "axis-angle":
         return quat_from_axis_angle(values[:, :3], values[:, 3], degrees=conv.degrees, canonical=False), warnings
     if kind in ("rotvec", "euler") and not conv.degrees:
@@ -320,6 +322,28 @@ def _degrees_read_as_radians(values: FloatArray, kind: str) -> Warnings:
     return [Note(row, f"{what} {column + 1} reaches {largest:g}, read as radians: past 2π it looks like degrees "
                       "(radians come from --radians or a preset's unit; drop it, or give --degrees beside "
                       "--convention)", topic=ONCE + "degrees read as radians")]
+
+
+#: π/2, π and 2π as people write them, to the 4 digits SPEC §19 takes as a sign.
+_RADIAN_LANDMARKS = {1.5708: "π/2", 3.1416: "π", 6.2832: "2π"}
+
+
+def _radians_read_as_degrees(values: FloatArray, kind: str) -> Warnings:
+    """SPEC §19's mirror of the check above: angles read as degrees that all
+    stay within ±2π, one of them π/2, π or 2π to 4 digits, are almost surely
+    radians (1.5708 read as 1.57°)."""
+    magnitude = np.abs(values)
+    if not len(values) or not (magnitude <= 2 * np.pi + 5e-5).all():  # 6.2832 is 2π to 4 digits
+        return []
+    landmark = np.isin(np.round(magnitude, 4), list(_RADIAN_LANDMARKS))
+    if not landmark.any():
+        return []
+    row, column = (int(k[0]) for k in np.nonzero(landmark))
+    value = float(values[row, column])
+    what = "the rotation angle" if kind == "axis-angle" else f"Euler angle {column + 1}"
+    return [Note(row, f"{what} is {value:g}, read as degrees, and every angle is within ±2π: "
+                      f"{_RADIAN_LANDMARKS[round(abs(value), 4)]} in radians? (give --radians)",
+                 topic=ONCE + "radians read as degrees")]
 
 
 def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = None) -> FloatArray:

@@ -419,7 +419,11 @@ def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Sch
 
 
 def _describe(group: Group, names: list[str]) -> str:
-    return f"{group.label} ({group.kind})" if group.label else ",".join(names[c] for c in sorted(group.columns))
+    # A group whose name is only pandas' repeat mark (qw.1, …) is named by its
+    # columns: ".1 (quat)" names nothing a reader can find in the header.
+    if group.label and group.label != group.suffix:
+        return f"{group.label} ({group.kind})"
+    return ",".join(names[c] for c in sorted(group.columns))
 
 
 def _choose(groups: list[Group], wanted: str | None, names: list[str], role: str) -> tuple[Group, list[Group], list[str]]:

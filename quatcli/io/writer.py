@@ -69,12 +69,15 @@ class Writer:
         self.panels_left = PANEL_ROWS if panels and self.fmt == "table" and sys.stdout.isatty() else 0
         self.no_color = not bold
         self.panels_shown = 0
+        #: The header, written with the first rows or at a clean close: never
+        #: before an error that stops the run before any row (SPEC §19).
+        self.pending = b""
         if self.delimiter and with_header and self.fmt != "plain":
             if header_lines is not None:  # the input format's own header form (COLMAP)
-                self.out.write(header_lines(names, self.delimiter).encode("utf-8", BYTES_KEPT))
+                self.pending = header_lines(names, self.delimiter).encode("utf-8", BYTES_KEPT)
             else:
                 line = self.delimiter.join(quote(n, self.delimiter) for n in names)
-                self.out.write((header_prefix + line + "\n").encode("utf-8", BYTES_KEPT))
+                self.pending = (header_prefix + line + "\n").encode("utf-8", BYTES_KEPT)
         if self.fmt == "json":
             self.out.write(b"[")
         self._flush()
@@ -92,6 +95,7 @@ class Writer:
             return
         if self.text_as_read:
             blocks = _text_as_read(blocks)
+        self._header()
         if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
             self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode("utf-8", BYTES_KEPT))
@@ -127,12 +131,23 @@ class Writer:
             blocks = _text_as_read(blocks)
         return render_rows(blocks, self.fmt, self.precision, self.delimiter)
 
+    def _header(self) -> None:
+        if self.pending:
+            self.out.write(self.pending)
+            self.pending = b""
+
     def write_rendered(self, data: bytes) -> None:
         """Rows already rendered by :func:`render_rows` (perhaps in a worker)."""
+        if data:
+            self._header()
         self.out.write(data.translate(SWAP) if self.swap_rows else data)
         self._flush()
 
     def close(self) -> None:
+        """Ends the output; a header with no rows yet is written only if no
+        error is on its way (close runs in the ``finally`` of the sources)."""
+        if sys.exc_info()[0] is None:
+            self._header()
         if self.aligned is not None:
             self.out.write(self.aligned.flush())
         if self.fmt == "json":
