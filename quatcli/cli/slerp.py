@@ -4,11 +4,13 @@ import numpy as np
 
 from ..core.interpolate import ambiguous, nlerp as nlerp_core, opposite, slerp as slerp_core
 from ..core.keyframes import METHODS
+from ..core.teaching import TEACHING_METHODS
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
 from ..engine.keyframe_columns import time_text
 from ..engine.resample import resample_stream
-from ..engine.runtime import Hemisphere, Reporter, emit_rotations, read_rotations, wants_stream
+from ..engine.runtime import Hemisphere, Reporter, emit, emit_rotations, read_rotations, wants_stream
+from ..engine import teaching
 
 
 @click.command(cls=QuatcliCommand, short_help="Interpolate between two rotations, or resample keyframes.", epilog="""\b
@@ -26,11 +28,13 @@ Examples:
 @click.option("--t", "ts", type=float, multiple=True, help="Fraction of the way from START (0) to END (1); repeatable.")
 @click.option("--steps", type=click.IntRange(min=1), help="N evenly spaced samples, both ends included.")
 @click.option("--long", "long_path", is_flag=True, help="Keep the given signs instead of the shortest path (slerp).")
-@click.option("--method", type=click.Choice(METHODS), default="slerp", show_default=True,
+@click.option("--method", type=click.Choice(METHODS + TEACHING_METHODS), default="slerp", show_default=True,
               help="slerp: constant speed on each segment; nlerp: normalised blend, fast, not constant speed; "
                    "squad: Shoemake's quadrangle, smooth rate (C1); spline: continuous rate and acceleration (C2), "
                    "as scipy's RotationSpline. Numeric columns follow: linear, linear, cubic Hermite, "
-                   "natural cubic spline.")
+                   "natural cubic spline. For teaching: euler (each Euler angle linear, the shorter way "
+                   "round), matrix (entries blended, then the nearest rotation; its defect ‖MᵀM − I‖_F "
+                   "written), lerp (the raw blend, no flip, not normalised; its norm written; --to quat).")
 @click.option("--at", "at_times", metavar="T,T,…", multiple=True,
               help="Keyframes on stdin: sample at these times (repeatable; the lists add up).")
 @click.option("--at-file", type=click.Path(exists=True, dir_okay=False), metavar="FILE",
@@ -70,10 +74,12 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
     interpolated, text held from the latest key). --method squad or spline
     give a smooth path through the keys (C1, C2) and --rates its angular
     velocity. Two rotations 180° apart have no unique shortest path: a
-    warning says so.
+    warning says so. For teaching, --method euler, matrix and lerp show the
+    paths slerp avoids, and --explain prints each segment's dot, flip and ψ.
     """
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
+    teaching.check_teaching(method, targets, rates)
     if long_path and method != "slerp":
         raise click.UsageError(f"--long keeps the signs for slerp; --method {method} always takes the shortest path")
     sampling = [name for name, given in (("--at", at_times), ("--at-file", at_file), ("--step", time_step),
@@ -110,6 +116,11 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
     if not np.isfinite(t).all():
         raise click.BadParameter(f"expected finite fractions, found {', '.join(map(str, ts))}", param_hint="--t")
     q = read_rotations([start, end], settings, reporter)
+    if stream.explain:
+        teaching.explain_segments(q, ["START → END"], settings.conv, shortest=not long_path)
+    if method in TEACHING_METHODS:
+        _teaching_pair(method, start, end, q, t, targets, settings, reporter, hemisphere)
+        return
     if long_path and opposite(q[0], q[1]):
         reporter.warn("the two rotations are q and −q, the same rotation: the long path is a full turn about no "
                       "particular axis, took one about the start's own x axis")
@@ -123,6 +134,31 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
         out = slerp_core(q[0], q[1], t, shortest=not long_path, canonical=False)
     emit_rotations(out, targets, settings, reporter, leading=[Block("t", ["t"], t[:, None])], hemisphere=hemisphere,
                    label=lambda row: f"t = {time_text(t[row])}")
+
+
+def _teaching_pair(method, start, end, q, t, targets, settings, reporter, hemisphere) -> None:
+    """A teaching method between two rotation arguments: Euler keys as
+    written where they are in --seq."""
+    from ..io.literal import parse_rotation
+
+    conv = settings.conv
+    written = [parse_rotation(text) for text in (start, end)]
+    angles = [teaching.written_angles(np.array([lit.numbers]), lit.seq or conv.input_seq, conv)
+              if lit.kind == "euler" or (lit.kind is None and settings.source_kind == "euler" and len(lit.numbers) == 3)
+              else None for lit in written]
+    a1, a2 = angles if all(a is not None for a in angles) else (None, None)
+    n = len(t)
+    out, extra = teaching.between(method, np.repeat(q[:1], n, axis=0), np.repeat(q[1:], n, axis=0), t,
+                                  conv, None if a1 is None else np.repeat(a1, n, axis=0),
+                                  None if a2 is None else np.repeat(a2, n, axis=0))
+    blocks, notes = teaching.blocks_of(method, out, extra, targets, conv, hemisphere)
+
+    def label(row):
+        return f"t = {time_text(t[row])}"
+
+    for note in notes:
+        reporter.note(label(note.row), note)
+    emit([Block("t", ["t"], t[:, None]), *blocks], settings, label)
 
 
 def _stamps(path: str):

@@ -208,14 +208,17 @@ class Extras:
         return out
 
 
-def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[str]]]:
+def keyframe_parts(layout, targets, conv, rates, method: str = "slerp") -> list[tuple[int | None, list[str]]]:
     """The output's own parts, each in its input column's place (SPEC §11):
     the time under its own name, the rotation (and rates) under the group's
     prefix, each extra, each other group under its own names."""
     time = layout.value_columns[0]
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
     own = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
-    parts = [(time, [names[time] if layout.header else "time"]), (None, own)]
+    from .teaching import EXTRA_NAMES, check_teaching
+
+    check_teaching(method, targets, rates, len(layout.subs))
+    parts = [(time, [names[time] if layout.header else "time"]), (None, own + EXTRA_NAMES.get(method, []))]
     if rates:
         parts.append((None, rate_names(rates, conv)))
     moved = pose_position(layout, targets)

@@ -20,8 +20,9 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from ..core.interpolate import Grid, ambiguous, opposite
+from ..core.interpolate import Grid
 from ..core.keyframes import Keyframes
+from ..core.teaching import TEACHING_METHODS
 from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.kinds import Note
@@ -29,6 +30,7 @@ from ..io.table import Block
 from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, pose_position, positive_range,
                                rate_names, sub_conventions, time_text)
 from .runtime import DataError, Reporter, representation_blocks
+from .teaching import TeachingPath, blocks_of, explain_segments, keys_reading, warn_pairs, written_angles
 
 #: The most samples computed and written at once: the grid streams in
 #: blocks this size, so memory is flat however many samples lie between keys.
@@ -89,6 +91,8 @@ class KeyframeSteps:
                 extras = extras.copy()
                 extras[:, place] = self.conv.frame.points(extras[:, place])
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
+        if layout.kind == "euler":  # --method euler takes keys written in --seq as written
+            blocks.append(Block("written", [], values[:, layout.rotation_at:layout.rotation_at + 3]))
         if self.positive is None and len(values):
             self.positive = [_euler_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
                                              self.conv.inp.degrees) for sub in layout.subs]
@@ -113,9 +117,10 @@ class Keys:
     numeric columns (K, M), each other group's quaternions, and the text
     columns (K lists), with their lines."""
 
-    def __init__(self, t, q, extra, text, lines, others=()):
+    def __init__(self, t, q, extra, text, lines, others=(), written=None):
         self.t, self.q, self.extra, self.text, self.lines = t, q, extra, text, lines
         self.others = list(others)
+        self.written = written  # Euler keys' angles as written (radians, in --seq), or None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -125,10 +130,12 @@ class Keys:
         return cls(np.concatenate([p.t for p in parts]), np.concatenate([p.q for p in parts]),
                    np.concatenate([p.extra for p in parts]), [r for p in parts for r in p.text],
                    np.concatenate([p.lines for p in parts]),
-                   [np.concatenate(g) for g in zip(*(p.others for p in parts))])
+                   [np.concatenate(g) for g in zip(*(p.others for p in parts))],
+                   None if parts[0].written is None else np.concatenate([p.written for p in parts]))
 
     def _slice(self, s: slice) -> "Keys":
-        return Keys(self.t[s], self.q[s], self.extra[s], self.text[s], self.lines[s], [g[s] for g in self.others])
+        return Keys(self.t[s], self.q[s], self.extra[s], self.text[s], self.lines[s], [g[s] for g in self.others],
+                    None if self.written is None else self.written[s])
 
     def last(self, n: int = 1) -> "Keys":
         return self._slice(slice(-n, None))
@@ -136,10 +143,13 @@ class Keys:
     def first(self) -> "Keys":
         return self._slice(slice(0, 1))
 
-    def path(self, method: str, long_path: bool, reporter: Reporter | None = None, prefix: str = "") -> "Path":
+    def path(self, method: str, long_path: bool, reporter: Reporter | None = None, prefix: str = "",
+             conv=None) -> "Path":
         """The core interpolants through these keys: rotation, numbers and
         rates, and each other group. squad's corners (SPEC §8 promises C1)
         are reported."""
+        if method in TEACHING_METHODS:
+            return TeachingPath(method, self.t, self.q, self.extra, conv, self.written)
         main = Keyframes(self.t, self.q, self.extra, method=method, shortest=not long_path)
         if method == "squad" and reporter is not None:
             for i in main.corners():
@@ -212,9 +222,15 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
     at = parse_at(at_text) if at_text else None
 
     accounting = None
+    explaining, stream.explain = stream.explain, False  # --explain: the columns, then each segment, and the samples
     with closing(open_sources(settings, reporter, stream, "keyframes",
-                              lambda layout: keyframe_parts(layout, targets, conv, rates))) as sources:
+                              lambda layout: keyframe_parts(layout, targets, conv, rates, method))) as sources:
         for reader, layout, writer, accounting in sources:
+            if explaining:
+                from .streaming import explain
+
+                explain(layout, accounting.prefix)
+            accounting.explaining = explaining
             _resample_source(reader, layout, writer, accounting, settings, reporter, targets, hemisphere,
                              long_path=long_path, at=at, step=step, fps=fps, extrapolate=extrapolate, bounds=bounds,
                              rates=rates, method=method, at_file=at_file, dedupe=dedupe)
@@ -261,7 +277,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         warnings: pure, so a worker process can make them."""
         q, numbers, others = path.sample(times)
         translation = numbers[:, pose_places] if pose_places else None
-        own, notes = representation_blocks(q, targets, conv, hemisphere, translation)
+        own, notes = blocks_of(method, q, path.extra, targets, conv, hemisphere) if method in TEACHING_METHODS \
+            else representation_blocks(q, targets, conv, hemisphere, translation)
         out = [clock.block(times, layout.value_columns[0]), *own]
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
@@ -297,7 +314,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             stop = min(stop, end_count)
         if next_sample >= stop:
             return
-        path = path or seg.path(method, long_path)
+        path = path or seg.path(method, long_path, conv=conv)
 
         def grid_times(first, last):
             times = grid.times(first, last)
@@ -335,7 +352,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             if extras.copies and extras.copy_first is None and exact is not None:
                 extras.exact_first({c: v for c, v in zip(layout.exact, exact[0])})
             keys = Keys(offsets, by_kind["quat"], extras.read(by_kind["extras"], offsets), text, result.lines,
-                        [by_kind[f"group{k}"] for k in range(len(layout.subs))])
+                        [by_kind[f"group{k}"] for k in range(len(layout.subs))],
+                        written_angles(by_kind.get("written"), layout.seq, replace(conv, reading=keys_reading(layout, conv))))
             if grid is None and at is None:
                 origin = keys.t[0] if grid_start is None else clock.offset(grid_start)
                 if origin < keys.t[0] and extrapolate != "hold":
@@ -355,6 +373,10 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             seg = keys if last is None else Keys.join([last, keys])
             new_pairs = len(last) - 1 if last is not None else 0  # --dedupe last's second held key: warned already
             warn_pairs(reporter, seg.q[new_pairs:], seg.lines[new_pairs:], long_path, accounting.prefix)
+            if getattr(accounting, "explaining", False):
+                lines = seg.lines[new_pairs:]
+                explain_segments(seg.q[new_pairs:], [f"{accounting.prefix}lines {a}–{b}" for a, b in
+                                                      zip(lines[:-1], lines[1:])], conv, shortest=not long_path)
             if keeps_keys:
                 kept.append(keys)
             else:
@@ -373,7 +395,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if result.bad and keeps_keys and at is None and accounting.on_error == "fail" and kept:
             # The stream stops here: the samples up to the last good key go out first.
             every = Keys.join(kept)
-            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path, reporter, accounting.prefix))
+            emit_grid(every, grid.count_until(every.t[-1]), every.path(method, long_path, reporter, accounting.prefix, conv))
             kept = []
         accounting.report_bad(result)  # after the good samples before them are out
     if steps.dropped:
@@ -383,7 +405,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         return
     if at is not None:
         every = Keys.join(kept)
-        path = every.path(method, long_path, reporter, accounting.prefix)
+        path = every.path(method, long_path, reporter, accounting.prefix, conv)
         query = np.array([_at_offset(token, clock) for token in at], dtype=np.float64)
         outside = (query < every.t[0]) | (query > every.t[-1])
         if extrapolate == "error" and outside.any():
@@ -396,7 +418,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         if not kept:
             return
         recent = Keys.join(kept)
-    path = recent.path(method, long_path, reporter if keeps_keys else None, accounting.prefix)
+    path = recent.path(method, long_path, reporter if keeps_keys else None, accounting.prefix, conv)
     emit_grid(recent, grid.count_until(last.t[-1]), path)
     if grid_end is not None and grid.count_until(clock.offset(grid_end)) > grid.count_until(last.t[-1]):
         if extrapolate != "hold":
@@ -409,18 +431,3 @@ def _at_offset(token: str, clock: Clock) -> float:
     if clock.integer and token.lstrip("+-").isdigit():
         return float(int(token) - int(clock.origin))
     return clock.offset(float(token))
-
-
-def warn_pairs(reporter: Reporter, q: np.ndarray, lines: np.ndarray, long_path: bool, prefix: str = "") -> None:
-    """Neighbouring keyframes whose path is not unique: 180° apart on the
-    shortest path, or q and −q exactly on the long one."""
-    flagged = opposite(q[:-1], q[1:]) if long_path else ambiguous(q[:-1], q[1:])
-    for i in np.flatnonzero(flagged):
-        if long_path:
-            message = ("keyframes are q and −q, the same rotation: the long path is a full turn about no "
-                       "particular axis, took one about the first key's own x axis")
-            topic = "keyframe pairs were q and −q"
-        else:
-            message = "keyframes 180° apart: no unique shortest path, took the one their signs give"
-            topic = "keyframe pairs were 180° apart"
-        reporter.note(f"{prefix}lines {lines[i]}–{lines[i + 1]}", Note(int(i), message, topic))
