@@ -1,6 +1,7 @@
 """Regenerates the README's pictures: the shipped examples drawn by the
 command itself, and the axes and Euler orders drawn with quatcli's core:
-``python docs/pictures.py`` (needs ``pip install '.[plot]'``)."""
+``python docs/pictures.py`` (needs ``pip install '.[plot]'``), the lecture's
+too (examples/lecture/)."""
 
 from __future__ import annotations
 
@@ -27,6 +28,27 @@ def main() -> None:
             "-o", "docs/camera_path_triads.png", stdin=samples)
 
     euler_orders(ROOT / "docs" / "euler_orders.png")
+    lecture()
+
+
+def lecture() -> None:
+    """The lecture's pictures (README, "Teaching with quatcli"): the lecture's
+    keys sampled by slerp and by Euler-angle interpolation, drawn as the
+    path of the camera's x axis on the sphere and as angular speed."""
+    import tempfile
+
+    keys = (ROOT / "examples" / "lecture" / "keys.csv").read_bytes()
+    with tempfile.TemporaryDirectory() as folder:
+        paths = []
+        for method in ("slerp", "euler", "nlerp"):
+            path = Path(folder) / f"{method}.csv"
+            path.write_bytes(quatcli("slerp", "--fps", "30", "--method", method, "--quiet", stdin=keys))
+            paths.append(str(path))
+        quatcli("plot", "--to", "path", "--label", "slerp,euler", "--width", "700",
+                "--title", "examples/lecture/keys.csv at 30 fps", "-o", "docs/lecture_path.png", *paths[:2])
+        quatcli("plot", "--to", "speed", "--label", "slerp,euler,nlerp", "--width", "900",
+                "--title", "examples/lecture/keys.csv at 30 fps: angular speed", "-o", "docs/lecture_speed.png",
+                *paths)
 
 
 def euler_orders(path: Path) -> None:

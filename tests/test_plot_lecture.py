@@ -153,3 +153,22 @@ def test_several_files_draw_to_an_svg_with_each_label(tmp_path):
     assert run("plot", "-o", str(out), str(a), str(b)).exit_code == 0
     svg = out.read_text()
     assert "a.csv: Z1" in svg and "b.csv: Z1" in svg
+
+
+def test_the_lectures_slerp_speed_is_constant_on_each_key_segment(drawn, tmp_path):
+    """examples/lecture/keys.csv sampled by slerp at 30 fps: |ω| on each key
+    segment is the angle between the two keys (scipy) per second."""
+    from pathlib import Path
+
+    keys_file = Path(__file__).resolve().parent.parent / "examples" / "lecture" / "keys.csv"
+    samples = run("slerp", "--fps", "30", "--quiet", input=keys_file.read_text())
+    assert samples.exit_code == 0
+    path = tmp_path / "slerp.csv"
+    path.write_text(samples.stdout)
+    assert run("plot", "--to", "speed", "-o", "x.png", str(path)).exit_code == 0
+    x, y = drawn[0].axes[0].lines[0].get_data()
+    angles = np.loadtxt(keys_file, delimiter=",", skiprows=2)[:, 1:]
+    keys = Rotation.from_euler("ZYX", angles, degrees=True)
+    between = np.degrees((keys[:-1].inv() * keys[1:]).magnitude())       # 1 s apart
+    segment = np.minimum(np.ceil(x[1:] - 1e-9).astype(int) - 1, 2)        # sample interval (x−1/30, x]
+    np.testing.assert_allclose(y[1:], between[segment], rtol=1e-6)

@@ -164,7 +164,7 @@ def _series_figure(Figure, settings, reporter, stream, series, against, match_ti
             for j, column in enumerate(names):
                 legend = f"{prefix}{column}{suffix}" if k or prefix or suffix else column
                 ax.plot(x, y[:, k * len(names) + j], label=f"{label}: {legend}" if several else legend,
-                        linewidth=0.9, color=f"C{j}" if several or len(rows.groups) > 1 else None,
+                        linewidth=0.9, color=(f"C{j}" if len(names) > 1 else f"C{drawn}") if several or len(rows.groups) > 1 else None,
                         linestyle=styles[drawn % len(styles)],
                         drawstyle="steps-pre" if series in PIECEWISE_CONSTANT else "default")
             drawn += 1
