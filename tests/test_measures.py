@@ -176,7 +176,8 @@ def test_distance_against_needs_the_same_count(tmp_path):
     path = tmp_path / "truth.csv"
     path.write_text(rows(random_quats(3, seed=14)))
     short = run("distance", "--against", str(path), input=rows(random_quats(5, seed=15)))
-    assert short.exit_code == 1 and "fewer rows" in short.stderr and short.stdout.count("\n") == 1
+    # The whole chunk fails before any row is written: no header alone either (SPEC §19).
+    assert short.exit_code == 1 and "fewer rows" in short.stderr and short.stdout == ""
     long = run("distance", "--against", str(path), input=rows(random_quats(2, seed=16)))
     assert long.exit_code == 1 and "1 more row" in long.stderr
 
