@@ -208,19 +208,37 @@ class Extras:
         return out
 
 
-def keyframe_parts(layout, targets, conv, rates) -> list[tuple[int | None, list[str]]]:
+def keyframe_parts(layout, targets, conv, rates, method: str = "slerp") -> list[tuple[int | None, list[str]]]:
     """The output's own parts, each in its input column's place (SPEC §11):
     the time under its own name, the rotation (and rates) under the group's
     prefix, each extra, each other group under its own names."""
     time = layout.value_columns[0]
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
     own = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
-    parts = [(time, [names[time] if layout.header else "time"]), (None, own)]
+    from .teaching import EXTRA_NAMES, check_teaching
+
+    check_teaching(method, targets, rates, len(layout.subs))
+    parts = [(time, [names[time] if layout.header else "time"]), (None, own + EXTRA_NAMES.get(method, []))]
     if rates:
         parts.append((None, rate_names(rates, conv)))
-    parts += [(c, [names[c]]) for c in layout.extras]
+    moved = pose_position(layout, targets)
+    parts += [(c, [names[c]]) for c in layout.extras if c not in moved]
     parts += [(c, [names[c]]) for sub in layout.subs for c in sub.rotation_columns]
     return parts
+
+
+def pose_position(layout, targets) -> list[int]:
+    """--to pose: the keyframes' position columns (tx, ty, tz beside the
+    rotation) that go into the [R|t] rows instead of their own places.
+    Checked here, before any header is written: --to pose without a
+    position is bad usage."""
+    if "pose" not in targets:
+        return []
+    position = layout.position or []
+    if len(position) != 3 or not set(position) <= set(layout.extras):
+        raise click.UsageError("--to pose needs a translation: keyframes with tx,ty,tz (or x,y,z) columns beside "
+                               "the rotation")
+    return list(position)
 
 
 class Unwrapper:

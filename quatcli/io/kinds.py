@@ -15,7 +15,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from ..core.euler import check_seq, euler_from_quat, gimbal_margin, is_proper, quat_from_euler
+from ..core.euler import (check_seq, euler_from_quat, gimbal_margin, is_proper, lock_combination, lock_sign,
+                          quat_from_euler)
 from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
@@ -287,6 +288,8 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             R = R.copy()
             R[off] = polar_rotation(R[off])
         return quat_from_matrix(R, check=False, canonical=False), warnings
+    if kind in ("euler", "axis-angle") and conv.degrees:
+        warnings += _radians_read_as_degrees(values[:, 3:] if kind == "axis-angle" else values, kind)
     if kind == "axis-angle":
         return quat_from_axis_angle(values[:, :3], values[:, 3], degrees=conv.degrees, canonical=False), warnings
     if kind in ("rotvec", "euler") and not conv.degrees:
@@ -319,6 +322,28 @@ def _degrees_read_as_radians(values: FloatArray, kind: str) -> Warnings:
     return [Note(row, f"{what} {column + 1} reaches {largest:g}, read as radians: past 2π it looks like degrees "
                       "(radians come from --radians or a preset's unit; drop it, or give --degrees beside "
                       "--convention)", topic=ONCE + "degrees read as radians")]
+
+
+#: π/2, π and 2π as people write them, to the 4 digits SPEC §19 takes as a sign.
+_RADIAN_LANDMARKS = {1.5708: "π/2", 3.1416: "π", 6.2832: "2π"}
+
+
+def _radians_read_as_degrees(values: FloatArray, kind: str) -> Warnings:
+    """SPEC §19's mirror of the check above: angles read as degrees that all
+    stay within ±2π, one of them π/2, π or 2π to 4 digits, are almost surely
+    radians (1.5708 read as 1.57°)."""
+    magnitude = np.abs(values)
+    if not len(values) or not (magnitude <= 2 * np.pi + 5e-5).all():  # 6.2832 is 2π to 4 digits
+        return []
+    landmark = np.isin(np.round(magnitude, 4), list(_RADIAN_LANDMARKS))
+    if not landmark.any():
+        return []
+    row, column = (int(k[0]) for k in np.nonzero(landmark))
+    value = float(values[row, column])
+    what = "the rotation angle" if kind == "axis-angle" else f"Euler angle {column + 1}"
+    return [Note(row, f"{what} is {value:g}, read as degrees, and every angle is within ±2π: "
+                      f"{_RADIAN_LANDMARKS[round(abs(value), 4)]} in radians? (give --radians)",
+                 topic=ONCE + "radians read as degrees")]
 
 
 def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = None) -> FloatArray:
@@ -383,16 +408,31 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
         lock = "0° or 180°" if is_proper(seq) else "±90°"
     else:
         lock = "0 or π" if is_proper(seq) else "±π/2"
+    signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
     notes = []
     for i in np.flatnonzero(near):
         middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
+        survivor = lock_combination(seq, int(signs[i]))
+        at = _lock_name(seq, float(angles[i, 1]), conv.degrees)
         message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
                    f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
         if degenerate is not None and degenerate[i]:
-            message += "; at lock only their sum is defined, so the third angle is set to 0"
+            message += f"; at lock ({at}) only {survivor} is defined, so the third angle is set to 0"
+        else:
+            message += f"; at {at} only {survivor} would be defined"
         notes.append(Note(int(i), message, f"rows were {what}near gimbal lock ({seq})", -float(margin[i]),
                           f"middle angle {middle}"))
     return notes
+
+
+def _lock_name(seq: str, middle: float, degrees: bool) -> str:
+    """The lock nearest a middle angle, as a teacher writes it (+90°, −π/2, 180°)."""
+    quarter = np.radians(middle) / (np.pi / 2) if degrees else middle / (np.pi / 2)
+    step = 2 * round(quarter / 2) if is_proper(seq) else 2 * round((quarter - 1) / 2) + 1
+    step = (step + 1) % 4 - 1  # a quarter-turn count in [−1, 2]
+    if degrees:
+        return {-1: "−90°", 0: "0°", 1: "+90°", 2: "180°"}[step]
+    return {-1: "−π/2", 0: "0", 1: "+π/2", 2: "π"}[step]
 
 
 def _numbers(values: FloatArray) -> str:
