@@ -10,6 +10,20 @@ from .options import QuatcliCommand
 from ..engine.runtime import DataError, Settings, emit
 
 _BRACKETS = str.maketrans({c: " " for c in "[](){}"})
+_NUMBER = r"([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)"
+#: Unreal's FRotator::ToString, "P=10.000000 Y=20.000000 R=30.000000": the letters say which angle is which.
+_FROTATOR = re.compile(rf"^\s*P\s*=\s*{_NUMBER}[\s,]+Y\s*=\s*{_NUMBER}[\s,]+R\s*=\s*{_NUMBER}\s*$", re.IGNORECASE)
+
+
+def labelled(text: str) -> tuple[str, str | None]:
+    """A text's numbers as bare text, and the preset its labels name for
+    sure (``P=10 Y=20 R=30`` is Unreal's FRotator, pitch, yaw, roll), or None.
+
+    >>> labelled("P=10.5 Y=-20 R=30")
+    ('10.5 -20 30', 'unreal')
+    """
+    m = _FROTATOR.match(text)
+    return (" ".join(m.groups()), "unreal") if m else (text, None)
 
 
 #: Numbers written without decimals ("90", scipy's "1.") are taken as this
@@ -54,7 +68,8 @@ Examples:
 def identify(texts, tol, radians, fmt):
     """Which conventions make TEXTs the same rotation.
 
-    Each TEXT is bare numbers as some program printed them: 4 a quaternion
+    Each TEXT is bare numbers as some program printed them (or Unreal's
+    FRotator printout, P=… Y=… R=…, read as FRotator only): 4 a quaternion
     (w,x,y,z or x,y,z,w), 3 Euler angles (any of the 24 conventions, degrees
     or radians, or a preset's written order such as Unity's) or a rotation
     vector, 9 a matrix (active or passive). Prints every reading under which
@@ -67,7 +82,11 @@ def identify(texts, tol, radians, fmt):
     if len(texts) < 2:
         raise click.UsageError("identify compares two or more TEXTs: the same rotation written different ways")
     parsed = []
+    fixed = {}
     for n, text in enumerate(texts, start=1):
+        text, named = labelled(text)
+        if named:
+            fixed[n - 1] = named
         try:
             numbers = parse_numbers(text)
         except LiteralError as exc:
@@ -79,12 +98,12 @@ def identify(texts, tol, radians, fmt):
             raise click.BadParameter(f"expected finite numbers, found {text.strip()!r}", param_hint=f"TEXT {n}")
         parsed.append((numbers, *printed_digits(text)))
     limit = None if tol is None else (tol if radians else np.radians(tol))
-    matches = find(parsed, tol=limit)
+    matches = find(parsed, tol=limit, fixed=fixed)
     if not matches:
         raise DataError("no reading makes these the same rotation"
                         + ("" if tol is not None else " within what their digits allow (--tol widens it)"))
     if len(matches) >= MATCH_LIMIT:
-        total = count_matches(parsed, tol=limit)
+        total = count_matches(parsed, tol=limit, fixed=fixed)
         click.echo(f"quatcli: note: {total:,} readings agree; the best {len(matches):,} are listed (a rotation many "
                    "conventions write alike, such as the identity or a turn about one axis)", err=True)
     residual = np.array([[m.residual] for m in matches])

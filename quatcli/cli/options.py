@@ -196,6 +196,8 @@ def build_conventions(flags: Flags, in_name: str | None, out_name: str | None, i
             passive=pick(given.passive, p.passive if p else None, False),
             wrap={"360": "xyz", "180": ""}.get(given.wrap, p.wrap if p else ""),
             unit_given=given.degrees is not None,
+            # SPEC §18: a preset's sequence (or --seq beside it) holds for columns named by letter.
+            preset=p.name if p else None, seq_said=bool(p and (seq_flag or own_seq)),
         )
 
     out = side(out_name, flags.seq, flags)

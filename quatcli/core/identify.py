@@ -42,6 +42,8 @@ class Reading:
     order: str = ""
     degrees: bool = True
     passive: bool = False
+    #: Each angle's sign in sequence order where a preset turns some the other way (FRotator's "+--").
+    signs: str = ""
     #: The norm a quaternion was written with, when far from 1 (glm's 1,2,3,4): read normalised.
     normalised_from: float | None = None
     #: Read in the mirror handedness (x flipped: a left-handed engine's numbers against a
@@ -64,7 +66,8 @@ class Reading:
         if self.kind == "euler":
             kind = "intrinsic" if self.seq.isupper() else "extrinsic"
             written = f" written {','.join(self.order)}" if self.order else ""
-            return f"euler {self.seq} ({kind}){written}, {unit}"
+            signs = f" signs {self.signs}" if self.signs else ""
+            return f"euler {self.seq} ({kind}){written}{signs}, {unit}"
         if self.kind == "rotvec":
             return f"rotation vector, {unit}"
         return "matrix, " + ("passive" if self.passive else "active")
@@ -79,7 +82,7 @@ def _reads(p: Preset, r: Reading) -> bool:
         return p.scalar_last is not None and p.scalar_last == r.scalar_last
     if r.kind == "euler":
         own_order = written_order(p.euler, p.angle_order) if p.euler else None
-        return (p.euler == r.seq and p.degrees == r.degrees
+        return (p.euler == r.seq and p.degrees == r.degrees and p.angle_signs == r.signs
                 and (own_order is not None) == bool(r.order) and (not r.order or p.angle_order == r.order))
     if r.kind == "rotvec":
         return p.rotvec and p.degrees == r.degrees
@@ -128,13 +131,16 @@ def readings(numbers: ArrayLike, decimals, *, significant: int = 0, tol: float |
             for seq in SEQUENCES:
                 out.append(Reading("euler", quat_from_euler(v, seq=seq, degrees=degrees), 3 * unit_error,
                                    seq=seq, degrees=degrees))
-            for p in PRESETS:  # a preset's own written order (Unity's x,y,z of z-x-y)
+            for p in PRESETS:  # a preset's own written order (Unity's x,y,z of z-x-y), and signs (FRotator's)
                 perm = written_order(p.euler, p.angle_order) if p.euler else None
-                if perm and not any(r.seq == p.euler and r.order == p.angle_order and r.degrees == degrees
-                                    for r in out):
-                    angles = v[np.argsort(perm)]
+                if (perm or p.angle_signs) and not any(r.seq == p.euler and r.order == (p.angle_order or "") and
+                                                       r.signs == p.angle_signs and r.degrees == degrees for r in out):
+                    angles = v[np.argsort(perm)] if perm else v
+                    if p.angle_signs:
+                        angles = angles * np.array([-1.0 if c == "-" else 1.0 for c in p.angle_signs])
                     out.append(Reading("euler", quat_from_euler(angles, seq=p.euler, degrees=degrees),
-                                       3 * unit_error, seq=p.euler, order=p.angle_order, degrees=degrees))
+                                       3 * unit_error, seq=p.euler, order=p.angle_order if perm else "",
+                                       degrees=degrees, signs=p.angle_signs))
             out.append(Reading("rotvec", quat_from_rotvec(v, degrees=degrees), 2 * unit_error, degrees=degrees))
     elif len(v) == 9:
         m = v.reshape(3, 3)
@@ -174,12 +180,14 @@ MATCH_LIMIT = 1000
 
 
 def identify(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
-             limit: int = MATCH_LIMIT) -> list[Match]:
+             limit: int = MATCH_LIMIT, fixed: dict[int, str] | None = None) -> list[Match]:
     """Every combination of readings (one for each ``(numbers, decimals)``)
     that gives one rotation, best first: smallest residual, then the most
     presets that read the texts so; at most ``limit`` of them (see
     :func:`count_matches` for how many there are). ``tol`` (radians)
-    replaces the printed digits' errors.
+    replaces the printed digits' errors. ``fixed`` maps a text's index to
+    the preset whose own Euler reading alone it has (its labels said so:
+    Unreal's ``P= Y= R=``).
 
     Readings of one text that give the same rotation are searched as one
     (the 50 readings of ``0,0,0`` are all the identity), so the search grows
@@ -191,7 +199,7 @@ def identify(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
     >>> [r.label for r in best.readings][:1], best.residual < 1e-9
     (['quaternion x,y,z,w'], True)
     """
-    combos = _cluster_combos(texts, tol)
+    combos = _cluster_combos(texts, tol, fixed)
     matches: list[Match] = []
     for group in combos:
         for chosen in itertools.product(*group):
@@ -207,14 +215,15 @@ def identify(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
                                           -sum(bool(r.presets()) for r in m.readings)))
 
 
-def count_matches(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None) -> int:
+def count_matches(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
+                  fixed: dict[int, str] | None = None) -> int:
     """How many combinations of readings agree, without listing them (at
     most the product of the agreeing groups' sizes: a group's readings give
     one rotation, so they agree alike but for their error bounds)."""
-    return sum(int(np.prod([len(g) for g in group])) for group in _cluster_combos(texts, tol))
+    return sum(int(np.prod([len(g) for g in group])) for group in _cluster_combos(texts, tol, fixed))
 
 
-def _cluster_combos(texts, tol) -> list[tuple[list[Reading], ...]]:
+def _cluster_combos(texts, tol, fixed=None) -> list[tuple[list[Reading], ...]]:
     """Combinations of reading groups that agree, best first; a group is the
     readings of one text that give the same rotation (within 1e-12 rad),
     the most-preset readings first."""
@@ -222,8 +231,10 @@ def _cluster_combos(texts, tol) -> list[tuple[list[Reading], ...]]:
         raise ValueError(f"Expected at least two texts to compare, got {len(texts)}")
     groups = []
     for i, (numbers, decimals, *significant) in enumerate(texts):  # the first text is never mirrored
-        groups.append(_groups(readings(numbers, decimals, significant=significant[0] if significant else 0,
-                                       tol=tol, mirrors=i > 0)))
+        found = readings(numbers, decimals, significant=significant[0] if significant else 0, tol=tol, mirrors=i > 0)
+        if fixed and i in fixed:
+            found = [r for r in found if r.kind == "euler" and fixed[i] in r.presets()]
+        groups.append(_groups(found))
     combos: list[tuple[list[Reading], ...]] = [(g,) for g in groups[0]]
     for later in groups[1:]:
         combos = [combo + (g,) for combo in combos for g in later

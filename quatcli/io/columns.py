@@ -22,15 +22,25 @@ def in_reading_order(group: Group, conv: Conventions) -> list[int]:
 
 
 def group_seq(group: Group, names: list[str], conv: Conventions) -> tuple[list[int], str | None]:
-    """The columns and Euler sequence a group is read with (SPEC §11):
+    """The columns and Euler sequence a group is read with (SPEC §11, §18):
     numbered names (``Z1,X2,Y3``) tell the sequence, and --in-seq that
     contradicts their letters is bad usage; columns named by axis letter
-    (``Zrotation``, ``yaw``) are matched to --in-seq's axes by their letters."""
+    (``Zrotation``, ``eulerAngles.x``, ``yaw``) only say which angle is which:
+    they are matched to the axes of --in-seq, else of the preset's sequence
+    (Unity's z-x-y whatever the file's order), else the file's order is the
+    sequence, intrinsic, as BVH defines its channels."""
     cols = in_reading_order(group, conv)
     if group.kind != "euler":
         return cols, None
+    reading = conv.inp
     wanted = conv.in_seq
-    if not wanted or wanted == group.seq:
+    letters = group.seq.upper()
+    if group.by_letters:
+        if group.words:
+            letters = _word_letters(group, names, reading, in_seq=bool(wanted))
+        if not wanted and reading.seq_said:
+            wanted = reading.seq
+    if not wanted or wanted == group.seq and letters == group.seq.upper():
         return cols, group.seq
     if not group.by_letters:
         if wanted.lower() != group.seq.lower():
@@ -38,11 +48,27 @@ def group_seq(group: Group, names: list[str], conv: Conventions) -> tuple[list[i
                               f"({', '.join(names[c] for c in cols)}) but --in-seq says {wanted}: drop --in-seq, "
                               "or fix the header", usage=True)
         return cols, wanted
-    letters = group.seq.upper()
     if len(set(wanted.upper())) != 3:
         raise StreamError(f"the columns {', '.join(names[c] for c in cols)} name their axes, so they take a "
                           f"sequence of three different axes; --in-seq {wanted} repeats one", usage=True)
     return [cols[letters.index(c)] for c in wanted.upper()], wanted
+
+
+def _word_letters(group: Group, names: list[str], reading: Conventions, *, in_seq: bool) -> str:
+    """The axis letters of a yaw, pitch, roll group's columns (in that
+    order): the preset's own names where it has them (Core Motion's pitch is
+    about x, Unreal's about y), yaw z, pitch y, roll x otherwise; a preset
+    with its own sequence but no such names is refused, not guessed."""
+    p = reading.own_preset()
+    mapping = p.letter_of() if p is not None else None
+    if mapping is not None:
+        return "".join(mapping[w].upper() for w in ("yaw", "pitch", "roll"))
+    if p is not None and p.euler and reading.seq == p.euler and not in_seq:
+        shown = ", ".join(names[c] for c in group.columns)
+        raise StreamError(f"the columns {shown} say yaw, pitch and roll, but {p.name} names no angles so: which of "
+                          f"its axes each turns about is not sure; name the columns by axis "
+                          f"(x, y, z) or give --in-seq (then yaw is about z, pitch y, roll x)", usage=True)
+    return group.seq.upper()
 
 
 def rotation_from_header(names: list[str], kind: str | None, conv: Conventions) -> tuple[str, list[int], str | None] | None:

@@ -27,6 +27,7 @@ from ..core.matrix import (
 )
 from ..core import names as _names
 from ..core.frames import written_order
+from ..core.presets import Preset, preset
 from ..core.quaternion import (
     UNIT_ULPS,
     FloatArray,
@@ -110,6 +111,13 @@ class Conventions:
     #: The angle unit was given by --radians/--degrees, not a preset or the default: a
     #: header's unit that contradicts it is an error; otherwise the header wins.
     unit_given: bool = False
+    #: The preset these conventions come from (None: flags and defaults only).
+    preset: str | None = None
+    #: The sequence is said (by a preset or beside one): it holds for Euler columns
+    #: named by axis letter, whose order in the file then says nothing (SPEC §18).
+    seq_said: bool = False
+    #: How 9 or 16 matrix numbers are laid out: "row" or "column" (glTF, three.js, WebXR).
+    matrix_order: str = "row"
 
     @property
     def input_seq(self) -> str:
@@ -125,6 +133,23 @@ class Conventions:
         conventions write its angles in another order (:func:`written_order`);
         only their own sequence has one."""
         return written_order(seq, self.angle_order) if seq == self.seq else None
+
+    def own_preset(self) -> Preset | None:
+        return preset(self.preset) if self.preset else None
+
+    def angle_signs(self, seq: str) -> FloatArray | None:
+        """Each angle's sign in ``seq``'s order where the preset turns some
+        the other way (FRotator's pitch and roll), or None."""
+        p = self.own_preset()
+        if p is None or not p.angle_signs or seq != p.euler:
+            return None
+        return np.array([-1.0 if c == "-" else 1.0 for c in p.angle_signs])
+
+    def angle_columns(self, seq: str) -> tuple[str, str, str] | None:
+        """The names the preset gives its angles, in written order, when
+        ``--to euler`` names its columns so (Unreal's pitch, yaw, roll)."""
+        p = self.own_preset()
+        return p.angle_names if p is not None and p.names_columns and seq == p.euler else None
 
 
 def vectors_left_alone(header: list[str] | None, passthrough: list[int], conv: Conventions) -> str | None:
@@ -213,6 +238,8 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     if kind == "euler":
         s = seq or conv.seq
         names = [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
+        if (named := conv.angle_columns(s)) is not None:
+            return [f"{name}{unit}" for name in named]
         perm = conv.written_perm(s)
         return [names[i] for i in perm] if perm else names
     raise ValueError(f"unknown kind {kind!r}")
@@ -298,6 +325,8 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         perm = conv.written_perm(seq)  # conv is the reading side here
         if perm:
             values = values[:, np.argsort(perm)]
+        if (signs := conv.angle_signs(seq)) is not None:
+            values = values * signs
         return quat_from_euler(values, seq=seq, degrees=conv.degrees, canonical=False), warnings
     raise ValueError(f"unknown kind {kind!r}")
 
@@ -341,6 +370,8 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
 
 
 def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
+    if (signs := conv.angle_signs(seq)) is not None:
+        angles = angles * signs + 0.0
     if conv.wrap:
         full = 360.0 if conv.degrees else 2.0 * np.pi
         angles = angles.copy()

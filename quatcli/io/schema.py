@@ -30,6 +30,8 @@ _NUMBERED = re.compile(r"^([xyz])([123])$")
 #: and names of meaning, whose sequence is fixed (yaw about Z, …: ZYX).
 _BY_LETTER = {"xrotation": "X", "yrotation": "Y", "zrotation": "Z"}
 _YAW_PITCH_ROLL = {"yaw": "Z", "pitch": "Y", "roll": "X"}
+#: Prefixes that say their x, y, z are Euler angles (Unity's ``eulerAngles.x``, Blender's ``rotation_euler.x``).
+_EULER_WORDS = frozenset(("euler", "eulerangles", "localeulerangles", "euler_angles"))
 #: Single angles that are no full rotation: a heading, a course.
 _ANGLE_WORDS = frozenset(("yaw", "pitch", "roll", "heading", "azimuth", "course", "bearing"))
 _COUNTER_WORDS = frozenset(("seq", "frame", "index", "id", "count", "frame_number", "framenumber", "idx"))
@@ -58,6 +60,8 @@ class Group:
     seq: str | None = None
     #: Euler columns matched by their axis letters (sequence order).
     by_letters: bool = False
+    #: Named yaw, pitch, roll (``columns`` in that order): their axes are the preset's words.
+    words: bool = False
     #: How the quaternion's columns were spelled: named, indexed, mavlink.
     spelling: str = "named"
     position: list[int] | None = None
@@ -180,7 +184,8 @@ def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> li
     """Euler groups: numbered names (``Z1,Y2,X3``, the header telling the
     sequence), BVH's ``Zrotation Xrotation Yrotation`` (the file's order is
     the intrinsic sequence) and ``yaw, pitch, roll`` (ZYX) under any prefix;
-    bare ``x, y, z`` too where ``letters_xyz`` (--from euler)."""
+    ``x, y, z`` under a prefix that says Euler (``eulerAngles.``,
+    ``rotation_euler.``), and bare ones too where ``letters_xyz`` (--from euler)."""
     by: dict[tuple[str, str], dict] = {}
     for i, name in enumerate(names):
         if i in taken:
@@ -192,7 +197,7 @@ def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> li
             if m:
                 by.setdefault((key, "numbered"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(
                     int(m.group(2)), (i, original[0]))
-            elif rest in _BY_LETTER or (letters_xyz and rest in ("x", "y", "z")):
+            elif rest in _BY_LETTER or ((letters_xyz or _last_word(prefix) in _EULER_WORDS) and rest in ("x", "y", "z")):
                 letter = _BY_LETTER.get(rest, rest.upper())
                 by.setdefault((key, "letters"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(letter, i)
             elif rest in _YAW_PITCH_ROLL:
@@ -215,7 +220,7 @@ def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> li
                                 suffix=suffix))
         else:
             groups.append(Group(entry["prefix"], "euler", [cols["yaw"], cols["pitch"], cols["roll"]], "ZYX",
-                                by_letters=True, suffix=suffix))
+                                by_letters=True, words=True, suffix=suffix))
     return groups
 
 
