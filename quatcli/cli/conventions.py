@@ -38,7 +38,7 @@ def conventions(name, other, fmt):
         return
     names = ["name", "quaternion", "euler", "unit", "matrices", "axes", "what"]
     rows = [[p.name, p.quat_order or "-", p.euler_text() or "-", p.unit or "-",
-             "passive" if p.passive else "active", _axes_text(p.axes), p.summary] for p in PRESETS]
+             "passive" if p.passive else "active", _axes_text(p.axes, p.camera), p.summary] for p in PRESETS]
     settings = Settings(conv=Conventions(), source_kind=None, fmt=fmt, precision=9, header=True, quiet=False,
                         strict=False)
     if settings.output_format == "table":
@@ -71,9 +71,11 @@ def _print_presets(names: list[str], rows: list[list[str]]) -> None:
         console.print(table)
 
 
-def _axes_text(axes: str | None) -> str:
+def _axes_text(axes: str | None, camera: bool = False, long: bool = False) -> str:
     if axes is None:
         return "-"
+    if camera:
+        return axes + (" (the camera's; the world is the other side's)" if long else " (camera)")
     return axes + ("" if is_right_handed(axes.split("/")[0]) else " (left-handed)")
 
 
@@ -88,7 +90,9 @@ def flags_of(p: Preset) -> list[str]:
         flags.append("--degrees" if p.degrees else "--radians")
     flags.append("--passive" if p.passive else "--active")
     if p.axes:
-        flags.append(f"--in-axes/--out-axes {p.axes}")
+        flags.append(f"--in-axes/--out-axes {'WORLD/' if p.camera else ''}{p.axes}")
+    if p.time_unit:
+        flags.append(f"--time-unit {p.time_unit}")
     return flags
 
 
@@ -98,7 +102,9 @@ def describe(p: Preset) -> str:
               ("euler", p.euler_text() or "not fixed (quatcli's ZYX, or --seq)"),
               ("unit", p.unit or "not fixed (degrees)"),
               ("matrices", "passive (transform coordinates: Rᵀ)" if p.passive else "active (rotate points)"),
-              ("axes", _axes_text(p.axes) if p.axes else "none: nothing is re-expressed")]
+              ("axes", _axes_text(p.axes, p.camera, long=True) if p.axes else "none: nothing is re-expressed")]
+    if p.time_unit:
+        fields.append(("time", f"a time column that names no unit is in {p.time_unit}"))
     width = max(len(k) for k, _ in fields)
     lines += [f"  {k.ljust(width)}  {v}" for k, v in fields]
     lines += ["", "  as flags: " + " ".join(flags_of(p)), "", "sources:"]

@@ -230,12 +230,27 @@ def bridge(source: str | None, target: str | None) -> Bridge | None:
 
 def pair_axes(source: str | None, target: str | None) -> tuple[Axes | None, Axes | None]:
     """The axes a pair of presets (either may be None) is converted between:
-    a bridge's where the pair has one, else each preset's own letters."""
+    a bridge's where the pair has one, else each preset's own letters. A
+    camera preset's letters are its camera's (the body's) only: its world
+    is the other side's, so only the camera's axes change (an OpenCV camera
+    to NeRF's is R·diag(1, −1, −1)); two cameras share a world. Against a
+    left-handed world (Unity's) a camera's letters are both its axes."""
     b = bridge(source, target)
     own = [preset(name).axes if name else None for name in (source, target)]
     if b is not None:
         own = [b.source_axes or own[0], b.target_axes or own[1]]
-    return tuple(Axes.parse(a) if a else None for a in own)  # type: ignore[return-value]
+    axes = [Axes.parse(a) if a else None for a in own]
+    cameras = [bool(name) and preset(name).camera and b is None for name in (source, target)]
+    if axes[0] is None or axes[1] is None:
+        return axes[0], axes[1]
+    if all(cameras):
+        shared = axes[0].body
+        return Axes(shared, axes[0].body), Axes(shared, axes[1].body)
+    for i in (0, 1):  # a camera in a world of the other handedness (Unity's) keeps its letters for both
+        world = axes[1 - i].world
+        if cameras[i] and is_right_handed(world) == is_right_handed(axes[i].body):
+            axes[i] = Axes(world, axes[i].body)
+    return axes[0], axes[1]
 
 
 def convert_between(q: ArrayLike, source: str, target: str, *, canonical: bool = True) -> FloatArray:

@@ -223,8 +223,7 @@ PRESETS: tuple[Preset, ...] = (
                ("euler", "Euler mode 'XYZ' is extrinsic, as blender"),
                ("unit", "radians in the Python API, as blender"),
                ("axes", "a camera object looks down its local −Z with +Y up (RUB), as OpenGL's eye space "
-                        "(docs.blender.org camera object; nerfstudio's blender add-on writes matrix_world as is); "
-                        "a camera's axes only: the world is the other side's"),)),
+                        "(docs.blender.org, Camera objects); a camera's axes only: the world is the other side's"),)),
     Preset("pytorch3d", "PyTorch3D cameras", scalar_last=False, degrees=False, camera=True, axes="LUF", sources=(
         ("quaternion", "pytorch3d.transforms quaternion_to_matrix: 'real part first', w, x, y, z"),
         ("unit", "radians (euler_angles_to_matrix)"),

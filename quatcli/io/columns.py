@@ -173,3 +173,23 @@ def find_time_column(header: list[str] | None, n: int, rotation: list[int], time
         raise StreamError("keyframes need a time column besides the rotation: none is left "
                           "(name it with --time-column)", usage=True)
     return rest[0]
+
+
+def is_integer(text: str) -> bool:
+    t = text.strip()
+    return bool(t) and t.lstrip("+-").isdigit()
+
+
+def decimals_of(text: str) -> int | None:
+    """The decimals a number is written with (``0.003`` → 3), None with an exponent."""
+    t = text.strip().lower()
+    if "e" in t or "." not in t:
+        return None if "e" in t else 0
+    return len(t.split(".", 1)[1])
+
+
+def preset_time_unit(conv: Conventions) -> tuple[str, str] | None:
+    """The unit a preset gives a time column that names none (OpenXR's XrTime
+    ns, WebXR's ms), and where it comes from; None without one."""
+    p = conv.inp.own_preset()
+    return (p.time_unit, f"the {p.name} preset") if p is not None and p.time_unit else None

@@ -8,7 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from ..core import names as _names
-from .columns import find_time_column, group_seq, header_unit, kind_by_count, named_columns, resolve_columns
+from .columns import (decimals_of as _decimals, find_time_column, group_seq, header_unit, is_integer as _integer,
+                      kind_by_count, named_columns, preset_time_unit, resolve_columns)
 from .schema import Group, Schema, decide, position_groups, preferred
 from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
@@ -310,7 +311,7 @@ def _make_layout(
                               "(a header naming x, y, z, or --columns)")
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
-        schema = _schema(header, first, n, source_kind, time_column, time_unit, None) if header else None
+        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv) if header else None
         groups = schema.groups if schema is not None else []
         if groups:
             chosen, also, notes = _choose(groups, group, header, role)
@@ -345,10 +346,10 @@ def _make_layout(
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
     if role != "points" and chosen is None:
         if header:
-            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked)
+            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv)
         else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
             schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
-                            time_unit=time_unit, acted=picked, acted_label="(by position)" if not columns else "--columns")
+                            time_unit=time_unit, preset_unit=preset_time_unit(conv), acted=picked, acted_label="(by position)" if not columns else "--columns")
     if role == "keyframes" and not time_col:
         if schema is not None and schema.time is not None and time_column is None:
             time_col = [schema.time]
@@ -397,25 +398,12 @@ def _make_layout(
     return layout
 
 
-def _integer(text: str) -> bool:
-    t = text.strip()
-    return bool(t) and t.lstrip("+-").isdigit()
-
-
-def _decimals(text: str) -> int | None:
-    """The decimals a number is written with (``0.003`` → 3), None with an exponent."""
-    t = text.strip().lower()
-    if "e" in t or "." not in t:
-        return None if "e" in t else 0
-    return len(t.split(".", 1)[1])
-
-
-def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Schema:
+def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv) -> Schema:
     given = resolve_columns(time_column, header, n, "--time-column") if time_column is not None else None
     if given is not None and len(given) != 1:
         raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
     return decide(header, first, source_kind=source_kind, time_column=given[0] if given else None,
-                  time_unit=time_unit, acted=acted)
+                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv))
 
 
 def _describe(group: Group, names: list[str]) -> str:

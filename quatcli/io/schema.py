@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from ..core import names as _names
 from ..core.euler import SEQUENCES
 from .lines import StreamError, is_number
+from .timeunits import _UNIT_WORDS, TIME_UNITS, check_time_unit, plausible_unit, unit_of_values, unix_year  # noqa: F401
 
 ROTATION_KINDS = ("quat", "matrix", "axis-angle", "rotvec", "euler")
 _COMPONENTS = {
@@ -43,9 +44,7 @@ _POSITION_WORDS = frozenset(("position", "pos", "p", "translation", "trans", "t"
 _POSITION_NAMES = (("x", "y", "z"), ("tx", "ty", "tz"), ("xposition", "yposition", "zposition"))
 _TIME_NAME = re.compile(r"^(%?time|t|timestamp|stamp|seconds_elapsed|elapsed)(?:_?(s|sec|secs|seconds|ms|msec|us|usec|"
                         r"µs|ns|nsec))?$")
-TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
-_UNIT_WORDS = {"s": "s", "sec": "s", "secs": "s", "seconds": "s", "second": "s", "ms": "ms", "msec": "ms",
-               "us": "us", "usec": "us", "µs": "us", "μs": "us", "ns": "ns", "nsec": "ns"}
+
 
 
 @dataclass
@@ -338,22 +337,16 @@ def _is_time_name(name: str) -> tuple[bool, str | None]:
     return False, None
 
 
-def unit_of_values(text: str) -> str | None:
-    """The unit integer stamps imply: ns since 1970 above 1e17, µs above
-    1e14, ms above 1e11 (SPEC §11)."""
-    t = text.strip()
-    if not re.fullmatch(r"[+-]?\d+", t):
-        return None
-    v = abs(int(t))
-    return "ns" if v > 1e17 else "us" if v > 1e14 else "ms" if v > 1e11 else None
-
-
 def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
-           time_unit: str | None = None, acted: list[int] | None = None, acted_label: str = "--columns") -> Schema:
+           time_unit: str | None = None, acted: list[int] | None = None, acted_label: str = "--columns",
+           preset_unit: tuple[str, str] | None = None) -> Schema:
     """The schema of a stream whose header is ``names`` and whose first data
     row is ``first``. ``time_column`` (from --time-column) and ``time_unit``
-    (--time-unit) win over names and values; ``acted`` are columns named by
-    --columns, which are then the one rotation group."""
+    (--time-unit) win over names and values, and ``preset_unit`` (a preset's
+    time unit, and its name) over values; ``acted`` are columns named by
+    --columns, which are then the one rotation group. Integer stamps whose
+    unit only their size would say are read so only where they fall between
+    2000 and 2100 as Unix times; otherwise bad usage asking for --time-unit."""
     groups = rotation_groups(names, source_kind=source_kind)
     if acted is not None:
         groups = [g for g in groups if not set(g.columns) & set(acted)]
@@ -389,13 +382,21 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
             schema.time_unit, schema.time_unit_from = time_unit, "--time-unit"
         elif named_unit:
             schema.time_unit, schema.time_unit_from = named_unit, "its name"
+        elif preset_unit:
+            schema.time_unit, schema.time_unit_from = preset_unit
         elif time < len(first) and unit_of_values(first[time]):
+            if not plausible_unit(first[time]):
+                unit = unit_of_values(first[time])
+                raise StreamError(f"the time column {names[time]!r} holds integers ({first[time].strip()}) whose unit "
+                                  f"only their size would say: as {unit} since 1970 they fall in "
+                                  f"{unix_year(first[time], unit):.0f}, not between 2000 and 2100, so they are no Unix "
+                                  "time (XrTime? a boot clock?); say the unit with --time-unit s|ms|us|ns", usage=True)
             schema.time_unit, schema.time_unit_from = unit_of_values(first[time]), "its values"
         elif _px4_shape(names, groups, time):
             schema.time_unit, schema.time_unit_from = "us", "the file's shape (PX4's ulog CSV stamps µs)"
         roles[time] = Role(time, names[time], "time", None, schema.time_unit)
     for i, unit in time_like:
-        roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (unit_of_values(first[i]) or "")))
+        roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (plausible_unit(first[i]) or "")))
     for i, name in enumerate(names):
         if i in roles:
             continue
@@ -427,13 +428,3 @@ def _px4_shape(names: list[str], groups: list[Group], time: int) -> bool:
     """PX4's ulog2csv writes ``timestamp`` (µs since boot) beside indexed
     ``q[0]…q[3]``: its stamps are µs whatever their size."""
     return _names.key(names[time]) == "timestamp" and any(g.spelling == "indexed" for g in groups)
-
-
-def check_time_unit(text: str | None) -> str | None:
-    """--time-unit's value: s, ms, us (µs) or ns."""
-    if text is None:
-        return None
-    unit = _UNIT_WORDS.get(text.strip().lower())
-    if unit is None:
-        raise StreamError(f"--time-unit takes s, ms, us or ns, given {text!r}", usage=True)
-    return unit
