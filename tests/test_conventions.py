@@ -305,7 +305,8 @@ def truth(p, kind):
                 (r.order or None) == p.angle_order
         if kind == "rotvec":
             return r.kind == "rotvec" and r.degrees == p.degrees
-        return r.kind == "matrix" and r.passive == p.passive
+        # A column-major active matrix (gltf, threejs, webxr) reads as a row-major passive one.
+        return r.kind == "matrix" and r.passive == (p.passive != (p.matrix_order == "column"))
     return matches
 
 

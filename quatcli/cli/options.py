@@ -270,6 +270,10 @@ def shared_options(func=None, *, writes_rotations: bool = True):
     @click.option("--passive/--active", default=None,
                   help="Matrices transform coordinates (passive, the aerospace DCM: Rᵀ) or rotate points "
                        "(active), in and out [default: active, or the convention's].")
+    @click.option("--matrix-order", type=click.Choice(("row", "column")),
+                  help="9 or 16 matrix numbers go along the rows (r11, r12, …) or down the columns (glTF node.matrix, "
+                       "three.js elements, WebXR), in and out [default: row, or the convention's: column under gltf, "
+                       "threejs, webxr].")
     @click.option("--convention", type=PRESET_CHOICE, metavar="NAME",
                   help="Read and write as an ecosystem does: " + ", ".join(PRESET_NAMES) +
                        " (quatcli conventions NAME shows one). Flags beside it win.")
@@ -302,7 +306,8 @@ def shared_options(func=None, *, writes_rotations: bool = True):
         settings = Settings(
             conv=build_conventions(flags, in_convention or convention, out_convention or convention, in_axes,
                                    out_axes, input_preset_only=in_convention is not None,
-                                   canonical=not no_canonical, orthonormalize=orthonormalize, norm_tol=norm_tol),
+                                   canonical=not no_canonical, orthonormalize=orthonormalize, norm_tol=norm_tol,
+                                   matrix_order=kwargs.pop("matrix_order", None)),
             source_kind=source_kind.lower() if source_kind else None,
             fmt=fmt,
             precision=None if precision == "exact" else precision,

@@ -70,7 +70,7 @@ class Reading:
             return f"euler {self.seq} ({kind}){written}{signs}, {unit}"
         if self.kind == "rotvec":
             return f"rotation vector, {unit}"
-        return "matrix, " + ("passive" if self.passive else "active")
+        return "matrix, " + ("passive (or active, column-major)" if self.passive else "active")
 
     def presets(self) -> list[str]:
         """The presets that read these numbers this way."""
@@ -86,7 +86,8 @@ def _reads(p: Preset, r: Reading) -> bool:
                 and (own_order is not None) == bool(r.order) and (not r.order or p.angle_order == r.order))
     if r.kind == "rotvec":
         return p.rotvec and p.degrees == r.degrees
-    return p.passive == r.passive
+    # A column-major active matrix (glTF's, three.js's) is written as a row-major passive one.
+    return (p.passive != (p.matrix_order == "column")) == r.passive
 
 
 def printed_error(decimals: int) -> float:

@@ -317,7 +317,7 @@ class Hemisphere:
 
 
 def representation_names(targets: Sequence[str], conv: kinds.Conventions) -> list[str]:
-    return [name for kind in targets for name in (kinds.POSE_NAMES if kind == "pose" else kinds.columns(kind, conv))]
+    return [name for kind in targets for name in (kinds.pose_names(conv) if kind == "pose" else kinds.columns(kind, conv))]
 
 
 def check_pose_target(targets: Sequence[str], has_translation: bool) -> None:
@@ -342,7 +342,7 @@ def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Con
     for kind in targets:
         if kind == "pose":
             check_pose_target(targets, translation is not None)
-            blocks.append(Block("pose", kinds.POSE_NAMES, kinds.pose_values(q, translation)))
+            blocks.append(Block("pose", kinds.pose_names(conv), kinds.pose_values(q, translation, conv)))
             continue
         if kind == "quat" and hemisphere is not None:
             values = hemisphere(q)

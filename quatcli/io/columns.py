@@ -30,6 +30,9 @@ def group_seq(group: Group, names: list[str], conv: Conventions) -> tuple[list[i
     (Unity's z-x-y whatever the file's order), else the file's order is the
     sequence, intrinsic, as BVH defines its channels."""
     cols = in_reading_order(group, conv)
+    if group.kind == "matrix" and conv.inp.column_major:
+        # Named r11…r33 say each element for sure: handed on in the order column-major reading expects.
+        return [cols[i] for i in (0, 3, 6, 1, 4, 7, 2, 5, 8)], None
     if group.kind != "euler":
         return cols, None
     reading = conv.inp

@@ -10,7 +10,6 @@ report.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import NamedTuple
 
 import numpy as np
 
@@ -38,47 +37,7 @@ from ..core.quaternion import (
     identity,
     to_scalar_last,
 )
-
-
-class Note(NamedTuple):
-    """A warning about one row. ``topic`` names warnings that repeat row
-    after row (``"rows had a non-unit norm"``), so that after a few of them
-    one summary says how many more there were and the worst: the row with
-    the largest ``figure``, described by ``shown``."""
-
-    row: int
-    message: str
-    topic: str | None = None
-    figure: float = 0.0
-    shown: str = ""
-    #: An aggregate of many rows of one topic (the worst one is ``row``):
-    #: how many, and which (so --strict can still fail each of them).
-    count: int = 1
-    rows: tuple[int, ...] | None = None
-
-
-#: Warnings of one topic written out one by one per chunk; the rest of the
-#: chunk's go into one aggregate note (the reporter shows 5 in all anyway).
-ONE_BY_ONE = 5
-
-
-def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, shown, aggregate: str) -> Warnings:
-    """Notes for ``rows`` of one repeating topic, without a Python object per
-    row: the first :data:`ONE_BY_ONE` each with ``message(i)``, the rest as
-    one aggregate at the worst row (``aggregate`` its message)."""
-    rows = np.asarray(rows)
-    notes = [Note(int(i), message(int(i)), topic, float(f), shown(int(i)))
-             for i, f in zip(rows[:ONE_BY_ONE], figures[:ONE_BY_ONE])]
-    rest, rest_figures = rows[ONE_BY_ONE:], figures[ONE_BY_ONE:]
-    if len(rest):
-        worst = int(np.argmax(rest_figures))
-        i = int(rest[worst])
-        notes.append(Note(i, aggregate, topic, float(rest_figures[worst]), shown(i), len(rest),
-                          tuple(int(r) for r in rest)))
-    return notes
-
-
-Warnings = list[Note]
+from .notes import ONE_BY_ONE, Note, Warnings, topic_notes  # noqa: F401  (kinds.Note and friends, as before)
 
 
 @dataclass(frozen=True)
@@ -116,8 +75,8 @@ class Conventions:
     #: The sequence is said (by a preset or beside one): it holds for Euler columns
     #: named by axis letter, whose order in the file then says nothing (SPEC §18).
     seq_said: bool = False
-    #: How 9 or 16 matrix numbers are laid out: "row" or "column" (glTF, three.js, WebXR).
-    matrix_order: str = "row"
+    #: How 9 or 16 matrix numbers are laid out, "row" or "column" (--matrix-order); None: the preset's.
+    matrix_order: str | None = None
 
     @property
     def input_seq(self) -> str:
@@ -136,6 +95,13 @@ class Conventions:
 
     def own_preset(self) -> Preset | None:
         return preset(self.preset) if self.preset else None
+
+    @property
+    def column_major(self) -> bool:
+        """Matrices' numbers go down the columns (glTF's node.matrix, three.js's
+        elements, WebXR's matrix): --matrix-order, else the preset's."""
+        p = self.own_preset()
+        return (self.matrix_order or (p.matrix_order if p is not None else "row")) == "column"
 
     def angle_signs(self, seq: str) -> FloatArray | None:
         """Each angle's sign in ``seq``'s order where the preset turns some
@@ -206,12 +172,45 @@ def kind_for_count(n: int, *, rows: bool = False) -> str | None:
     return {4: "quat", 9: "matrix", 16: "matrix"}.get(n)
 
 
-def pose_values(q: FloatArray, translation: FloatArray) -> FloatArray:
-    """Rows of 12 numbers, 3×4 [R|t] row-major, of rotations and translations."""
+#: A 4×4's element names in column-major order (glTF, three.js, WebXR store them so).
+POSE_COLUMN_NAMES = [f"m{i}{j}" for j in (1, 2, 3, 4) for i in (1, 2, 3, 4)]
+#: Where each of n×n numbers written column-major sits when written row-major.
+_TRANSPOSED = {9: np.arange(9).reshape(3, 3).T.reshape(-1), 16: np.arange(16).reshape(4, 4).T.reshape(-1)}
+
+
+def pose_names(conv: Conventions | None = None) -> list[str]:
+    """``--to pose``'s columns: [R|t] row-major, or the whole 4×4 column-major."""
+    return POSE_COLUMN_NAMES if conv is not None and conv.column_major else POSE_NAMES
+
+
+def pose_values(q: FloatArray, translation: FloatArray, conv: Conventions | None = None) -> FloatArray:
+    """Rows of 12 numbers, 3×4 [R|t] row-major, of rotations and translations;
+    16, the 4×4 column-major, where ``conv`` says so (SPEC §18)."""
     out = np.empty((len(q), 12))
     out[:, list(POSE_ROTATION)] = unit_matrix(q).reshape(-1, 9) + 0.0
     out[:, list(POSE_TRANSLATION)] = translation
+    if conv is not None and conv.column_major:
+        whole = np.concatenate([out, np.broadcast_to([0.0, 0.0, 0.0, 1.0], (len(q), 4))], axis=1)
+        return whole[:, _TRANSPOSED[16]]
     return out
+
+
+def row_major(values: FloatArray) -> FloatArray:
+    """Rows of 9 or 16 numbers written column-major, as row-major ones."""
+    return values[:, _TRANSPOSED[values.shape[1]]]
+
+
+def _transposed_hint(values: FloatArray, i: int, conv: Conventions) -> str:
+    """What to say of a 4×4 (its numbers as written) whose last row is not
+    0,0,0,1 but would be in the other layout: it looks transposed, and
+    --matrix-order says how it is."""
+    other = values[i] if conv.column_major else values[i, _TRANSPOSED[16]]
+    if not np.array_equal(other[12:], [0.0, 0.0, 0.0, 1.0]):
+        return ""
+    if conv.column_major:
+        return "; read column-major it looks transposed: --matrix-order row reads it by rows"
+    return ("; its last column is 0,0,0,1, so it looks transposed (column-major, as glTF, three.js and WebXR "
+            "store matrices): --matrix-order column reads it so")
 
 
 def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
@@ -229,8 +228,9 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     unit = "" if conv.degrees else "[rad]"
     if kind == "quat":
         return ["qx", "qy", "qz", "qw"] if conv.scalar_last else ["qw", "qx", "qy", "qz"]
-    if kind == "matrix":
-        return [f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+    if kind == "matrix":  # column-major: each element still named by its row and column
+        return [f"r{i}{j}" for j in (1, 2, 3) for i in (1, 2, 3)] if conv.column_major else \
+            [f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
     if kind == "axis-angle":
         return ["ax", "ay", "az", f"angle{unit}"]
     if kind == "rotvec":
@@ -261,13 +261,18 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
     warnings: Warnings = []
     if kind == "identity":
         return identity(len(values)), warnings
+    if kind in ("pose", "matrix") and values.shape[1] in (9, 16) and conv.column_major:
+        written, values = values, row_major(values)
+    else:
+        written = values
     if kind == "pose":  # the rotation of [R|t] (the stream carries t itself)
         if values.shape[1] == 16:
             ok = np.all(values[:, 12:] == np.array([0.0, 0.0, 0.0, 1.0]), axis=1)
             if not ok.all():
                 raise InvalidRotationError.where(
-                    ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}")
-        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False))
+                    ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
+                                   f"{_transposed_hint(written, i, conv)}")
+        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False, matrix_order="row"))
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
@@ -284,7 +289,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             if not ok.all():
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 matrix needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
-                )
+                                   f"{_transposed_hint(written, i, conv)}")
             moved = np.flatnonzero(np.any(translation != 0, axis=-1))
             warnings += [Note(int(i), f"4×4 matrix: translation {_numbers(translation[i])} ignored",
                               "4×4 rows had their translation ignored") for i in moved]
@@ -358,7 +363,8 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
         return to_scalar_last(out) if conv.scalar_last else out
     if kind == "matrix":
         m = unit_matrix(q)
-        return (np.swapaxes(m, -1, -2) if conv.passive else m).reshape(-1, 9) + 0.0
+        out = (np.swapaxes(m, -1, -2) if conv.passive else m).reshape(-1, 9) + 0.0
+        return row_major(out) if conv.column_major else out
     if kind == "axis-angle":
         axis, angle = axis_angle_from_quat(q, degrees=conv.degrees)
         return np.concatenate((axis, angle[:, None]), axis=1)

@@ -148,8 +148,9 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
         layout.trailer = True
     first_rotation = layout.rotation_at = 1 if layout.has_time else 0
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
-    if layout.kind == "pose":
-        layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
+    if layout.kind == "pose":  # a column-major 4×4 has its translation in its last four numbers' first three
+        layout.translation_at = [first_rotation + i for i in ((12, 13, 14) if _column_pose(layout, kwargs["conv"])
+                                                              else (3, 7, 11))]
     elif wants_translation and layout.position is not None and not set(layout.position) & set(layout.value_columns):
         # A pose's position is read (and written back in its place, under its
         # own names) by the commands that move poses: --inverse, --after,
@@ -166,6 +167,10 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
     if note := vectors_left_alone(header, layout.passthrough + layout.extras, kwargs["conv"]):
         layout.warnings.append(note)
     return layout
+
+
+def _column_pose(layout: Layout, conv: Conventions) -> bool:
+    return conv.inp.column_major and layout.rotation_width == 16
 
 
 def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation: bool) -> None:
