@@ -8,6 +8,7 @@ from ..core import names as _names
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
 from .schema import Group, preferred, rotation_groups
+from .schema import _splits as name_splits
 
 
 #: Which columns of each kind hold angles, whose unit a header may name.
@@ -196,3 +197,22 @@ def preset_time_unit(conv: Conventions) -> tuple[str, str] | None:
     ns, WebXR's ms), and where it comes from; None without one."""
     p = conv.inp.own_preset()
     return (p.time_unit, f"the {p.name} preset") if p is not None and p.time_unit else None
+
+
+def partial_quaternions(names: list[str], taken: set[int]) -> list[tuple[list[str], str]]:
+    """Quaternions a header names three components of (``qw,qx,qy`` without
+    ``qz``): the names found and the one missing, which SPEC §18 refuses to
+    guess around (read as Euler angles, they would be wrong)."""
+    out = []
+    for spelling in _names.QUAT_NAMES[:1] + _names.QUAT_NAMES[2:]:  # bare w, x, y: too common to be sure of
+        found: dict[tuple[str, str], tuple[str, dict[str, int]]] = {}
+        for i, name in enumerate(names):
+            if i not in taken:
+                for prefix, rest, suffix in name_splits(name):
+                    if rest in spelling:
+                        found.setdefault((prefix.lower(), suffix), (prefix, {}))[1].setdefault(rest, i)
+        for prefix, cols in found.values():
+            if len(cols) == 3:
+                missing = next(w for w in spelling if w not in cols)
+                out.append(([names[c] for c in sorted(cols.values())], prefix + missing))
+    return out

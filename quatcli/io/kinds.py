@@ -311,6 +311,9 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         except InvalidRotationError as exc:
             exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
                            for r in exc.reasons]
+            if values.shape[1] == 9:  # nine numbers need not be a matrix (a ROS message's fields by position)
+                exc.reasons = [r + "; if these 9 numbers are no matrix, name the rotation's columns with --columns "
+                                   "(and its kind with --from)" for r in exc.reasons]
             raise
         # A matrix that passes is read as its nearest rotation (SPEC §12: as evo
         # and scipy read KITTI's float32 rows); exact ones are left as they are.

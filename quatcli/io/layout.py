@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, replace
 
 from ..core import names as _names
 from .columns import (decimals_of as _decimals, find_time_column, group_seq, header_unit, is_integer as _integer,
-                      kind_by_count, named_columns, preset_time_unit, resolve_columns)
+                      kind_by_count, named_columns, partial_quaternions, preset_time_unit, resolve_columns)
 from .schema import Group, Schema, decide, position_groups, preferred
 from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
@@ -330,8 +330,12 @@ def _make_layout(
             if group is not None:
                 raise StreamError(f"--group {group}: the header names no rotation group ({', '.join(header or [])})",
                                   usage=True)
+            for found, missing in partial_quaternions(header, set()) if header else []:
+                raise StreamError(f"the header names {', '.join(found)} but no {missing}: a quaternion needs all "
+                                  "four; name the missing column, or the rotation's columns with --columns", usage=True)
+            said = "".join(f" ({n})" for n in schema.notes) if schema is not None else ""
             if header and position_groups(header, set()):
-                raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
+                raise StreamError(f"no rotation columns in the header ({', '.join(header)}){said}: x,y,z are a "
                                   "point's (to turn points, use quatcli rotate ROT), or name the rotation's "
                                   "columns with --columns")
             # Without a header, text in the first row (a label, an ISO time)
@@ -394,7 +398,7 @@ def _make_layout(
     layout.extra_roles = [keyframe_roles.get(i, "number") for i in extras]
     layout.extra_forms = [None if _integer(first[i]) else _decimals(first[i]) for i in extras]
     layout.in_sequence_order = kind == "euler" and by_names
-    layout.warnings += notes
+    layout.warnings += notes + (schema.notes if schema is not None and chosen is not None else [])
     layout.schema = schema
     if chosen is not None:
         layout.prefix, layout.suffix = chosen.prefix, chosen.suffix

@@ -350,6 +350,11 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
     groups = rotation_groups(names, source_kind=source_kind)
     if acted is not None:
         groups = [g for g in groups if not set(g.columns) & set(acted)]
+    # SPEC §18: a text column is never a rotation component, whatever its name.
+    texts = {c: first[c] for g in groups for c in g.columns if c < len(first) and first[c].strip() and
+             not is_number(first[c])} if first != names else {}  # (a header alone has no first row)
+    dropped = [g for g in groups if set(g.columns) & set(texts)]
+    groups = [g for g in groups if g not in dropped]
     taken = {c for g in groups for c in g.columns} | set(acted or [])
     positions = position_groups(names, set(taken))
     bind_positions(groups, positions)
@@ -376,6 +381,8 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
         else:
             time = time_like[0][0] if time_like else None
     schema = Schema(names, groups, [], time)
+    schema.notes += [f"column {names[c]!r} holds text ({texts[c].strip()!r}), so it is no rotation component"
+                     for c in sorted(texts)]
     if time is not None:
         named_unit = dict(time_like).get(time) if time_column is None else _is_time_name(names[time])[1]
         if time_unit is not None:
