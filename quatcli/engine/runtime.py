@@ -247,7 +247,7 @@ def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter)
     for (kind, seq, _), members in groups.items():
         values = np.array([rows[i] for i in members], dtype=np.float64).reshape(len(members), -1)
         try:
-            q, warnings = kinds.to_quat(kind, values, settings.conv, seq=seq)
+            q, warnings = kinds.to_quat(kind, values, settings.conv, seq=seq, rows=False)
         except InvalidRotationError as exc:
             raise DataError(f"{argument_label(members[exc.rows[0]])}: {exc.reasons[0]}") from None
         notes += [(members[n.row], n) for n in warnings]

@@ -245,18 +245,21 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     raise ValueError(f"unknown kind {kind!r}")
 
 
-def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
+def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None,
+            rows: bool = True) -> tuple[FloatArray, Warnings]:
     """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers
     read in ``conv.inp``'s conventions and re-expressed in the output axes
     (``conv.frame``), with the signs the numbers give (``--long`` slerps by
-    them); output decides canonical signs."""
-    q, warnings = _to_quat(kind, np.asarray(values, dtype=np.float64), conv.inp, seq=seq)
+    them); output decides canonical signs. ``rows``: the numbers are a
+    stream's fields (errors then say how to name other columns)."""
+    q, warnings = _to_quat(kind, np.asarray(values, dtype=np.float64), conv.inp, seq=seq, rows=rows)
     if conv.frame is not None:
         q = conv.frame.unit_rotations(q)
     return q, warnings
 
 
-def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
+def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None,
+             rows: bool = True) -> tuple[FloatArray, Warnings]:
     values = np.asarray(values, dtype=np.float64)
     warnings: Warnings = []
     if kind == "identity":
@@ -272,7 +275,8 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
                                    f"{_transposed_hint(written, i, conv)}")
-        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False, matrix_order="row"))
+        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False, matrix_order="row"),
+                        rows=False)
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
@@ -311,7 +315,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         except InvalidRotationError as exc:
             exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
                            for r in exc.reasons]
-            if values.shape[1] == 9:  # nine numbers need not be a matrix (a ROS message's fields by position)
+            if rows and values.shape[1] == 9:  # nine fields need not be a matrix (a ROS message's fields by position)
                 exc.reasons = [r + "; if these 9 numbers are no matrix, name the rotation's columns with --columns "
                                    "(and its kind with --from)" for r in exc.reasons]
             raise
