@@ -227,7 +227,7 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
                               lambda layout: keyframe_parts(layout, targets, conv, rates, method))) as sources:
         for reader, layout, writer, accounting in sources:
             if explaining:
-                from .streaming import explain
+                from .explain import explain
 
                 explain(layout, accounting.prefix)
             accounting.explaining = explaining

@@ -145,10 +145,10 @@ def convert_arguments(args: Sequence[Argument], conv: kinds.Conventions, *, simi
                 rt = values[:, :3]
                 _finite(rt, "a position")
                 rotation = "quat" if width == 7 else "euler"
-                rq, warnings = kinds.to_quat(rotation, values[:, 3:], conv)
+                rq, warnings = kinds.to_quat(rotation, values[:, 3:], conv, rows=False)
                 rs = np.ones(len(members))
             else:
-                rq, warnings = kinds.to_quat(kind, values, conv, seq=seq)
+                rq, warnings = kinds.to_quat(kind, values, conv, seq=seq, rows=False)
                 rt, rs = np.zeros((len(members), 3)), np.ones(len(members))
         except InvalidRotationError as exc:
             i = members[exc.rows[0]]
@@ -197,7 +197,7 @@ def _pose_matrices(values: FloatArray, conv: kinds.Conventions, similarity: bool
     rows = values.copy()
     rows[:, list(kinds.POSE_ROTATION)] = blocks.reshape(-1, 9)
     # Uneven blocks reach here only under --orthonormalize, whose repair warns as for any matrix.
-    q, more = kinds.to_quat(POSE_MATRIX, rows, conv)
+    q, more = kinds.to_quat(POSE_MATRIX, rows, conv, rows=False)
     return q, translation, np.where(uneven, 1.0, scale), warnings + more
 
 

@@ -10,7 +10,6 @@ report.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import NamedTuple
 
 import numpy as np
 
@@ -28,6 +27,7 @@ from ..core.matrix import (
 )
 from ..core import names as _names
 from ..core.frames import written_order
+from ..core.presets import Preset, preset
 from ..core.quaternion import (
     UNIT_ULPS,
     FloatArray,
@@ -38,47 +38,7 @@ from ..core.quaternion import (
     identity,
     to_scalar_last,
 )
-
-
-class Note(NamedTuple):
-    """A warning about one row. ``topic`` names warnings that repeat row
-    after row (``"rows had a non-unit norm"``), so that after a few of them
-    one summary says how many more there were and the worst: the row with
-    the largest ``figure``, described by ``shown``."""
-
-    row: int
-    message: str
-    topic: str | None = None
-    figure: float = 0.0
-    shown: str = ""
-    #: An aggregate of many rows of one topic (the worst one is ``row``):
-    #: how many, and which (so --strict can still fail each of them).
-    count: int = 1
-    rows: tuple[int, ...] | None = None
-
-
-#: Warnings of one topic written out one by one per chunk; the rest of the
-#: chunk's go into one aggregate note (the reporter shows 5 in all anyway).
-ONE_BY_ONE = 5
-
-
-def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, shown, aggregate: str) -> Warnings:
-    """Notes for ``rows`` of one repeating topic, without a Python object per
-    row: the first :data:`ONE_BY_ONE` each with ``message(i)``, the rest as
-    one aggregate at the worst row (``aggregate`` its message)."""
-    rows = np.asarray(rows)
-    notes = [Note(int(i), message(int(i)), topic, float(f), shown(int(i)))
-             for i, f in zip(rows[:ONE_BY_ONE], figures[:ONE_BY_ONE])]
-    rest, rest_figures = rows[ONE_BY_ONE:], figures[ONE_BY_ONE:]
-    if len(rest):
-        worst = int(np.argmax(rest_figures))
-        i = int(rest[worst])
-        notes.append(Note(i, aggregate, topic, float(rest_figures[worst]), shown(i), len(rest),
-                          tuple(int(r) for r in rest)))
-    return notes
-
-
-Warnings = list[Note]
+from .notes import ONE_BY_ONE, Note, Warnings, topic_notes  # noqa: F401  (kinds.Note and friends, as before)
 
 
 @dataclass(frozen=True)
@@ -111,6 +71,13 @@ class Conventions:
     #: The angle unit was given by --radians/--degrees, not a preset or the default: a
     #: header's unit that contradicts it is an error; otherwise the header wins.
     unit_given: bool = False
+    #: The preset these conventions come from (None: flags and defaults only).
+    preset: str | None = None
+    #: The sequence is said (by a preset or beside one): it holds for Euler columns
+    #: named by axis letter, whose order in the file then says nothing (SPEC §18).
+    seq_said: bool = False
+    #: How 9 or 16 matrix numbers are laid out, "row" or "column" (--matrix-order); None: the preset's.
+    matrix_order: str | None = None
 
     @property
     def input_seq(self) -> str:
@@ -126,6 +93,30 @@ class Conventions:
         conventions write its angles in another order (:func:`written_order`);
         only their own sequence has one."""
         return written_order(seq, self.angle_order) if seq == self.seq else None
+
+    def own_preset(self) -> Preset | None:
+        return preset(self.preset) if self.preset else None
+
+    @property
+    def column_major(self) -> bool:
+        """Matrices' numbers go down the columns (glTF's node.matrix, three.js's
+        elements, WebXR's matrix): --matrix-order, else the preset's."""
+        p = self.own_preset()
+        return (self.matrix_order or (p.matrix_order if p is not None else "row")) == "column"
+
+    def angle_signs(self, seq: str) -> FloatArray | None:
+        """Each angle's sign in ``seq``'s order where the preset turns some
+        the other way (FRotator's pitch and roll), or None."""
+        p = self.own_preset()
+        if p is None or not p.angle_signs or seq != p.euler:
+            return None
+        return np.array([-1.0 if c == "-" else 1.0 for c in p.angle_signs])
+
+    def angle_columns(self, seq: str) -> tuple[str, str, str] | None:
+        """The names the preset gives its angles, in written order, when
+        ``--to euler`` names its columns so (Unreal's pitch, yaw, roll)."""
+        p = self.own_preset()
+        return p.angle_names if p is not None and p.names_columns and seq == p.euler else None
 
 
 def vectors_left_alone(header: list[str] | None, passthrough: list[int], conv: Conventions) -> str | None:
@@ -182,12 +173,45 @@ def kind_for_count(n: int, *, rows: bool = False) -> str | None:
     return {4: "quat", 9: "matrix", 16: "matrix"}.get(n)
 
 
-def pose_values(q: FloatArray, translation: FloatArray) -> FloatArray:
-    """Rows of 12 numbers, 3×4 [R|t] row-major, of rotations and translations."""
+#: A 4×4's element names in column-major order (glTF, three.js, WebXR store them so).
+POSE_COLUMN_NAMES = [f"m{i}{j}" for j in (1, 2, 3, 4) for i in (1, 2, 3, 4)]
+#: Where each of n×n numbers written column-major sits when written row-major.
+_TRANSPOSED = {9: np.arange(9).reshape(3, 3).T.reshape(-1), 16: np.arange(16).reshape(4, 4).T.reshape(-1)}
+
+
+def pose_names(conv: Conventions | None = None) -> list[str]:
+    """``--to pose``'s columns: [R|t] row-major, or the whole 4×4 column-major."""
+    return POSE_COLUMN_NAMES if conv is not None and conv.column_major else POSE_NAMES
+
+
+def pose_values(q: FloatArray, translation: FloatArray, conv: Conventions | None = None) -> FloatArray:
+    """Rows of 12 numbers, 3×4 [R|t] row-major, of rotations and translations;
+    16, the 4×4 column-major, where ``conv`` says so (SPEC §18)."""
     out = np.empty((len(q), 12))
     out[:, list(POSE_ROTATION)] = unit_matrix(q).reshape(-1, 9) + 0.0
     out[:, list(POSE_TRANSLATION)] = translation
+    if conv is not None and conv.column_major:
+        whole = np.concatenate([out, np.broadcast_to([0.0, 0.0, 0.0, 1.0], (len(q), 4))], axis=1)
+        return whole[:, _TRANSPOSED[16]]
     return out
+
+
+def row_major(values: FloatArray) -> FloatArray:
+    """Rows of 9 or 16 numbers written column-major, as row-major ones."""
+    return values[:, _TRANSPOSED[values.shape[1]]]
+
+
+def _transposed_hint(values: FloatArray, i: int, conv: Conventions) -> str:
+    """What to say of a 4×4 (its numbers as written) whose last row is not
+    0,0,0,1 but would be in the other layout: it looks transposed, and
+    --matrix-order says how it is."""
+    other = values[i] if conv.column_major else values[i, _TRANSPOSED[16]]
+    if not np.array_equal(other[12:], [0.0, 0.0, 0.0, 1.0]):
+        return ""
+    if conv.column_major:
+        return "; read column-major it looks transposed: --matrix-order row reads it by rows"
+    return ("; its last column is 0,0,0,1, so it looks transposed (column-major, as glTF, three.js and WebXR "
+            "store matrices): --matrix-order column reads it so")
 
 
 def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
@@ -205,8 +229,9 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     unit = "" if conv.degrees else "[rad]"
     if kind == "quat":
         return ["qx", "qy", "qz", "qw"] if conv.scalar_last else ["qw", "qx", "qy", "qz"]
-    if kind == "matrix":
-        return [f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+    if kind == "matrix":  # column-major: each element still named by its row and column
+        return [f"r{i}{j}" for j in (1, 2, 3) for i in (1, 2, 3)] if conv.column_major else \
+            [f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
     if kind == "axis-angle":
         return ["ax", "ay", "az", f"angle{unit}"]
     if kind == "rotvec":
@@ -214,34 +239,45 @@ def columns(kind: str, conv: Conventions, seq: str | None = None) -> list[str]:
     if kind == "euler":
         s = seq or conv.seq
         names = [f"{letter}{n}{unit}" for n, letter in enumerate(s, start=1)]
+        if (named := conv.angle_columns(s)) is not None:
+            return [f"{name}{unit}" for name in named]
         perm = conv.written_perm(s)
         return [names[i] for i in perm] if perm else names
     raise ValueError(f"unknown kind {kind!r}")
 
 
-def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
+def to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None,
+            rows: bool = True) -> tuple[FloatArray, Warnings]:
     """Unit quaternions (N, 4), scalar first, of N rows of ``kind`` numbers
     read in ``conv.inp``'s conventions and re-expressed in the output axes
     (``conv.frame``), with the signs the numbers give (``--long`` slerps by
-    them); output decides canonical signs."""
-    q, warnings = _to_quat(kind, np.asarray(values, dtype=np.float64), conv.inp, seq=seq)
+    them); output decides canonical signs. ``rows``: the numbers are a
+    stream's fields (errors then say how to name other columns)."""
+    q, warnings = _to_quat(kind, np.asarray(values, dtype=np.float64), conv.inp, seq=seq, rows=rows)
     if conv.frame is not None:
         q = conv.frame.unit_rotations(q)
     return q, warnings
 
 
-def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None) -> tuple[FloatArray, Warnings]:
+def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | None = None,
+             rows: bool = True) -> tuple[FloatArray, Warnings]:
     values = np.asarray(values, dtype=np.float64)
     warnings: Warnings = []
     if kind == "identity":
         return identity(len(values)), warnings
+    if kind in ("pose", "matrix") and values.shape[1] in (9, 16) and conv.column_major:
+        written, values = values, row_major(values)
+    else:
+        written = values
     if kind == "pose":  # the rotation of [R|t] (the stream carries t itself)
         if values.shape[1] == 16:
             ok = np.all(values[:, 12:] == np.array([0.0, 0.0, 0.0, 1.0]), axis=1)
             if not ok.all():
                 raise InvalidRotationError.where(
-                    ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}")
-        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False))
+                    ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
+                                   f"{_transposed_hint(written, i, conv)}")
+        return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False, matrix_order="row"),
+                        rows=False)
     if kind == "quat":
         q = from_scalar_last(values) if conv.scalar_last else values
         norms = check_quat(q)
@@ -258,7 +294,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             if not ok.all():
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 matrix needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
-                )
+                                   f"{_transposed_hint(written, i, conv)}")
             moved = np.flatnonzero(np.any(translation != 0, axis=-1))
             warnings += [Note(int(i), f"4×4 matrix: translation {_numbers(translation[i])} ignored",
                               "4×4 rows had their translation ignored") for i in moved]
@@ -280,6 +316,9 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         except InvalidRotationError as exc:
             exc.reasons = [r + " (--orthonormalize projects it to the nearest rotation)" if "RᵀR" in r else r
                            for r in exc.reasons]
+            if rows and values.shape[1] == 9:  # nine fields need not be a matrix (a ROS message's fields by position)
+                exc.reasons = [r + "; if these 9 numbers are no matrix, name the rotation's columns with --columns "
+                                   "(and its kind with --from)" for r in exc.reasons]
             raise
         # A matrix that passes is read as its nearest rotation (SPEC §12: as evo
         # and scipy read KITTI's float32 rows); exact ones are left as they are.
@@ -301,6 +340,8 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         perm = conv.written_perm(seq)  # conv is the reading side here
         if perm:
             values = values[:, np.argsort(perm)]
+        if (signs := conv.angle_signs(seq)) is not None:
+            values = values * signs
         return quat_from_euler(values, seq=seq, degrees=conv.degrees, canonical=False), warnings
     raise ValueError(f"unknown kind {kind!r}")
 
@@ -354,7 +395,8 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
         return to_scalar_last(out) if conv.scalar_last else out
     if kind == "matrix":
         m = unit_matrix(q)
-        return (np.swapaxes(m, -1, -2) if conv.passive else m).reshape(-1, 9) + 0.0
+        out = (np.swapaxes(m, -1, -2) if conv.passive else m).reshape(-1, 9) + 0.0
+        return row_major(out) if conv.column_major else out
     if kind == "axis-angle":
         axis, angle = axis_angle_from_quat(q, degrees=conv.degrees)
         return np.concatenate((axis, angle[:, None]), axis=1)
@@ -366,6 +408,8 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
 
 
 def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
+    if (signs := conv.angle_signs(seq)) is not None:
+        angles = angles * signs + 0.0
     if conv.wrap:
         full = 360.0 if conv.degrees else 2.0 * np.pi
         angles = angles.copy()

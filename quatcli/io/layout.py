@@ -8,7 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from ..core import names as _names
-from .columns import find_time_column, group_seq, header_unit, kind_by_count, named_columns, resolve_columns
+from .columns import (decimals_of as _decimals, find_time_column, group_seq, header_unit, is_integer as _integer,
+                      kind_by_count, named_columns, partial_quaternions, preset_time_unit, resolve_columns)
 from .schema import Group, Schema, decide, position_groups, preferred
 from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
@@ -147,8 +148,9 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
     first_rotation = layout.rotation_at = 1 if layout.has_time else 0
     layout.rotation_width = len(layout.value_columns) - first_rotation - len(layout.extras)
     layout.position = positions if positions is not None else layout.position
-    if layout.kind == "pose":
-        layout.translation_at = [first_rotation + i for i in (3, 7, 11)]
+    if layout.kind == "pose":  # a column-major 4×4 has its translation in its last four numbers' first three
+        layout.translation_at = [first_rotation + i for i in ((12, 13, 14) if _column_pose(layout, kwargs["conv"])
+                                                              else (3, 7, 11))]
     elif wants_translation and layout.position is not None and not set(layout.position) & set(layout.value_columns):
         # A pose's position is read (and written back in its place, under its
         # own names) by the commands that move poses: --inverse, --after,
@@ -165,6 +167,10 @@ def make_layout(*args, wants_translation: bool = False, extra: str | None = None
     if note := vectors_left_alone(header, layout.passthrough + layout.extras, kwargs["conv"]):
         layout.warnings.append(note)
     return layout
+
+
+def _column_pose(layout: Layout, conv: Conventions) -> bool:
+    return conv.inp.column_major and layout.rotation_width == 16
 
 
 def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation: bool) -> None:
@@ -317,7 +323,7 @@ def _make_layout(
                               "(a header naming x, y, z, or --columns)")
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
-        schema = _schema(header, first, n, source_kind, time_column, time_unit, None) if header else None
+        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv) if header else None
         groups = schema.groups if schema is not None else []
         if groups:
             chosen, also, notes = _choose(groups, group, header, role)
@@ -331,8 +337,12 @@ def _make_layout(
             if group is not None:
                 raise StreamError(f"--group {group}: the header names no rotation group ({', '.join(header or [])})",
                                   usage=True)
+            for found, missing in partial_quaternions(header, set()) if header else []:
+                raise StreamError(f"the header names {', '.join(found)} but no {missing}: a quaternion needs all "
+                                  "four; name the missing column, or the rotation's columns with --columns", usage=True)
+            said = "".join(f" ({n})" for n in schema.notes) if schema is not None else ""
             if header and position_groups(header, set()):
-                raise StreamError(f"no rotation columns in the header ({', '.join(header)}): x,y,z are a "
+                raise StreamError(f"no rotation columns in the header ({', '.join(header)}){said}: x,y,z are a "
                                   "point's (to turn points, use quatcli rotate ROT), or name the rotation's "
                                   "columns with --columns")
             # Without a header, text in the first row (a label, an ISO time)
@@ -352,10 +362,10 @@ def _make_layout(
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
     if role != "points" and chosen is None:
         if header:
-            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked)
+            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv)
         else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
             schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
-                            time_unit=time_unit, acted=picked, acted_label="(by position)" if not columns else "--columns")
+                            time_unit=time_unit, preset_unit=preset_time_unit(conv), acted=picked, acted_label="(by position)" if not columns else "--columns")
     if role == "keyframes" and not time_col:
         if schema is not None and schema.time is not None and time_column is None:
             time_col = [schema.time]
@@ -395,7 +405,7 @@ def _make_layout(
     layout.extra_roles = [keyframe_roles.get(i, "number") for i in extras]
     layout.extra_forms = [None if _integer(first[i]) else _decimals(first[i]) for i in extras]
     layout.in_sequence_order = kind == "euler" and by_names
-    layout.warnings += notes
+    layout.warnings += notes + (schema.notes if schema is not None and chosen is not None else [])
     layout.schema = schema
     if chosen is not None:
         layout.prefix, layout.suffix = chosen.prefix, chosen.suffix
@@ -404,25 +414,12 @@ def _make_layout(
     return layout
 
 
-def _integer(text: str) -> bool:
-    t = text.strip()
-    return bool(t) and t.lstrip("+-").isdigit()
-
-
-def _decimals(text: str) -> int | None:
-    """The decimals a number is written with (``0.003`` → 3), None with an exponent."""
-    t = text.strip().lower()
-    if "e" in t or "." not in t:
-        return None if "e" in t else 0
-    return len(t.split(".", 1)[1])
-
-
-def _schema(header, first, n, source_kind, time_column, time_unit, acted) -> Schema:
+def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv) -> Schema:
     given = resolve_columns(time_column, header, n, "--time-column") if time_column is not None else None
     if given is not None and len(given) != 1:
         raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
     return decide(header, first, source_kind=source_kind, time_column=given[0] if given else None,
-                  time_unit=time_unit, acted=acted)
+                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv))
 
 
 def _describe(group: Group, names: list[str]) -> str:
