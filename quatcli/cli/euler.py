@@ -4,7 +4,7 @@ import click
 import numpy as np
 
 from ..core.euler import SEQUENCES
-from ..io.kinds import euler_with_notes, input_gimbal_notes
+from ..io.gimbal import euler_with_notes, input_gimbal_notes
 from ..io.literal import parse_rotation
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option

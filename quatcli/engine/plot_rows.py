@@ -14,6 +14,7 @@ import numpy as np
 from ..core.quaternion import FloatArray, angle, unit_distance
 from ..core.series import MinMaxBins, segment_rates
 from ..io import kinds
+from ..io.gimbal import euler_with_notes
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
 from .runtime import DataError, Hemisphere
@@ -60,7 +61,7 @@ class Rows:
                 cols.append(q)
                 notes += more
                 if euler_notes:
-                    notes += kinds.euler_with_notes(q, settings.conv)[1]
+                    notes += euler_with_notes(q, settings.conv)[1]
             if stream.wants_translation:
                 cols.append(translation_of(layout, values, settings.conv))
             return [Block("rows", [], np.hstack(cols))], notes

@@ -13,6 +13,7 @@ import click
 import numpy as np
 
 from ..io import kinds
+from ..io.gimbal import euler_with_notes
 from ..io import arguments
 from ..io.arguments import argument_label
 from ..io.literal import KINDS, LiteralError, UnknownKindError, parse_numbers, parse_rotation
@@ -322,7 +323,7 @@ def representation_blocks(q: FloatArray, targets: Sequence[str], conv: kinds.Con
             values = hemisphere(q)
             values = to_scalar_last(values) if conv.scalar_last else values
         elif kind == "euler":
-            values, notes = kinds.euler_with_notes(q, conv)
+            values, notes = euler_with_notes(q, conv)
         else:
             values = kinds.from_quat(kind, q, conv)
         order = conv.written_perm(conv.seq) if kind == "euler" else None

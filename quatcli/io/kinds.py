@@ -14,8 +14,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..core.axisangle import axis_angle_from_quat, quat_from_axis_angle, quat_from_rotvec, rotvec_from_quat
-from ..core.euler import (check_seq, euler_from_quat, gimbal_margin, is_proper, lock_combination, lock_sign,
-                          quat_from_euler)
+from ..core.euler import check_seq, euler_from_quat, quat_from_euler
 from ..core.matrix import (
     REPAIR_WARNING,
     check_matrix,
@@ -403,11 +402,11 @@ def from_quat(kind: str, q: FloatArray, conv: Conventions, *, seq: str | None = 
     if kind == "rotvec":
         return rotvec_from_quat(q, degrees=conv.degrees)
     if kind == "euler":
-        return _in_written_order(euler_from_quat(q, seq=seq or conv.seq, degrees=conv.degrees), seq or conv.seq, conv)
+        return in_written_order(euler_from_quat(q, seq=seq or conv.seq, degrees=conv.degrees), seq or conv.seq, conv)
     raise ValueError(f"unknown kind {kind!r}")
 
 
-def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
+def in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatArray:
     if (signs := conv.angle_signs(seq)) is not None:
         angles = angles * signs + 0.0
     if conv.wrap:
@@ -419,64 +418,6 @@ def _in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatA
                 angles[:, i] = np.where(angles[:, i] < 0, angles[:, i] + full, angles[:, i]) + 0.0
     perm = conv.written_perm(seq)
     return angles[:, perm] if perm else angles
-
-
-def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -> tuple[FloatArray, Warnings]:
-    """Euler angles of unit quaternions in ``seq`` (default the output's),
-    and the gimbal-lock warnings that writing them deserves."""
-    seq = seq or conv.seq
-    angles, degenerate = euler_from_quat(q, seq=seq, degrees=conv.degrees, return_degenerate=True)
-    return _in_written_order(angles, seq, conv), gimbal_notes(angles, seq, conv, degenerate)
-
-
-def input_gimbal_notes(values: FloatArray, seq: str, conv: Conventions) -> Warnings:
-    """Gimbal-lock warnings about Euler angles as they were read: in the
-    input's unit, and in sequence order whatever order they were written in."""
-    reading = conv.inp
-    perm = reading.written_perm(seq)
-    angles = np.asarray(values, dtype=np.float64)
-    return gimbal_notes(angles[:, np.argsort(perm)] if perm else angles, seq, reading, what="input ")
-
-
-def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=None, what: str = "") -> Warnings:
-    """A warning for each row of Euler angles (N, 3) within ``conv.gimbal_tol``
-    degrees of gimbal lock, or where the decomposition was degenerate, in
-    the angles' own unit."""
-    tol = conv.gimbal_tol if conv.degrees else np.radians(conv.gimbal_tol)
-    margin = gimbal_margin(angles, seq=seq, degrees=conv.degrees)
-    near = margin <= tol
-    if degenerate is not None:
-        near |= degenerate
-    unit = "°" if conv.degrees else " rad"
-    if conv.degrees:
-        lock = "0° or 180°" if is_proper(seq) else "±90°"
-    else:
-        lock = "0 or π" if is_proper(seq) else "±π/2"
-    signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
-    notes = []
-    for i in np.flatnonzero(near):
-        middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
-        survivor = lock_combination(seq, int(signs[i]))
-        at = _lock_name(seq, float(angles[i, 1]), conv.degrees)
-        message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
-                   f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
-        if degenerate is not None and degenerate[i]:
-            message += f"; at lock ({at}) only {survivor} is defined, so the third angle is set to 0"
-        else:
-            message += f"; at {at} only {survivor} would be defined"
-        notes.append(Note(int(i), message, f"rows were {what}near gimbal lock ({seq})", -float(margin[i]),
-                          f"middle angle {middle}"))
-    return notes
-
-
-def _lock_name(seq: str, middle: float, degrees: bool) -> str:
-    """The lock nearest a middle angle, as a teacher writes it (+90°, −π/2, 180°)."""
-    quarter = np.radians(middle) / (np.pi / 2) if degrees else middle / (np.pi / 2)
-    step = 2 * round(quarter / 2) if is_proper(seq) else 2 * round((quarter - 1) / 2) + 1
-    step = (step + 1) % 4 - 1  # a quarter-turn count in [−1, 2]
-    if degrees:
-        return {-1: "−90°", 0: "0°", 1: "+90°", 2: "180°"}[step]
-    return {-1: "−π/2", 0: "0", 1: "+π/2", 2: "π"}[step]
 
 
 def _numbers(values: FloatArray) -> str:
