@@ -148,17 +148,63 @@ def evo_associate(ref, est, max_diff, offset):
     return (i_short, i_long) if second_longer else (i_long, i_short)
 
 
-stamp_lists = st.lists(st.integers(0, 40).map(lambda k: k * 0.25), min_size=0, max_size=25)
+def nearest_rule(short, long, max_diff):
+    """SPEC §16's rule, stamp by stamp: the nearest; at an exact tie the
+    later; among equal stamps the last (in the file) at or before the time,
+    the first after it."""
+    got_short, got_long = [], []
+    for i, s in enumerate(short):
+        before = [k for k, v in enumerate(long) if v <= s]
+        after = [k for k, v in enumerate(long) if v > s]
+        gap_b = s - max(long[k] for k in before) if before else None
+        gap_a = min(long[k] for k in after) - s if after else None
+        if gap_a is not None and (gap_b is None or gap_a <= gap_b):
+            gap, pick = gap_a, min(k for k in after if long[k] - s == gap_a)
+        elif gap_b is not None:
+            gap, pick = gap_b, max(k for k in before if s - long[k] == gap_b)
+        else:
+            continue
+        if gap <= max_diff:
+            got_short.append(i)
+            got_long.append(pick)
+    return got_short, got_long
+
+
+def rule_associate(ref, est, max_diff, offset):
+    est = [e + offset for e in est]
+    if len(est) > len(ref):
+        return nearest_rule(ref, est, max_diff)
+    i_est, i_ref = nearest_rule(est, ref, max_diff)
+    return i_ref, i_est
+
+
+stamp_lists = st.lists(st.integers(0, 40), min_size=0, max_size=25)
 
 
 @settings(max_examples=300, deadline=None)
-@given(stamp_lists, stamp_lists, st.sampled_from([0.0, 0.1, 0.25, 0.3]), st.sampled_from([0.0, 0.25, -0.5]),
-       st.booleans(), st.booleans())
-def test_association_is_evos_pair_for_pair(ref, est, max_diff, offset, sort_ref, sort_est):
-    # Ties, repeated stamps, stamps out of order, empty files: all paired as evo pairs them.
+@given(stamp_lists, stamp_lists, st.sampled_from([0, 1, 2, 3]), st.sampled_from([0, 1, -2]), st.booleans(),
+       st.booleans())
+def test_association_takes_the_nearer_and_the_later_at_a_tie(ref, est, max_diff, offset, sort_ref, sort_est):
+    # Integer stamps: ties, repeated stamps, stamps out of order, empty files.
     ref, est = (sorted(ref) if sort_ref else ref), (sorted(est) if sort_est else est)
-    got = pairs.associate(np.array(ref), np.array(est), max_diff, offset)
-    want = evo_associate(np.array(ref), np.array(est), max_diff, offset)
+    got = pairs.associate(np.array(ref, dtype=np.int64), np.array(est, dtype=np.int64), max_diff, offset)
+    want = rule_associate(ref, est, max_diff, offset)
+    assert got[0].tolist() == list(want[0]) and got[1].tolist() == list(want[1])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(0, 10**6), unique=True, max_size=30), st.lists(st.integers(0, 10**6), unique=True,
+                                                                               max_size=30),
+       st.integers(0, 10**5), st.booleans())
+def test_association_is_evos_where_no_two_stamps_are_as_near(ref, est, max_diff, sort):
+    # Without ties evo's float search (exact on these small integers) and the exact one agree.
+    from hypothesis import assume
+
+    ref, est = (sorted(ref), sorted(est)) if sort else (ref, est)
+    short, long = (ref, est) if len(est) > len(ref) else (est, ref)
+    assume(all(len({abs(v - s) for v in long}) == len(long) for s in short))
+    got = pairs.associate(np.array(ref, dtype=np.int64), np.array(est, dtype=np.int64), max_diff)
+    want = evo_associate(np.array(ref, dtype=float), np.array(est, dtype=float), max_diff, 0.0)
     assert got[0].tolist() == list(want[0]) and got[1].tolist() == list(want[1])
 
 

@@ -13,6 +13,9 @@ from ..io.literal import INPUT_KINDS
 from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
 from ..engine.keyframe_columns import parse_duration
+from ..core.pose_errors import POSITIONAL, RELATIONS
+from ..io.rows import TextSlots
+from ..engine.association import stamps_of
 from ..engine.evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
 from .options import IN_FORMATS, ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
 from ..engine.runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
@@ -39,11 +42,29 @@ Examples:
               help="Kind of FILE's bare numbers (as --from).")
 @click.option("--against-in-format", type=click.Choice(IN_FORMATS),
               help="Read FILE as this format whatever its header (as --in-format).")
-@click.option("--time-offset", type=float, default=0.0, metavar="S",
-              help="With --match-time: seconds added to the rows' times before they are matched (evo's --t_offset).")
-@click.option("--delta", type=click.IntRange(min=1), metavar="N",
-              help="The relative error instead (evo_rpe --delta N --delta_unit f): the angle of "
-                   "(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j) over pairs N rows apart: (0,N), (N,2N), …")
+@click.option("--time-offset", metavar="S",
+              help="With --match-time: seconds added to the rows' times before they are matched (evo's --t_offset), "
+                   "exactly as written.")
+@click.option("--pose-relation", "relations", metavar="R,…", default="angle", show_default=True,
+              help="What is measured, comma-separated, a column each (evo's --pose_relation): angle (angle_deg), "
+                   "trans (trans_part: ‖t(A⁻¹B)‖), full (‖A⁻¹B − I‖), rot (rot_part: ‖R(A⁻¹B) − I‖), point "
+                   "(point_distance). All but angle and rot need positions.")
+@click.option("--align", is_flag=True, help="Move the rows' poses onto FILE's first by the SE(3) that best fits their "
+                                            "positions (Umeyama, evo's -a); printed on stderr.")
+@click.option("--correct-scale", is_flag=True,
+              help="With --align: Sim(3), the scale too (evo's -as); alone: the scale only (evo's -s).")
+@click.option("--align-origin", is_flag=True, help="Move the rows so their first pose is FILE's first (evo's "
+                                                   "--align_origin).")
+@click.option("--n-to-align", type=click.IntRange(min=1), metavar="N",
+              help="Estimate the alignment from the first N pairs only (evo's --n_to_align).")
+@click.option("--delta", metavar="N",
+              help="The relative error instead (evo_rpe --delta N): each relation of E = (A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j) "
+                   "over pairs N rows apart: (0,N), (N,2N), …; or N metres along the path with --delta-unit m.")
+@click.option("--delta-unit", type=click.Choice(["f", "m"]), default="f", show_default=True,
+              help="--delta in frames, or metres along the path (the rows' own, or FILE's with "
+                   "--pairs-from-reference), as evo's --delta_unit.")
+@click.option("--pairs-from-reference", is_flag=True,
+              help="With --delta-unit m: the pairs from FILE's path (evo's --pairs_from_reference).")
 @click.option("--delta-time", metavar="T",
               help="As --delta, over pairs T apart in time (seconds, or 20ms): j is the first row at or after "
                    "t_i + T of the reference's times.")
@@ -55,7 +76,8 @@ Examples:
                    "in these representations.")
 @stream_options
 @shared_options
-def distance(rotations, against, match_time, against_columns, against_from, against_in_format, time_offset, delta,
+def distance(rotations, against, match_time, against_columns, against_from, against_in_format, time_offset,
+             relations, align, correct_scale, align_origin, n_to_align, delta, delta_unit, pairs_from_reference,
              delta_time, all_pairs, summary, targets, stream, settings):
     """The angle between rotations, in degrees (--radians).
 
@@ -68,16 +90,21 @@ def distance(rotations, against, match_time, against_columns, against_from, agai
     """
     reporter = Reporter(settings)
     targets = tuple(targets or ())
-    pairing = Pairing(match_time, time_offset, delta, delta_time, all_pairs)
+    pairing = pose_pairing(match_time, time_offset, relations, align, correct_scale, align_origin, n_to_align, delta,
+                           delta_unit, pairs_from_reference, delta_time, all_pairs)
     reading = Reading(against_columns, against_from, against_in_format)
     if against is None:
         given = [name for name, value in (("--match-time", match_time), ("--delta", delta),
                                           ("--delta-time", delta_time), ("--against-columns", against_columns),
                                           ("--against-from", against_from),
-                                          ("--against-in-format", against_in_format)) if value is not None]
+                                          ("--against-in-format", against_in_format))
+                 if value is not None]
+        given += [name for name, value in (("--align", align), ("--correct-scale", correct_scale),
+                                           ("--align-origin", align_origin), ("--n-to-align", n_to_align))
+                  if value]
         if given:
             raise click.UsageError(f"{given[0]} is about rows against --against FILE's: give --against")
-    if time_offset and match_time is None:
+    if pairing.offset and match_time is None:
         raise click.UsageError("--time-offset moves the rows' times for --match-time: give --match-time")
     for option, text in (("--match-time", match_time), ("--delta-time", delta_time)):
         if text is not None:  # checked before any file is read
@@ -87,6 +114,8 @@ def distance(rotations, against, match_time, against_columns, against_from, agai
     if all_pairs and delta is None and delta_time is None:
         raise click.UsageError("--all-pairs chooses the pairs of --delta or --delta-time: give one")
     literals = [r for r in rotations if r != "-"]
+    if pairing.relations != ("angle",) and against is None:
+        raise click.UsageError("--pose-relation measures rows against --against FILE's poses: give --against")
     if against is None and len(literals) == 2 and not wants_stream(literals, StreamOptions()):
         q = read_rotations(literals, settings, reporter)
         angles = _angles(q[:1], q[1:], settings)
@@ -168,35 +197,102 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         accounting.finish()
 
 
+def pose_pairing(match_time, time_offset, relations, align, correct_scale, align_origin, n_to_align, delta,
+                 delta_unit, pairs_from_reference, delta_time, all_pairs) -> Pairing:
+    """The options of pairing and measuring, checked as usage."""
+    from decimal import Decimal, InvalidOperation
+
+    names = tuple(r.strip().lower() for r in relations.split(","))
+    unknown = [r for r in names if r not in RELATIONS]
+    if unknown or len(set(names)) != len(names):
+        raise click.BadParameter(f"expected relations among {', '.join(RELATIONS)}, each once, comma-separated, "
+                                 f"found {relations!r}", param_hint="--pose-relation")
+    if align and align_origin:
+        raise click.UsageError("--align and --align-origin move the rows two ways: give one (as evo)")
+    if n_to_align is not None and not (align or correct_scale):
+        raise click.UsageError("--n-to-align N chooses the pairs --align or --correct-scale fits: give one")
+    offset = 0.0
+    if time_offset is not None:
+        try:
+            offset = float(Decimal(time_offset))
+        except InvalidOperation:
+            raise click.BadParameter(f"expected seconds, found {time_offset!r}", param_hint="--time-offset") from None
+    frames = metres = None
+    if delta is not None:
+        try:
+            value = float(delta)
+        except ValueError:
+            value = float("nan")
+        if delta_unit == "f" and not (value >= 1 and value.is_integer()):
+            raise click.BadParameter(f"expected a whole number of frames from 1, found {delta!r}",
+                                     param_hint="--delta")
+        if delta_unit == "m" and not (value > 0 and np.isfinite(value)):
+            raise click.BadParameter(f"expected metres above 0, found {delta!r}", param_hint="--delta")
+        frames, metres = (int(value), None) if delta_unit == "f" else (None, value)
+    elif delta_unit != "f" or pairs_from_reference:
+        raise click.UsageError("--delta-unit and --pairs-from-reference choose the pairs of --delta N: give it")
+    return Pairing(match_time, offset, frames, delta_time, all_pairs, names, metres, pairs_from_reference, align,
+                   correct_scale, align_origin, n_to_align, time_offset)
+
+
+def _names(settings, relations) -> list[str]:
+    """The error columns: one a relation, the angle with its unit."""
+    return [_angle_name(settings) if r == "angle" else r for r in relations]
+
+
 def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairing: Pairing, reading: Reading) -> None:
     """Rows read whole, then paired with FILE's as evo pairs them (by time,
-    or by position), and measured: the angle of each pair, or with a delta
-    the relative error. Each written row is the input row of the pair (the
-    row ending the interval, with a delta), its columns passed through."""
+    or by position), aligned if asked, and measured: each relation of each
+    pair, or with a delta of each interval. Each written row is the input
+    row of the pair (the row ending the interval, with a delta), its
+    columns passed through."""
     from ..io.schema import TIME_UNITS
-    from ..engine.streaming import evaluated, open_sources, quats_of
+    from ..engine.streaming import evaluated, open_sources, quats_of, translation_anchor, translation_of
 
     conv = settings.conv
     stream.extra_time = pairing.timed
-    ref = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column, reading=reading)
-    own = [_angle_name(settings), *representation_names(targets, conv)]
+    stream.wants_translation = pairing.positions
+    needs = "--align" if pairing.aligned else "--delta-unit m" if pairing.metres else "--pose-relation " + \
+        ",".join(r for r in pairing.relations if r in POSITIONAL)
+    ref = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column, reading=reading,
+                    positions=needs if pairing.positions else False)
+    columns = _names(settings, pairing.relations)
+    own = [*columns, *representation_names(targets, conv)]
+    time_name: list[str] = []
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
         if pairing.timed:
             seconds = values[:, layout.rotation_width] * TIME_UNITS[layout.time_unit]
+            names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
+            time_name[:] = [names[layout.value_columns[-1]]]
         else:
             seconds = np.zeros(len(q))
-        # The angle's place, and the rotation and time the pairing needs (not written).
-        return [Block("angle", [own[0]], np.zeros((len(q), 1))), Block("pair-quat", [], q),
-                Block("pair-time", [], seconds[:, None])], notes
+        # The errors' place, and the rotation, time and position the pairing needs (not written).
+        anchor = min(layout.rotation_columns) if pairing.positions and layout.translation_names else None
+        blocks = [Block("errors", columns, np.zeros((len(q), len(columns))), anchor=anchor), Block("pair-quat", [], q),
+                  Block("pair-time", [], seconds[:, None])]
+        if pairing.positions:
+            blocks.append(Block("pair-position", [], translation_of(layout, values, conv)))
+            if layout.translation_names:  # named positions read, not passed through: written back in their place
+                blocks.append(Block("translation", layout.translation_names, values[:, layout.translation_at],
+                                    anchor=translation_anchor(layout)))
+        return blocks, notes
+
+    def names_for(layout):
+        if pairing.positions and layout.translation_names:
+            return [(translation_anchor(layout), layout.translation_names), (min(layout.rotation_columns), own)]
+        return own
 
     results, failed, accounting, unit = [], None, None, None
-    with closing(open_sources(settings, reporter, stream, "rotation", lambda layout: own,
+    with closing(open_sources(settings, reporter, stream, "rotation", names_for,
                               writes_rows=not summary)) as sources:
         writer = None
         for reader, layout, writer, accounting in sources:
             unit = unit or layout.time_unit  # the unit --match-time's bare number is in: the first file's
+            if pairing.positions and layout.translation_at is None:
+                raise DataError(f"the rows carry no position (a TUM, EuRoC or KITTI row, tx,ty,tz columns), which "
+                                f"{needs} needs")
             for result in evaluated(reader, layout, accounting, step, settings):
                 results.append(result)
                 if result.bad and accounting.on_error == "fail":
@@ -207,47 +303,90 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
                 break
         if accounting is None:
             return
-        blocks = joined(results)
-        kinds_at = {b.kind: i for i, b in enumerate(blocks)}
-        rows = Rows(blocks, blocks[kinds_at["pair-quat"]].values if blocks else np.zeros((0, 4)),
-                    blocks[kinds_at["pair-time"]].values[:, 0] if blocks else np.zeros(0),
-                    np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64),
-                    unit or "s")
+        rows = _rows(results, unit or "s", time_name)
         found = evaluate(rows, ref, pairing, relative=bool(targets))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
-        angles = np.rad2deg(found.angles) if conv.degrees else found.angles
+        if found.alignment is not None:
+            reporter.notice(alignment_text(found.alignment, found.aligned_on, pairing))
+        errors = np.column_stack([_in_unit(found.errors[r], r, settings) for r in pairing.relations]) \
+            if len(found.rows) else np.zeros((0, len(columns)))
         if summary:
-            emit(_summary_blocks(angles, rows.lines[found.rows], settings), replace(settings, header=True))
-        elif blocks:
-            rel, notes = representation_blocks(found.relative, targets, conv) if targets else ([], [])
-            for note in notes:
-                reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
-            # Written a block of rows at a time: formatting a million rows at once
-            # held several times their text in memory.
-            for start in range(0, len(found.rows), CHUNK_ROWS):
-                part = slice(start, start + CHUNK_ROWS)
-                out = []
-                for block in taken(blocks, found.rows[part]):
-                    if block.kind == "angle":
-                        out += [replace(block, values=angles[part, None]),
-                                *(replace(r, values=r.values[part]) for r in rel)]
-                    elif not block.kind.startswith("pair-"):
-                        out.append(block)
-                writer.write(out)
+            emit(_summary_blocks(errors, rows.lines[found.rows], settings, columns), replace(settings, header=True))
+        elif rows.blocks:
+            _write_pairs(writer, rows, found, errors, targets, conv, reporter, accounting)
     if failed is not None:
         accounting.report_bad(failed)
     accounting.finish()
 
 
-def _summary_blocks(angles: np.ndarray, lines: np.ndarray, settings) -> list[Block]:
-    """n, mean, rms, median, p95, min, max and std of the angles (std as
-    evo's: the population's), and the line of the max."""
-    unit = "" if settings.conv.degrees else "[rad]"
+def _rows(results, unit: str, time_name: list[str]) -> Rows:
+    """The rows read, joined, with what the pairing needs."""
+    blocks = joined(results)
+    by_kind = {b.kind: b.values for b in blocks}
+    lines = np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64)
+    q = by_kind.get("pair-quat", np.zeros((0, 4)))
+    seconds = by_kind["pair-time"][:, 0] if blocks else np.zeros(0)
+    stamps = None
+    if time_name:
+        block = next(b for b in blocks if b.kind == "text" and time_name[0] in b.names)
+        j = block.names.index(time_name[0])
+        cells = block.values.select(j, j + 1) if isinstance(block.values, TextSlots) else \
+            [row[j:j + 1] for row in block.values]
+        stamps = stamps_of(cells, unit, seconds)
+    elif not blocks:
+        stamps = stamps_of([], unit, seconds)
+    return Rows(blocks, q, seconds, lines, unit, by_kind.get("pair-position", np.zeros((0, 3))), stamps)
+
+
+def _in_unit(values: np.ndarray, relation: str, settings) -> np.ndarray:
+    return np.rad2deg(values) if relation == "angle" and settings.conv.degrees else values
+
+
+def alignment_text(found, pairs_used: int, pairing: Pairing) -> str:
+    """The alignment found, as evo prints it: the scale, the rotation (a
+    quaternion w, x, y, z) and the translation."""
+    kind = ("Sim(3) Umeyama" if pairing.correct_scale else "SE(3) Umeyama") if pairing.align else \
+        "scale" + (" and origin" if pairing.align_origin else "") if pairing.correct_scale else "origin"
+    q, t = found.rotation, found.translation
+    return (f"alignment ({kind}, from {pairs_used:,} pair{'s' if pairs_used != 1 else ''}): s {found.scale!r}, "
+            f"q (w,x,y,z) {', '.join(repr(float(v)) for v in q)}, t {', '.join(repr(float(v)) for v in t)}")
+
+
+def _write_pairs(writer, rows: Rows, found, errors, targets, conv, reporter, accounting) -> None:
+    rel, notes = representation_blocks(found.relative, targets, conv) if targets else ([], [])
+    for note in notes:
+        reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
+    # Written a block of rows at a time: formatting a million rows at once
+    # held several times their text in memory.
+    for start in range(0, len(found.rows), CHUNK_ROWS):
+        part = slice(start, start + CHUNK_ROWS)
+        out = []
+        for block in taken(rows.blocks, found.rows[part]):
+            if block.kind == "errors":
+                out += [replace(block, values=errors[part]), *(replace(r, values=r.values[part]) for r in rel)]
+            elif not block.kind.startswith("pair-"):
+                out.append(block)
+        writer.write(out)
+
+
+def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: list[str] | None = None
+                   ) -> list[Block]:
+    """n, mean, rms, median, p95, min, max and std of the errors (std as
+    evo's: the population's), and the line of the max: one row, or with
+    several relations one row a relation, ``relation`` first."""
+    errors = errors.reshape(len(errors), -1)
+    columns = columns or [_angle_name(settings)]
+    several = len(columns) > 1
+    unit = "" if settings.conv.degrees or several or columns[0] != "angle[rad]" else "[rad]"
     names = ["n", *(f"{n}{unit}" for n in SUMMARY[1:-1])]
-    if len(angles) == 0:  # no rows: no figures, and no NaN written
-        return [Block("text", [*names, "max_line"], [["0"] + [""] * (len(names) - 1) + [""]])]
-    worst = int(np.argmax(angles))
-    values = [float(len(angles)), float(np.mean(angles)), float(np.sqrt(np.mean(angles ** 2))),
-              float(np.median(angles)), float(np.percentile(angles, 95)), float(np.min(angles)), float(angles[worst]),
-              float(np.std(angles))]
-    return [Block("summary", names, np.array([values])), Block("text", ["max_line"], [[str(int(lines[worst]))]])]
+    if len(errors) == 0:  # no rows: no figures, and no NaN written
+        text = [[name, "0"] + [""] * (len(names) - 1) + [""] for name in columns] if several else \
+            [["0"] + [""] * (len(names) - 1) + [""]]
+        return [Block("text", (["relation"] if several else []) + [*names, "max_line"], text)]
+    worst = np.argmax(errors, axis=0)
+    values = np.column_stack([np.full(errors.shape[1], float(len(errors))), np.mean(errors, axis=0),
+                              np.sqrt(np.mean(errors ** 2, axis=0)), np.median(errors, axis=0),
+                              np.percentile(errors, 95, axis=0), np.min(errors, axis=0),
+                              errors[worst, np.arange(errors.shape[1])], np.std(errors, axis=0)])
+    blocks = [Block("summary", names, values), Block("text", ["max_line"], [[str(int(lines[w]))] for w in worst])]
+    return [Block("text", ["relation"], [[c] for c in columns]), *blocks] if several else blocks

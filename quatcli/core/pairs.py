@@ -1,10 +1,11 @@
 """Pairs of two trajectories' rows, and the errors between them, as evo
 computes them (SPEC §12, evo 1.38): its association of stamps
-(``evo.core.sync.associate_trajectories``), its pairs of frames for the
+(``evo.core.sync.associate_trajectories``, on exact integer stamps), its pairs of frames for the
 relative error (``evo.core.filters.filter_pairs_by_index``) and its angle of
 ``(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j)`` (``evo.core.metrics.RPE``).
 
-Stamps are floats in one unit (seconds, as evo's); quaternions are unit
+Stamps to associate are int64 counts of one unit (exact, never a float of
+seconds since 1970); other stamps floats in seconds; quaternions are unit
 (w, x, y, z), unchecked.
 """
 
@@ -49,45 +50,49 @@ def nearest_in_time(stamps: FloatArray, targets: FloatArray) -> tuple[IndexArray
     return candidates[pick, columns], distances[pick, columns]
 
 
-def associate(reference: FloatArray, estimate: FloatArray, max_diff: float,
-              offset: float = 0.0) -> tuple[IndexArray, IndexArray]:
+def associate(reference: IndexArray, estimate: IndexArray, max_diff: int,
+              offset: int = 0) -> tuple[IndexArray, IndexArray]:
     """The rows of two trajectories paired by time, as evo's
-    ``associate_trajectories(reference, estimate, max_diff=…, offset_2=…)``:
-    each row of the one with fewer rows (the estimate when they are as
-    long) with the row of the other nearest in time, kept if within
-    ``max_diff``; ``offset`` is added to the estimate's stamps. Returns the
-    reference's and the estimate's indices, in the shorter one's order (a
-    row of the longer may come twice)."""
-    reference = np.asarray(reference, dtype=np.float64)
-    estimate = np.asarray(estimate, dtype=np.float64)
+    ``associate_trajectories(reference, estimate, max_diff=…, offset_2=…)``
+    pairs them, on exact integer stamps (int64 counts of one unit, SPEC
+    §16): each row of the one with fewer rows (the estimate when they are
+    as long) with the row of the other nearest in time, kept if at most
+    ``max_diff`` away; ``offset`` is added to the estimate's stamps. On an
+    exact tie the later row is taken; among equal stamps, the last of those
+    at or before the time, the first of those after it (evo's binary search
+    takes the same ones). Returns the reference's and the estimate's
+    indices, in the shorter one's order (a row of the longer may come twice).
+
+    >>> associate(np.array([0, 10, 20]), np.array([5, 14]), 5)
+    (array([1, 1]), array([0, 1]))
+    """
+    reference = np.asarray(reference, dtype=np.int64)
+    estimate = np.asarray(estimate, dtype=np.int64) + np.int64(offset)
     if len(estimate) > len(reference):
-        # evo adds the offset to the longer one's stamps: +offset to the estimate's.
-        short, long = _matching_time_indices(reference, estimate + offset, max_diff)
+        short, long = _nearest_ticks(reference, estimate, max_diff)
         return short, long
-    short, long = _matching_time_indices(estimate, reference - offset, max_diff)
+    short, long = _nearest_ticks(estimate, reference, max_diff)
     return long, short
 
 
-def _matching_time_indices(short: FloatArray, long: FloatArray, max_diff: float) -> tuple[IndexArray, IndexArray]:
-    """evo's ``matching_time_indices``, vectorised, with its very
-    comparisons (so a stamp on the edge of ``max_diff`` goes as it goes in
-    evo): on ascending stamps its binary search, else its argmin."""
+def _nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[IndexArray, IndexArray]:
+    """(indices into ``short`` that have a partner, their partners in
+    ``long``): the nearest stamp, the later at a tie, within ``max_diff``;
+    in O((N + M) log M), on stamps in any order."""
     n = len(long)
     if n == 0 or len(short) == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    if not np.all(np.diff(long) >= 0):
-        index, distance = nearest_in_time(long, short)
-        keep = distance <= max_diff
-        return np.flatnonzero(keep), index[keep]
-    after = np.minimum(np.searchsorted(long, short, side="right"), n - 1)
-    upper = long[after] - short  # negative past the last stamp: the last is then taken
-    lower = np.where(after > 0, short - long[np.maximum(after - 1, 0)], np.inf)
-    in_range = (short >= long[0] - max_diff) & (short <= long[-1] + max_diff)
-    take_upper = (upper <= max_diff) & (upper < lower)
-    take_lower = ~take_upper & (lower <= max_diff) & (lower <= upper)
-    keep = in_range & (take_upper | take_lower)
-    best = np.where(take_upper, after, after - 1)
-    return np.flatnonzero(keep), best[keep].astype(np.int64)
+    ascending = bool(np.all(long[1:] >= long[:-1]))
+    order = np.arange(n) if ascending else np.argsort(long, kind="stable")
+    ordered = long[order]
+    after = np.searchsorted(ordered, short, side="right")  # the first stamp past it
+    far = np.iinfo(np.int64).max
+    before_gap = np.where(after > 0, short - ordered[np.maximum(after - 1, 0)], far)
+    after_gap = np.where(after < n, ordered[np.minimum(after, n - 1)] - short, far)
+    later = after_gap <= before_gap
+    best = np.where(later, after, after - 1)
+    keep = np.minimum(before_gap, after_gap) <= max_diff
+    return np.flatnonzero(keep), order[best[keep]].astype(np.int64)
 
 
 def frame_pairs(n: int, delta: int, *, all_pairs: bool = False) -> tuple[IndexArray, IndexArray]:

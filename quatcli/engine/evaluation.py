@@ -11,14 +11,17 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..core import pairs
-from ..core.quaternion import FloatArray, unit_distance
+from ..core.alignment import DegenerateAlignment, Similarity, origin_alignment, umeyama
+from ..core.pose_errors import POSITIONAL, absolute_errors, path_pairs, relative_errors
+from ..core.quaternion import FloatArray
 from ..io.kinds import Note
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
+from ..io.ticks import Decimals
+from .association import associate_exact, duration_seconds, stamps_of
 from .keyframe_columns import parse_duration, time_text
 from .runtime import DataError, StreamOptions
-
 
 
 @dataclass(frozen=True)
@@ -43,15 +46,41 @@ class Pairing:
     frames: int | None = None
     interval: str | None = None
     all_pairs: bool = False
+    #: The error's relations (SPEC §16), in the order written.
+    relations: tuple[str, ...] = ("angle",)
+    #: --delta N --delta-unit m: metres along the path, not frames.
+    metres: float | None = None
+    pairs_from_reference: bool = False
+    #: --align (SE(3) Umeyama), --correct-scale (Sim(3); alone: the scale
+    #: only), --align-origin, --n-to-align: the estimate moved onto FILE.
+    align: bool = False
+    correct_scale: bool = False
+    align_origin: bool = False
+    n_to_align: int | None = None
+    #: --time-offset as written, added exactly.
+    offset_text: str | None = None
 
     @property
     def timed(self) -> bool:
         return self.tolerance is not None or self.interval is not None
 
     @property
+    def relative(self) -> bool:
+        return self.frames is not None or self.interval is not None or self.metres is not None
+
+    @property
+    def aligned(self) -> bool:
+        return self.align or self.correct_scale or self.align_origin
+
+    @property
+    def positions(self) -> bool:
+        """Whether the rows' and FILE's positions are read."""
+        return bool(POSITIONAL & set(self.relations)) or self.aligned or self.metres is not None
+
+    @property
     def whole(self) -> bool:
         """Whether the rows must be read whole before any is paired."""
-        return self.tolerance is not None or self.frames is not None or self.interval is not None
+        return self.tolerance is not None or self.relative or self.relations != ("angle",) or self.aligned
 
 
 class Reference:
@@ -60,15 +89,20 @@ class Reference:
     bad row in FILE is an error: the reference must be sound."""
 
     def __init__(self, path: str, settings, reporter, *, timed: bool, time_column: str | None,
-                 reading: Reading = Reading()):
-        from .streaming import evaluated, open_sources, quats_of
+                 reading: Reading = Reading(), positions: bool | str = False):
+        from .streaming import evaluated, open_sources, quats_of, translation_of
 
         # FILE is read by its own header: stdin's --from and --in-seq do not reach it (SPEC §12).
         settings = replace(settings, source_kind=reading.source_kind, conv=replace(settings.conv, in_seq=None))
         options = StreamOptions(columns=reading.columns, on_error="fail", extra_time=timed, time_column=time_column,
-                                sources=[path], in_format=reading.in_format)
+                                sources=[path], in_format=reading.in_format, wants_translation=positions)
         self.path = path
         self.unit = "s"
+        self.has_positions = bool(positions)
+        self.needs = positions if isinstance(positions, str) else "the pose relation"
+        #: FILE's positions (with ``positions``) and its stamps as written (``timed``).
+        self.positions: FloatArray | None = None
+        self.stamps: Decimals | None = None
 
         def step(layout, values):
             q, notes = quats_of(layout, values, settings.conv)
@@ -76,8 +110,12 @@ class Reference:
                 seconds = values[:, -1:] * TIME_UNITS[layout.time_unit]
             else:
                 seconds = np.zeros((len(q), 1))
-            return [Block("quat", [], q), Block("time", [], seconds)], notes
+            blocks = [Block("quat", [], q), Block("time", [], seconds)]
+            if positions:
+                blocks.append(Block("position", [], translation_of(layout, values, settings.conv)))
+            return blocks, notes
 
+        self._timed = timed
         self._sources = closing(open_sources(settings, reporter, options, "rotation", lambda _: [], writes_rows=False))
         self._iter = self._read(evaluated, step, settings)
         self._buffer = (np.zeros(0, dtype=np.int64), np.zeros((0, 4)))
@@ -89,15 +127,21 @@ class Reference:
         with self._sources as sources:
             for reader, layout, _, accounting in sources:
                 self.unit = layout.time_unit
-                # Only FILE's rotations and times are used: its other columns are not even cut out.
-                layout = replace(layout, passthrough=[], trailer=False, exact=[])
+                if self.has_positions and layout.translation_at is None:
+                    raise DataError(f"--against {self.path}: its rows carry no position (a TUM, EuRoC or KITTI row, "
+                                    f"tx,ty,tz columns), which {self.needs} needs")
+                # Only FILE's rotations, positions and times are used: its other columns are not
+                # even cut out, but for the time's text (exact stamps, SPEC §16).
+                kept = [layout.value_columns[-1]] if self._timed else []
+                layout = replace(layout, passthrough=kept, trailer=False, exact=[])
                 for result in evaluated(reader, layout, accounting, step, settings, on_error="fail", helper=True):
                     if result.bad:
                         line, message = result.bad[0]
                         raise DataError(f"{self.path}: line {line}: {message} (--against needs every row sound)")
                     if result.rows:
                         by_kind = {b.kind: b.values for b in result.blocks}
-                        yield result.lines, by_kind["quat"], by_kind["time"][:, 0]
+                        yield (result.lines, by_kind["quat"], by_kind["time"][:, 0], by_kind.get("position"),
+                               by_kind.get("text"))
 
     def whole(self) -> tuple[np.ndarray, FloatArray, FloatArray]:
         """(lines, quaternions, seconds) of every row, in file order."""
@@ -106,6 +150,11 @@ class Reference:
             self._whole = (np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, dtype=np.int64),
                            np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, 4)),
                            np.concatenate([p[2] for p in parts]) if parts else np.zeros(0))
+            if self.has_positions:
+                self.positions = np.concatenate([p[3] for p in parts]) if parts else np.zeros((0, 3))
+            if self._timed:
+                cells = joined_text([p[4] for p in parts])
+                self.stamps = stamps_of(cells, self.unit, self._whole[2])
         return self._whole
 
     @property
@@ -121,6 +170,7 @@ class Reference:
         lines, q = self._buffer
         while len(q) < n:
             part = next(self._iter, None)
+            part = part[:2] if part is not None else None
             if part is None:
                 raise DataError(f"--against {self.path} has fewer rows than the input: its last row is line "
                                 f"{int(lines[-1]) if len(lines) else 0}, the input has more")
@@ -130,6 +180,13 @@ class Reference:
 
     def left_over(self) -> int:
         return len(self._buffer[1]) + sum(len(p[1]) for p in self._iter)
+
+
+def joined_text(parts: list) -> object:
+    """One text column of several chunks, one after another."""
+    if parts and all(isinstance(p, TextSlots) for p in parts):
+        return TextSlots.joined(parts)
+    return [row for p in parts for row in p]
 
     def nearest(self, seconds: FloatArray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
         """(index of the row of FILE nearest in time, whether within
@@ -147,13 +204,15 @@ def tolerance_seconds(pairing: Pairing, unit: str) -> float:
 class Rows:
     """The input read whole: its result blocks joined (every column, the
     passed-through ones too), and each row's rotation, time in seconds and
-    line."""
+    line; its positions and its stamps as written, when asked for."""
 
     blocks: list[Block]
     q: FloatArray
     seconds: FloatArray
     lines: np.ndarray
     unit: str
+    positions: FloatArray | None = None
+    stamps: Decimals | None = None
 
 
 def joined(results) -> list[Block]:
@@ -185,53 +244,102 @@ def taken(blocks: list[Block], rows: np.ndarray) -> list[Block]:
 
 @dataclass
 class Evaluation:
-    """What the pairing found: the angles (radians), the input rows they
-    are written with, the relative rotations, and what had no partner."""
+    """What the pairing found: each relation's errors (angles in radians),
+    the input rows they are written with, the relative rotations, what had
+    no partner, and the alignment applied to the rows (None: none)."""
 
-    angles: FloatArray
+    errors: dict[str, FloatArray]
     rows: np.ndarray
     relative: FloatArray | None  # None when not asked for
     unmatched_rows: np.ndarray       # input rows with no partner (input the shorter)
     unmatched_reference: np.ndarray  # reference rows with no partner (FILE the shorter)
+    alignment: Similarity | None = None
+    aligned_on: int = 0  # how many pairs the alignment was estimated from
+
+    @property
+    def angles(self) -> FloatArray:
+        return self.errors["angle"]
+
+
+def paired_indices(rows: Rows, reference: Reference, pairing: Pairing) -> tuple[np.ndarray, np.ndarray]:
+    """(FILE's, the rows') indices of the pairs: by time as evo pairs them,
+    on exact stamps, or row k with row k."""
+    _, ref_q, _ = reference.whole()
+    n_rows, n_ref = len(rows.q), len(ref_q)
+    if pairing.tolerance is not None:
+        tolerance = duration_seconds(pairing.tolerance, rows.unit)
+        ref_index, row_index = associate_exact(reference.stamps, rows.stamps, tolerance, pairing.offset_text)
+        if len(ref_index) == 0 and n_rows:
+            raise DataError(no_pair_message(rows, reference, pairing, float(tolerance)))
+        return ref_index, row_index
+    if n_rows != n_ref:
+        raise DataError(f"--against {reference.path} has {n_ref:,} rows and the input {n_rows:,}: rows are "
+                        "paired by position without --match-time TOL")
+    return np.arange(n_ref), np.arange(n_rows)
+
+
+def aligned(pairing: Pairing, a_q, a_t, b_q, b_t) -> tuple[Similarity | None, int]:
+    """The similarity that moves the estimate (b) onto FILE (a), as evo_ape
+    finds it: Umeyama on the first --n-to-align pairs' positions (SE(3), or
+    Sim(3) with --correct-scale; the scale alone without --align), or the
+    first pose onto the first with --align-origin."""
+    if not pairing.aligned:
+        return None, 0
+    if pairing.align_origin and not pairing.correct_scale:
+        return origin_alignment(b_q[0], b_t[0], a_q[0], a_t[0]), 1
+    n = len(a_t) if pairing.n_to_align is None else min(pairing.n_to_align, len(a_t))
+    try:
+        found = umeyama(b_t[:n], a_t[:n], with_scale=pairing.correct_scale)
+    except DegenerateAlignment as exc:
+        raise DataError(f"cannot align: {exc}") from None
+    if pairing.correct_scale and not pairing.align:  # evo's -s: the scale, not the pose
+        found = Similarity(found.scale, np.array([1.0, 0.0, 0.0, 0.0]), np.zeros(3))
+        if pairing.align_origin:  # evo: the scale first, then the first pose onto FILE's first
+            origin = origin_alignment(b_q[0], found.scale * b_t[0], a_q[0], a_t[0])
+            found = Similarity(found.scale, origin.rotation, origin.translation)
+    return found, n
 
 
 def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bool = True) -> Evaluation:
-    """Pair the rows with FILE's, as evo does, and measure: the angle
-    between paired rotations (APE), or with a delta between the motions of
-    pairs of poses (RPE)."""
+    """Pair the rows with FILE's, as evo does, align them if asked, and
+    measure each relation: between paired poses (APE), or with a delta
+    between the motions of pairs of poses (RPE)."""
     _, ref_q, ref_seconds = reference.whole()
     n_rows, n_ref = len(rows.q), len(ref_q)
-    if pairing.tolerance is not None:
-        tolerance = tolerance_seconds(pairing, rows.unit)
-        ref_index, row_index = pairs.associate(ref_seconds, rows.seconds, tolerance, pairing.offset)
-        if len(ref_index) == 0 and n_rows:
-            raise DataError(no_pair_message(rows, reference, pairing, tolerance))
-    else:
-        if n_rows != n_ref:
-            raise DataError(f"--against {reference.path} has {n_ref:,} rows and the input {n_rows:,}: rows are "
-                            "paired by position without --match-time TOL")
-        ref_index = row_index = np.arange(n_rows)
+    ref_index, row_index = paired_indices(rows, reference, pairing)
     # Paired by position, the rotations are used as they are: no copy of either file's.
-    a, b = (ref_q, rows.q) if pairing.tolerance is None else (ref_q[ref_index], rows.q[row_index])
-    if pairing.frames is None and pairing.interval is None:
-        angles = unit_distance(b, a)
+    by_row = pairing.tolerance is None
+    a = ref_q if by_row else ref_q[ref_index]
+    b = rows.q if by_row else rows.q[row_index]
+    a_t = b_t = None
+    if pairing.positions:
+        a_t = reference.positions if by_row else reference.positions[ref_index]
+        b_t = rows.positions if by_row else rows.positions[row_index]
+    alignment, aligned_on = aligned(pairing, a, a_t, b, b_t)
+    if alignment is not None:
+        b, b_t = alignment.apply(b, b_t)
+    if not pairing.relative:
+        errors = absolute_errors(a, a_t, b, b_t, pairing.relations)
         turn = pairs.turn_between(a, b) if relative else None
         written = row_index
     else:
         if pairing.frames is not None:
             starts, ends = pairs.frame_pairs(len(a), pairing.frames, all_pairs=pairing.all_pairs)
+        elif pairing.metres is not None:
+            along = a_t if pairing.pairs_from_reference else b_t
+            starts, ends = path_pairs(along, pairing.metres, all_pairs=pairing.all_pairs,
+                                      tolerance=0.1 * pairing.metres)
         else:
             interval = parse_duration(pairing.interval, "s", "--delta-time")
             starts, ends = pairs.time_pairs(ref_seconds[ref_index], interval, all_pairs=pairing.all_pairs)
+        errors = relative_errors(a, a_t, b, b_t, starts, ends, pairing.relations)
+        turn = None
         if relative:
-            angles, motion_a, motion_b = pairs.relative_errors(a, b, starts, ends)
-            turn = pairs.error_rotation(motion_a, motion_b)
-        else:
-            angles, turn = pairs.relative_angles(a, b, starts, ends), None
+            turn = pairs.error_rotation(pairs.relative_motion(a, starts, ends), pairs.relative_motion(b, starts, ends))
         written = row_index[ends]
     none = np.zeros(0, dtype=np.int64)
-    return Evaluation(angles, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,
-                      _left(n_ref, ref_index) if n_rows > n_ref else none)
+    return Evaluation(errors, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,
+                      _left(n_ref, ref_index) if n_rows > n_ref else none, alignment, aligned_on)
 
 
 def _left(n: int, paired: np.ndarray) -> np.ndarray:
