@@ -374,8 +374,8 @@ def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: li
     """n, mean, rms, median, p95, min, max and std of the errors (std as
     evo's: the population's), and the line of the max: one row, or with
     several relations one row a relation, ``relation`` first."""
-    errors = errors.reshape(len(errors), -1)
     columns = columns or [_angle_name(settings)]
+    errors = errors.reshape(len(errors), len(columns))
     several = len(columns) > 1
     unit = "" if settings.conv.degrees or several or columns[0] != "angle[rad]" else "[rad]"
     names = ["n", *(f"{n}{unit}" for n in SUMMARY[1:-1])]

@@ -25,19 +25,22 @@ def mean(rotations, weights, targets, stream, settings):
     summed squared chordal distance (scipy's Rotation.mean).
 
     Writes the rotation, then n, and the RMS and the largest angle from the
-    rows to it (degrees, or radians with --radians).
+    rows to it (degrees, or radians with --radians). Rows that carry a
+    position (tx,ty,tz, a TUM, EuRoC or KITTI row) give their (weighted)
+    mean position too, before the rotation, as a pose row is written.
     """
     reporter = Reporter(settings)
     if wants_stream(rotations, stream):
         stream.extra_column = weights
-        acc, spool = _read_rows(settings, reporter, stream, weights is not None)
+        stream.wants_translation = True
+        acc, spool, position = _read_rows(settings, reporter, stream, weights is not None)
         settings.header = settings.header or not stream.no_header  # rows in: the summary row is named
     else:
         if weights:
             raise click.UsageError("--weights names a column of rows; ROTATIONS given as arguments weigh the same")
         if not rotations:
             raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
-        acc, spool = MeanSum(), Spool(4)
+        acc, spool, position = MeanSum(), Spool(4), None
         q = read_rotations(rotations, settings, reporter)
         acc.add(q)
         spool.write(q)
@@ -56,26 +59,58 @@ def mean(rotations, weights, targets, stream, settings):
     unit = "" if settings.conv.degrees else "[rad]"
     stats = Block("stats", ["n", f"rms{unit}", f"max{unit}"],
                   np.array([[acc.count, np.sqrt(squares / acc.count), largest]]))
-    emit_rotations(centre[None], targets, settings, reporter, trailing=[stats], label=lambda row: "the mean")
+    leading = [] if position is None else [Block("translation", position.names, position.mean()[None])]
+    emit_rotations(centre[None], targets, settings, reporter, leading=leading, trailing=[stats],
+                   label=lambda row: "the mean")
+
+
+class _PositionSum:
+    """Σ wᵢ tᵢ and Σ wᵢ over chunks: the weighted mean position."""
+
+    def __init__(self, names: list[str]):
+        self.names, self.total, self.weight = names, np.zeros(3), 0.0
+
+    def add(self, t: np.ndarray, w: np.ndarray | None) -> None:
+        self.total += np.sum(t, axis=0) if w is None else w @ t
+        self.weight += len(t) if w is None else float(np.sum(w))
+
+    def mean(self) -> np.ndarray:
+        return self.total / self.weight
 
 
 def _read_rows(settings, reporter, stream, weighted: bool):
-    from ..engine.streaming import quats_of, rows_of
+    from ..engine.streaming import quats_of, rows_of, translation_of
+    from ..io.kinds import TRANSLATION_NAMES
 
     acc, spool = MeanSum(), Spool(4)
+    found: list[_PositionSum] = []
+    positioned: list[bool] = []
 
     def step(layout, values):
         q, notes = quats_of(layout, values, settings.conv)
+        parts = [q]
         if weighted:
             w = values[:, -1]
             bad = ~np.isfinite(w) | (w < 0)
             if bad.any():
                 raise InvalidRotationError.where(bad, lambda i: f"a weight must be finite and not negative, "
                                                                 f"found {w[i]!r}")
-            q = np.column_stack((q, w))
-        return [Block("quat", [], q)], notes
+            parts.append(w[:, None])
+        t = translation_of(layout, values, settings.conv)
+        if not found:
+            found.append(_PositionSum(layout.translation_names or list(TRANSLATION_NAMES)))
+            positioned.append(t is not None)
+        if positioned[0]:
+            if t is None:
+                raise InvalidRotationError.where(np.ones(len(q), dtype=bool), lambda i: "a row without a position "
+                                                 "after rows with one: the mean position needs each row's")
+            parts.append(t)
+        return [Block("quat", [], np.column_stack(parts))], notes
 
     for values in rows_of(settings, reporter, stream, "rotation", step, "quat"):
-        acc.add(values[:, :4], values[:, 4] if weighted else None)
+        w = values[:, 4] if weighted else None
+        acc.add(values[:, :4], w)
         spool.write(values[:, :4])
-    return acc, spool
+        if positioned[0]:
+            found[0].add(values[:, -3:], w)
+    return acc, spool, found[0] if found and positioned[0] and found[0].weight > 0 else None
