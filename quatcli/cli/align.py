@@ -3,8 +3,10 @@ import numpy as np
 
 from ..core.measures import AlignSum
 from ..core.quaternion import InvalidRotationError
+from ..io.kinds import TRANSLATION_NAMES
+from ..io.literal import INPUT_KINDS
 from ..io.table import Block
-from .options import QuatcliCommand, shared_options, stream_options, to_option
+from .options import IN_FORMATS, QuatcliCommand, reference_options, shared_options, stream_options, to_option
 from ..engine.runtime import DataError, Reporter, emit_rotations, wants_stream
 from ..io.spool import Spool
 
@@ -13,22 +15,53 @@ from ..io.spool import Spool
 Examples:
   quatcli align < examples/pairs.csv                 # columns ux,uy,uz,vx,vy,vz
   quatcli align --to euler --columns 1,2,3,4,5,6 < examples/pairs.csv
+  # evo_traj --align --correct_scale: the similarity, or the trajectory moved by it
+  quatcli align --against examples/survey.tum --match-time 10ms --correct-scale < examples/mono.tum
+  quatcli align --against examples/survey.tum --match-time 10ms --correct-scale --apply < examples/mono.tum
 """)
 @click.argument("files", nargs=-1)
+@reference_options("Rows of poses instead: the similarity that lays their positions onto FILE's (Umeyama), rows "
+                   "paired as distance pairs them (by row, or with --match-time by time as evo does).",
+                   "With --match-time: the rows' time column.")
+@click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
+@click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
+              help="Kind of FILE's bare numbers (as --from).")
+@click.option("--against-in-format", type=click.Choice(IN_FORMATS),
+              help="Read FILE as this format whatever its header (as --in-format).")
+@click.option("--time-offset", metavar="S", help="With --match-time: seconds added to the rows' times first.")
+@click.option("--correct-scale", is_flag=True, help="With --against: a similarity (Sim(3), with s), not SE(3).")
+@click.option("--apply", is_flag=True, help="With --against: write the rows moved by it instead: (R_a·R, s·R_a·t + "
+                                            "t_a), evo_traj --align --save_as_tum.")
 @to_option("quat")
 @stream_options(holds="the vectors ux,uy,uz,vx,vy,vz (and a weight)")
 @shared_options(writes_rotations=True)
-def align(files, targets, stream, settings):
+def align(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
+          correct_scale, apply, targets, stream, settings):
     """The rotation R that best turns vectors u into v: the one minimising
     Σ w‖v − R·u‖² over rows ux,uy,uz,vx,vy,vz (optional weight), as scipy's
     Rotation.align_vectors(v, u) gives it (Kabsch/Wahba).
 
     Writes the rotation, then n and the rmsd √(Σ w‖v − R·u‖² / Σ w). A
     warning says when the vectors do not fix the rotation (all parallel).
+
+    --against FILE: rows are poses, and the answer the similarity x ↦
+    s·R·x + t minimising Σ‖p_FILE − (s·R·p + t)‖² over paired positions
+    (Umeyama 1991, as evo's --align; s = 1 without --correct-scale): one
+    row s (with --correct-scale), R, tx,ty,tz, n and the rmsd; with --apply
+    the rows moved by it.
     """
     from ..engine.streaming import rows_of
 
     reporter = Reporter(settings)
+    if against is not None:
+        _against(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
+                 correct_scale, apply, targets, stream, settings, reporter)
+        return
+    given = [name for name, value in (("--match-time", match_time), ("--correct-scale", correct_scale),
+                                      ("--apply", apply), ("--time-offset", time_offset),
+                                      ("--against-columns", against_columns)) if value]
+    if given:
+        raise click.UsageError(f"{given[0]} is about rows of poses against --against FILE: give --against")
     if files and not wants_stream(files, stream, what="a file of rows"):
         raise click.UsageError("align reads rows of vector pairs from stdin or files")
     if not files and not wants_stream(files, stream):
@@ -59,6 +92,40 @@ def align(files, targets, stream, settings):
     stats = Block("stats", ["n", "rmsd"], np.array([[acc.count, rmsd]]))
     settings.header = settings.header or not stream.no_header
     emit_rotations(q[None], targets, settings, reporter, trailing=[stats], label=lambda row: "the alignment")
+
+
+def _against(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
+             correct_scale, apply, targets, stream, settings, reporter) -> None:
+    from decimal import Decimal, InvalidOperation
+
+    from ..engine.evaluation import Pairing, Reading
+    from ..engine.keyframe_columns import parse_duration
+    from ..engine.pose_alignment import align_against
+
+    if files and not wants_stream(files, stream, what="a file of rows"):
+        raise click.UsageError("align --against reads the rows of poses from stdin or files")
+    if match_time is not None:
+        parse_duration(match_time, "s", "--match-time", zero=True)
+    offset = 0.0
+    if time_offset is not None:
+        if match_time is None:
+            raise click.UsageError("--time-offset moves the rows' times for --match-time: give --match-time")
+        try:
+            offset = float(Decimal(time_offset))
+        except InvalidOperation:
+            raise click.BadParameter(f"expected seconds, found {time_offset!r}", param_hint="--time-offset") from None
+    pairing = Pairing(match_time, offset, correct_scale=correct_scale, offset_text=time_offset)
+    found = align_against(settings, reporter, stream, targets, against, pairing,
+                          Reading(against_columns, against_from, against_in_format), apply=apply)
+    if found is None:
+        return
+    similarity, n, rmsd = found
+    leading = [Block("s", ["s"], np.array([[similarity.scale]]))] if correct_scale else []
+    trailing = [Block("translation", list(TRANSLATION_NAMES), similarity.translation[None]),
+                Block("stats", ["n", "rmsd"], np.array([[n, rmsd]]))]
+    settings.header = settings.header or not stream.no_header
+    emit_rotations(similarity.rotation[None], targets, settings, reporter, leading=leading, trailing=trailing,
+                   label=lambda row: "the alignment")
 
 
 def _turn(q, u):
