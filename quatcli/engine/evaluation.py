@@ -183,16 +183,22 @@ class Reference:
 
 
 def joined_text(parts: list) -> object:
-    """One text column of several chunks, one after another."""
-    if parts and all(isinstance(p, TextSlots) for p in parts):
-        return TextSlots.joined(parts)
-    return [row for p in parts for row in p]
+    """One text block of several chunks, one after another: as bytes
+    (TextSlots) when any part is, the others turned to bytes too (a
+    first chunk read row by row beside fast-path ones), never split into a
+    Python string a cell."""
+    if not any(isinstance(p, TextSlots) for p in parts):
+        return [row for p in parts for row in p]
+    return TextSlots.joined([p if isinstance(p, TextSlots) else _slots(p) for p in parts])
 
-    def nearest(self, seconds: FloatArray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
-        """(index of the row of FILE nearest in time, whether within
-        ``tolerance`` seconds) for each time in seconds."""
-        index, gap = pairs.nearest_in_time(self.times, seconds)
-        return index, gap <= tolerance
+
+def _slots(rows: list[list[str]]) -> TextSlots:
+    width = len(rows[0]) if rows else 0
+    columns = []
+    for j in range(width):
+        cells = np.array([r[j].encode("utf-8", "surrogateescape") for r in rows], dtype=bytes)
+        columns.append(cells.view(np.uint8).reshape(len(rows), cells.dtype.itemsize))
+    return TextSlots(columns)
 
 
 def tolerance_seconds(pairing: Pairing, unit: str) -> float:
@@ -223,10 +229,8 @@ def joined(results) -> list[Block]:
         values = [b.values for b in column]
         if all(isinstance(v, np.ndarray) for v in values):
             joined_values = np.concatenate(values)
-        elif all(isinstance(v, TextSlots) for v in values):
-            joined_values = TextSlots.joined(values)
         else:
-            joined_values = [row for v in values for row in v]
+            joined_values = joined_text(values)
         out.append(replace(column[0], values=joined_values))
     return out
 
