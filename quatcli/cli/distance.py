@@ -264,8 +264,6 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
         q, notes = quats_of(layout, values, conv)
         if pairing.timed:
             seconds = values[:, layout.rotation_width] * TIME_UNITS[layout.time_unit]
-            names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
-            time_name[:] = [names[layout.value_columns[-1]]]
         else:
             seconds = np.zeros(len(q))
         # The errors' place, and the rotation, time and position the pairing needs (not written).
@@ -293,7 +291,11 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             if pairing.positions and layout.translation_at is None:
                 raise DataError(f"the rows carry no position (a TUM, EuRoC or KITTI row, tx,ty,tz columns), which "
                                 f"{needs} needs")
-            for result in evaluated(reader, layout, accounting, step, settings):
+            if pairing.timed:  # the time's text, kept for exact stamps (SPEC §16)
+                names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
+                time_name[:] = [names[layout.value_columns[-1]]]
+            # Parsed in a helper process (the step keeps no state) while FILE is parsed in another.
+            for result in evaluated(reader, layout, accounting, step, settings, helper=True):
                 results.append(result)
                 if result.bad and accounting.on_error == "fail":
                     failed = result  # pair and write the good rows before it, then stop

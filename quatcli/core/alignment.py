@@ -37,10 +37,13 @@ class Similarity:
         """The 3×3 rotation matrix R."""
         return unit_matrix(self.rotation)
 
-    def apply(self, q: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def apply(self, q: FloatArray, t: FloatArray, *, rotations: bool = True) -> tuple[FloatArray, FloatArray]:
         """Poses (N, 4), (N, 3) moved by it: (R_a·R, s·R_a·t + t_a), the
         4×4 [s·R_a | t_a] times [R | t] with the scale kept off the rotation
-        (evo's ``scale(s)`` then ``transform``)."""
+        (evo's ``scale(s)`` then ``transform``). ``rotations=False``: the
+        positions alone are moved, ``q`` is returned as it is."""
+        if not rotations:
+            return q, self.scale * rotate_points(self.rotation, t) + self.translation
         turned = unit_and_norm(hamilton(np.broadcast_to(self.rotation, q.shape), q))[0]
         return turned, self.scale * rotate_points(self.rotation, t) + self.translation
 

@@ -321,7 +321,9 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
         b_t = rows.positions if by_row else rows.positions[row_index]
     alignment, aligned_on = aligned(pairing, a, a_t, b, b_t)
     if alignment is not None:
-        b, b_t = alignment.apply(b, b_t)
+        # APE of positions alone (trans, point) never looks at the rotations: they are not turned.
+        turned = relative or pairing.relative or bool({"angle", "rot", "full"} & set(pairing.relations))
+        b, b_t = alignment.apply(b, b_t, rotations=turned)
     if not pairing.relative:
         errors = absolute_errors(a, a_t, b, b_t, pairing.relations)
         turn = pairs.turn_between(a, b) if relative else None

@@ -20,6 +20,7 @@ from .schema import TIME_UNITS
 
 IntArray = NDArray[np.int64]
 
+_BLOCK = 1 << 16
 #: Stamps are kept below this, so that a difference of two stays an int64.
 _LIMIT = 2 ** 62
 
@@ -68,6 +69,9 @@ def decimals_of(cells, unit: str, fallback: NDArray | None = None) -> Decimals:
     cells = _bytes(cells)
     n, width = cells.shape
     power = round(math.log10(TIME_UNITS[unit]))
+    uniform = _uniform(cells, power)
+    if uniform is not None:
+        return uniform
     # Column by column over the transposed bytes (each a contiguous row of
     # n), a small state machine for every stamp at once. Unsigned: ns since
     # 1970 has 19 digits, past int64 from 9.2e18 on.
@@ -114,6 +118,36 @@ def decimals_of(cells, unit: str, fallback: NDArray | None = None) -> Decimals:
                 exponent[i] = -9
         return Decimals(np.array(out, dtype=object) if long.any() else np.array(out, dtype=np.int64), exponent)
     return Decimals(mantissa, exponent)
+
+
+def _uniform(cells: NDArray[np.uint8], power: int) -> Decimals | None:
+    """The common case at a few operations a stamp: every cell as wide as
+    the others, digits but for a point in one same place (``%.6f`` stamps
+    of one decade, EuRoC's ns), at most 19 digits. None otherwise."""
+    n, width = cells.shape
+    if n == 0:
+        return None
+    dots = np.flatnonzero(cells[0] == 46)
+    if len(dots) > 1 or width - len(dots) > 19:
+        return None
+    digits = np.delete(cells, dots, axis=1) if len(dots) else cells
+    if not (((digits >= 48) & (digits <= 57)).all() and (len(dots) == 0 or (cells[:, dots[0]] == 46).all())):
+        return None
+    # Two halves of at most 10 digits, each exact in a float64 product with its places; a block of
+    # rows at a time, so the temporaries stay small (a (1e6, 16) uint64 is 128 MB of fresh pages).
+    k = digits.shape[1]
+    high, low = max(k - 10, 0), min(k, 10)
+    place_high = np.array([10.0 ** i for i in range(high - 1, -1, -1)])
+    place_low = np.array([10.0 ** i for i in range(low - 1, -1, -1)])
+    mantissa = np.empty(n, dtype=np.uint64)
+    for first in range(0, n, _BLOCK):
+        block = digits[first:first + _BLOCK].astype(np.float64) - 48.0
+        part = (block[:, :high] @ place_high).astype(np.uint64) * np.uint64(10 ** low) if high else 0
+        mantissa[first:first + _BLOCK] = part + (block[:, high:] @ place_low).astype(np.uint64)
+    if (mantissa >= np.uint64(2 ** 63)).any():
+        return None
+    decimals = width - 1 - int(dots[0]) if len(dots) else 0
+    return Decimals(mantissa.astype(np.int64), np.full(n, power - decimals, dtype=np.int64))
 
 
 def _bytes(cells) -> NDArray[np.uint8]:
