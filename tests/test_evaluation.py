@@ -463,11 +463,13 @@ def test_relative_angles_a_block_at_a_time_are_the_relative_errors(n, delta, blo
     """RPE angles computed a block of pairs at a time (memory bounded) equal
     the whole computation, and each is the angle of scipy's
     (A_i⁻¹A_j)⁻¹(B_i⁻¹B_j)."""
+    from quatcli.core.pose_errors import relative_errors
+
     a = Rotation.random(n, random_state=n).as_quat(scalar_first=True)
     b = Rotation.random(n, random_state=n + 1).as_quat(scalar_first=True)
     i, j = pairs.frame_pairs(n, delta, all_pairs=all_pairs)
-    blocked = pairs.relative_angles(a, b, i, j, block=block)
-    whole, _, _ = pairs.relative_errors(a, b, i, j)
+    blocked = relative_errors(a, None, b, None, i, j, ("angle",), block=block)["angle"]
+    whole = relative_errors(a, None, b, None, i, j, ("angle",))["angle"]
     np.testing.assert_array_equal(blocked, whole)
     A, B = Rotation.from_quat(a, scalar_first=True), Rotation.from_quat(b, scalar_first=True)
     want = ((A[i].inv() * A[j]).inv() * (B[i].inv() * B[j])).magnitude() if len(i) else np.zeros(0)

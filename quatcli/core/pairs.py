@@ -1,8 +1,8 @@
-"""Pairs of two trajectories' rows, and the errors between them, as evo
-computes them (SPEC §12, evo 1.38): its association of stamps
-(``evo.core.sync.associate_trajectories``, on exact integer stamps), its pairs of frames for the
-relative error (``evo.core.filters.filter_pairs_by_index``) and its angle of
-``(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j)`` (``evo.core.metrics.RPE``).
+"""Pairs of two trajectories' rows as evo makes them (SPEC §12, §16, evo
+1.38): its association of stamps (``evo.core.sync.associate_trajectories``,
+here on exact integer stamps), its pairs of frames for the relative error
+(``evo.core.filters.filter_pairs_by_index``), and the motions between
+them; the errors themselves are in :mod:`quatcli.core.pose_errors`.
 
 Stamps to associate are int64 counts of one unit (exact, never a float of
 seconds since 1970); other stamps floats in seconds; quaternions are unit
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .quaternion import FloatArray, hamilton, unit_distance, unit_inverse
+from .quaternion import FloatArray, hamilton, unit_inverse
 
 IndexArray = NDArray[np.int64]
 
@@ -140,29 +140,6 @@ def _orbit(step: IndexArray, start: int) -> IndexArray:
 def relative_motion(q: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
     """q_i⁻¹·q_j for each pair: the motion from pose i to pose j, in i's frame."""
     return hamilton(unit_inverse(q[starts]), q[ends])
-
-
-def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray
-                    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """How far the estimate's motion from pose i to pose j is from the
-    reference's, for each pair (i, j): the angle (radians) of E = (A_i⁻¹·A_j)⁻¹·
-    (B_i⁻¹·B_j), evo's RPE with ``--pose_relation angle_rad``, and the motions
-    A_i⁻¹·A_j and B_i⁻¹·B_j (:func:`error_rotation` of the two is E)."""
-    motion_a, motion_b = relative_motion(reference, starts, ends), relative_motion(estimate, starts, ends)
-    return unit_distance(motion_a, motion_b), motion_a, motion_b
-
-
-def relative_angles(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray, *,
-                    block: int = 65536) -> FloatArray:
-    """The angles of :func:`relative_errors` alone (radians), a block of
-    pairs at a time: the memory the motions take is a block's, not the
-    trajectory's (each (1e6, 4) array is 32 MB)."""
-    angles = np.empty(len(starts))
-    for first in range(0, len(starts), block):
-        pair = slice(first, first + block)
-        angles[pair] = unit_distance(relative_motion(reference, starts[pair], ends[pair]),
-                                     relative_motion(estimate, starts[pair], ends[pair]))
-    return angles
 
 
 def error_rotation(reference: FloatArray, estimate: FloatArray) -> FloatArray:

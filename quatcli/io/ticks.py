@@ -186,12 +186,6 @@ def common_ticks(*columns: Decimals, also: int | None = None) -> tuple[list[IntA
         k += 1  # a span of more than 146 years in 1e-10 s: 1e-9 s, …
 
 
-def exact_ticks(text: str, exponent: int) -> Decimal:
-    """A time given on the command line (seconds, as text) in units of
-    10^exponent s, exact: ``0.01`` at 10⁻⁹ is 10000000."""
-    return Decimal(text).scaleb(-exponent)
-
-
 def decimal_exponent(text: str) -> int:
     """The power of ten of a decimal's last digit: ``-0.003`` is −3."""
     e = Decimal(text).normalize().as_tuple().exponent
