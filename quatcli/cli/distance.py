@@ -306,6 +306,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
         if accounting is None:
             return
         rows = _rows(results, unit or "s", time_name)
+        results.clear()  # the chunks' blocks, now joined, are let go
         found = evaluate(rows, ref, pairing, relative=bool(targets))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
         if found.alignment is not None:

@@ -65,6 +65,7 @@ def align_against(settings, reporter, stream, targets, against: str, pairing: Pa
         if accounting is None:
             raise DataError("no rows to align: the input has no data rows")
         rows = _rows(results, unit or "s", time_name)
+        results.clear()  # the chunks' blocks, now joined, are let go
         ref_index, row_index = paired_indices(rows, reference, pairing)
         _, ref_q, _ = reference.whole()
         unmatched = _unmatched(len(rows.q), len(ref_q), ref_index, row_index)
