@@ -33,6 +33,8 @@ Examples:
   # evo_ape … -r angle_deg and evo_rpe … --delta 1, on a headerless TUM estimate:
   quatcli distance --against examples/truth.tum --match-time 10ms --summary --in-format tum < examples/estimate.tum
   quatcli distance --against examples/truth.tum --match-time 10ms --delta 1 --summary --in-format tum < examples/estimate.tum
+  # evo_ape … -r trans_part -as (the ATE of a monocular run, aligned by Sim(3)), and angle beside it:
+  quatcli distance --against examples/survey.tum --match-time 10ms --pose-relation trans,angle --align --correct-scale --summary < examples/mono.tum
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @reference_options("Rows: each against the same row of FILE (its ground truth), FILE read by its own header.",
@@ -85,8 +87,14 @@ def distance(rotations, against, match_time, against_columns, against_from, agai
     rows: each row against REF. --against FILE: row k against row k of FILE,
     or with --match-time TOL paired by time as evo_ape pairs them: each row
     of the file with fewer rows with the nearest in time of the other, if
-    within TOL (rows with no partner are reported and counted). --delta N:
-    the relative error of evo_rpe. --to adds the relative rotation.
+    within TOL (rows with no partner are reported and counted), on exact
+    stamps (the later row at a tie). --delta N: the relative error of
+    evo_rpe. --to adds the relative rotation.
+
+    On rows with positions, --pose-relation trans,full,rot,point measures
+    evo's other relations (a column each), and --align, --correct-scale,
+    --align-origin move the rows onto FILE first as evo_ape's -a, -as, -s
+    and --align_origin do (the alignment is printed on stderr).
     """
     reporter = Reporter(settings)
     targets = tuple(targets or ())
