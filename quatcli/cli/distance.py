@@ -33,8 +33,8 @@ Examples:
   # evo_ape … -r angle_deg and evo_rpe … --delta 1, on a headerless TUM estimate:
   quatcli distance --against examples/truth.tum --match-time 10ms --summary --in-format tum < examples/estimate.tum
   quatcli distance --against examples/truth.tum --match-time 10ms --delta 1 --summary --in-format tum < examples/estimate.tum
-  # evo_ape … -r trans_part -as (the ATE of a monocular run, aligned by Sim(3)), and angle beside it:
-  quatcli distance --against examples/survey.tum --match-time 10ms --pose-relation trans,angle --align --correct-scale --summary < examples/mono.tum
+  # evo_ape … -r trans_part -as (a monocular run aligned by Sim(3); without -q the fit is noted on stderr):
+  quatcli distance --against examples/survey.tum --match-time 10ms --pose-relation trans,angle --align --correct-scale --summary -q < examples/mono.tum
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @reference_options("Rows: each against the same row of FILE (its ground truth), FILE read by its own header.",
