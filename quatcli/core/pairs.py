@@ -1,10 +1,11 @@
-"""Pairs of two trajectories' rows, and the errors between them, as evo
-computes them (SPEC §12, evo 1.38): its association of stamps
-(``evo.core.sync.associate_trajectories``), its pairs of frames for the
-relative error (``evo.core.filters.filter_pairs_by_index``) and its angle of
-``(A_i⁻¹·A_j)⁻¹·(B_i⁻¹·B_j)`` (``evo.core.metrics.RPE``).
+"""Pairs of two trajectories' rows as evo makes them (SPEC §12, §16, evo
+1.38): its association of stamps (``evo.core.sync.associate_trajectories``,
+here on exact integer stamps), its pairs of frames for the relative error
+(``evo.core.filters.filter_pairs_by_index``), and the motions between
+them; the errors themselves are in :mod:`quatcli.core.pose_errors`.
 
-Stamps are floats in one unit (seconds, as evo's); quaternions are unit
+Stamps to associate are int64 counts of one unit (exact, never a float of
+seconds since 1970); other stamps floats in seconds; quaternions are unit
 (w, x, y, z), unchecked.
 """
 
@@ -13,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .quaternion import FloatArray, hamilton, unit_distance, unit_inverse
+from .quaternion import FloatArray, hamilton, unit_inverse
 
 IndexArray = NDArray[np.int64]
 
@@ -49,45 +50,49 @@ def nearest_in_time(stamps: FloatArray, targets: FloatArray) -> tuple[IndexArray
     return candidates[pick, columns], distances[pick, columns]
 
 
-def associate(reference: FloatArray, estimate: FloatArray, max_diff: float,
-              offset: float = 0.0) -> tuple[IndexArray, IndexArray]:
+def associate(reference: IndexArray, estimate: IndexArray, max_diff: int,
+              offset: int = 0) -> tuple[IndexArray, IndexArray]:
     """The rows of two trajectories paired by time, as evo's
-    ``associate_trajectories(reference, estimate, max_diff=…, offset_2=…)``:
-    each row of the one with fewer rows (the estimate when they are as
-    long) with the row of the other nearest in time, kept if within
-    ``max_diff``; ``offset`` is added to the estimate's stamps. Returns the
-    reference's and the estimate's indices, in the shorter one's order (a
-    row of the longer may come twice)."""
-    reference = np.asarray(reference, dtype=np.float64)
-    estimate = np.asarray(estimate, dtype=np.float64)
+    ``associate_trajectories(reference, estimate, max_diff=…, offset_2=…)``
+    pairs them, on exact integer stamps (int64 counts of one unit, SPEC
+    §16): each row of the one with fewer rows (the estimate when they are
+    as long) with the row of the other nearest in time, kept if at most
+    ``max_diff`` away; ``offset`` is added to the estimate's stamps. On an
+    exact tie the later row is taken; among equal stamps, the last of those
+    at or before the time, the first of those after it (evo's binary search
+    takes the same ones). Returns the reference's and the estimate's
+    indices, in the shorter one's order (a row of the longer may come twice).
+
+    >>> associate(np.array([0, 10, 20]), np.array([5, 14]), 5)
+    (array([1, 1]), array([0, 1]))
+    """
+    reference = np.asarray(reference, dtype=np.int64)
+    estimate = np.asarray(estimate, dtype=np.int64) + np.int64(offset)
     if len(estimate) > len(reference):
-        # evo adds the offset to the longer one's stamps: +offset to the estimate's.
-        short, long = _matching_time_indices(reference, estimate + offset, max_diff)
+        short, long = _nearest_ticks(reference, estimate, max_diff)
         return short, long
-    short, long = _matching_time_indices(estimate, reference - offset, max_diff)
+    short, long = _nearest_ticks(estimate, reference, max_diff)
     return long, short
 
 
-def _matching_time_indices(short: FloatArray, long: FloatArray, max_diff: float) -> tuple[IndexArray, IndexArray]:
-    """evo's ``matching_time_indices``, vectorised, with its very
-    comparisons (so a stamp on the edge of ``max_diff`` goes as it goes in
-    evo): on ascending stamps its binary search, else its argmin."""
+def _nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[IndexArray, IndexArray]:
+    """(indices into ``short`` that have a partner, their partners in
+    ``long``): the nearest stamp, the later at a tie, within ``max_diff``;
+    in O((N + M) log M), on stamps in any order."""
     n = len(long)
     if n == 0 or len(short) == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    if not np.all(np.diff(long) >= 0):
-        index, distance = nearest_in_time(long, short)
-        keep = distance <= max_diff
-        return np.flatnonzero(keep), index[keep]
-    after = np.minimum(np.searchsorted(long, short, side="right"), n - 1)
-    upper = long[after] - short  # negative past the last stamp: the last is then taken
-    lower = np.where(after > 0, short - long[np.maximum(after - 1, 0)], np.inf)
-    in_range = (short >= long[0] - max_diff) & (short <= long[-1] + max_diff)
-    take_upper = (upper <= max_diff) & (upper < lower)
-    take_lower = ~take_upper & (lower <= max_diff) & (lower <= upper)
-    keep = in_range & (take_upper | take_lower)
-    best = np.where(take_upper, after, after - 1)
-    return np.flatnonzero(keep), best[keep].astype(np.int64)
+    ascending = bool(np.all(long[1:] >= long[:-1]))
+    order = np.arange(n) if ascending else np.argsort(long, kind="stable")
+    ordered = long[order]
+    after = np.searchsorted(ordered, short, side="right")  # the first stamp past it
+    far = np.iinfo(np.int64).max
+    before_gap = np.where(after > 0, short - ordered[np.maximum(after - 1, 0)], far)
+    after_gap = np.where(after < n, ordered[np.minimum(after, n - 1)] - short, far)
+    later = after_gap <= before_gap
+    best = np.where(later, after, after - 1)
+    keep = np.minimum(before_gap, after_gap) <= max_diff
+    return np.flatnonzero(keep), order[best[keep]].astype(np.int64)
 
 
 def frame_pairs(n: int, delta: int, *, all_pairs: bool = False) -> tuple[IndexArray, IndexArray]:
@@ -135,29 +140,6 @@ def _orbit(step: IndexArray, start: int) -> IndexArray:
 def relative_motion(q: FloatArray, starts: IndexArray, ends: IndexArray) -> FloatArray:
     """q_i⁻¹·q_j for each pair: the motion from pose i to pose j, in i's frame."""
     return hamilton(unit_inverse(q[starts]), q[ends])
-
-
-def relative_errors(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray
-                    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """How far the estimate's motion from pose i to pose j is from the
-    reference's, for each pair (i, j): the angle (radians) of E = (A_i⁻¹·A_j)⁻¹·
-    (B_i⁻¹·B_j), evo's RPE with ``--pose_relation angle_rad``, and the motions
-    A_i⁻¹·A_j and B_i⁻¹·B_j (:func:`error_rotation` of the two is E)."""
-    motion_a, motion_b = relative_motion(reference, starts, ends), relative_motion(estimate, starts, ends)
-    return unit_distance(motion_a, motion_b), motion_a, motion_b
-
-
-def relative_angles(reference: FloatArray, estimate: FloatArray, starts: IndexArray, ends: IndexArray, *,
-                    block: int = 65536) -> FloatArray:
-    """The angles of :func:`relative_errors` alone (radians), a block of
-    pairs at a time: the memory the motions take is a block's, not the
-    trajectory's (each (1e6, 4) array is 32 MB)."""
-    angles = np.empty(len(starts))
-    for first in range(0, len(starts), block):
-        pair = slice(first, first + block)
-        angles[pair] = unit_distance(relative_motion(reference, starts[pair], ends[pair]),
-                                     relative_motion(estimate, starts[pair], ends[pair]))
-    return angles
 
 
 def error_rotation(reference: FloatArray, estimate: FloatArray) -> FloatArray:
