@@ -227,3 +227,32 @@ def test_explain_prints_the_steps_in_order():
     args = run("convert", "aa:0,0,1,90", "--inverse", "--in-axes", "RDF/RDF", "--out-axes", "RFU/RUB", "--explain")
     assert args.exit_code == 0 and args.stdout == ""
     assert "steps: read → inverse → axes RDF→RFU/RUB → write quat" in args.stderr
+
+
+def test_rotate_follows_the_same_order():
+    """rotate POSE POINT…: the point moved by the pose (or its inverse, or
+    its rotation alone) about the pivot, in the input's axes; then the
+    result re-expressed in the output's world axes and scaled."""
+    rng = np.random.default_rng(20)
+    for _ in range(COMBINATIONS):
+        m = random_poses(rng, 3)[int(rng.integers(3))]
+        points = rng.uniform(-4, 4, (3, 3))
+        inverse, rotation_only = bool(rng.random() < 0.5), bool(rng.random() < 0.3)
+        pivot = rng.uniform(-2, 2, 3) if rng.random() < 0.3 else np.zeros(3)
+        axes = random_axes(rng)
+        scale = 1.0 if rng.random() < 0.4 else float(rng.uniform(0.1, 3))
+        args = ["rotate", literal(m), *(",".join(repr(float(v)) for v in p) for p in points), "--precision", "exact",
+                *(["--inverse"] if inverse else []), *(["--rotation-only"] if rotation_only else []),
+                *(["--about", ",".join(repr(float(v)) for v in pivot)] if pivot.any() else []),
+                *axes_args(axes, scale)]
+        x = m.copy()
+        if rotation_only:
+            x[:3, 3] = 0
+        if inverse:
+            x = np.linalg.inv(x)
+        moved = (x[:3, :3] @ (points - pivot).T).T + x[:3, 3] + pivot
+        if axes is not None:
+            moved = moved @ change(split(axes[0])[0], split(axes[1])[0])[:3, :3].T
+        result = run(*args)
+        assert result.exit_code == 0, result.output
+        np.testing.assert_allclose(numbers(result.stdout), moved * scale, atol=1e-9, err_msg=" ".join(args))

@@ -43,7 +43,11 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     (Tait–Bryan) or [0°, 180°] (proper Euler). Near gimbal lock (middle
     ±90°, or 0°/180° for proper Euler) a warning names the middle angle; at
     exact lock the third angle is set to 0. With no ROTATION (or -), rows
-    are read from stdin and warnings name their lines.
+    are read from stdin and warnings name their lines. A pose's position
+    passes (inverted with the rotation by --inverse).
+
+    Order of operations (SPEC §16): read → --inverse → axes in → out →
+    --scale → --to (--explain prints the steps).
     """
     reporter = Reporter(settings)
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)

@@ -7,6 +7,7 @@ from ..core.poses import transform_points
 from ..core.quaternion import InvalidRotationError
 from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, shared_options, stream_options
+from ..engine.plan import reading
 from ..engine.runtime import DataError, Reporter, emit, read_points, read_poses, wants_stream
 
 
@@ -40,21 +41,26 @@ def rotate(rotation, points, inverse, rotation_only, about, stream, settings):
     passed through) and a point x,y,z, which is turned by it; a row with a
     position beside the rotation (tx,ty,tz, or 12 columns [R|t]) is a pose,
     and its point is moved by it as well.
+
+    Order of operations (SPEC §16): read → move (--inverse, --about) in the
+    input's axes → axes in → out → --scale.
     """
     reporter = Reporter(settings)
-    pivot = reframe_points(_pivot(about)[None], settings.conv)[0]
+    pivot = _pivot(about)
     if rotation is None or rotation == "-" or (not points and wants_stream([rotation], stream)):
         if points:
             raise click.UsageError("rows that carry their own rotation take no POINTS arguments")
         _rotate_each_row(settings, reporter, stream, inverse, rotation_only, pivot)
         return
     _rotation_first(rotation, points)
-    q, t, _ = read_poses([rotation], settings, reporter)
+    # SPEC §16's order: the pose and the points in the input's axes, the points
+    # moved, then re-expressed in the output's axes and scaled, as a plan does.
+    q, t, _ = read_poses([rotation], settings, reporter, conv=reading(settings.conv))
     t = t * 0.0 if rotation_only else t
 
     def moved(p):
-        p = reframe_points(p, settings.conv)
-        return [Block("points", ["x", "y", "z"], transform_points(q, t, p - pivot, inverse=inverse) + pivot)]
+        out = transform_points(q, t, p - pivot, inverse=inverse) + pivot
+        return [Block("points", ["x", "y", "z"], reframe_points(out, settings.conv))]
 
     if wants_stream(points, stream, literal=parse_numbers, what="a point x,y,z"):
 
@@ -121,12 +127,15 @@ def _rotate_each_row(settings, reporter, stream, inverse: bool, rotation_only: b
     rotation and position columns pass through unchanged)."""
     from ..engine.streaming import quats_of, run_rows, translation_of
 
+    read_in = reading(settings.conv)
+
     def step(layout, values):
-        p = reframe_points(finite_points(values[:, :3]), settings.conv)
-        q, warnings = quats_of(layout, values[:, 3:], settings.conv)
-        t = None if rotation_only else translation_of(layout, values, settings.conv)
+        p = finite_points(values[:, :3])
+        q, warnings = quats_of(layout, values[:, 3:], read_in)
+        t = None if rotation_only else translation_of(layout, values, read_in)
         t = np.zeros(3) if t is None else finite_points(t, "a pose's position")
-        return [Block("points", ["x", "y", "z"], transform_points(q, t, p - pivot, inverse=inverse) + pivot)], warnings
+        out = transform_points(q, t, p - pivot, inverse=inverse) + pivot
+        return [Block("points", ["x", "y", "z"], reframe_points(out, settings.conv))], warnings
 
     run_rows(settings, reporter, stream, role="posed-points", names_for=lambda layout: ["x", "y", "z"], step=step,
              stateless=True)
