@@ -140,3 +140,23 @@ def test_colmap_to_nerfstudio_in_one_command_equals_nerfstudios_formula():
     for k, row in enumerate(rows):
         np.testing.assert_allclose(np.array(row[1:13], dtype=float).reshape(3, 4), nerfstudio_c2w(q[k], t[k])[:3],
                                    atol=1e-12)
+
+
+@pytest.mark.parametrize("rows", [1, 60_000])  # one row; and enough for several blocks and the workers
+def test_a_position_after_the_rotation_stays_under_its_own_names(rows):
+    """qw,qx,qy,qz,tx,ty,tz with nothing passed through: the values sit
+    under the header's names (they were written translation first)."""
+    from tests.cli_helpers import process
+
+    rng = np.random.default_rng(rows)
+    q = Rotation.random(rows, random_state=rng).as_quat(scalar_first=True)
+    t = rng.uniform(-9, 9, (rows, 3))
+    text = "qw,qx,qy,qz,tx,ty,tz\n" + "".join(",".join(repr(float(v)) for v in (*q[k], *t[k])) + "\n"
+                                           for k in range(rows))
+    result = process("convert", "--inverse", "--precision", "exact", input=text)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout.decode()
+    assert out.splitlines()[0] == "qw,qx,qy,qz,tx,ty,tz"
+    expected = -Rotation.from_quat(q, scalar_first=True).inv().apply(t)
+    np.testing.assert_allclose(named(out, "tx,ty,tz"), expected, atol=1e-9)
+    np.testing.assert_allclose(np.abs(np.sum(named(out, "qw,qx,qy,qz") * q * [1, -1, -1, -1], axis=1)), 1, atol=1e-9)

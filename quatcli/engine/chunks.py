@@ -20,7 +20,9 @@ def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.nda
     """The output blocks with the passthrough columns in their places, and
     each of the command's blocks at its ``anchor`` (SPEC §11: nothing moves)."""
     if not layout.passthrough or chunk_text is None:
-        return out
+        # Nothing passes through, but the own blocks still stand at their anchors:
+        # a pose's tx,ty,tz after its rotation stay after it, as the header says.
+        return [out[i] for what, i, _ in layout.arrange([b.anchor for b in out]) if what == "own"]
     names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
         picked = chunk_text.take(rows)
