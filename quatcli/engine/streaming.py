@@ -327,13 +327,14 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     options.plan = plan
     read_in = reading(settings.conv)
     plans: dict[int, "Plan"] = {}
+    pristine = plan.fresh()  # each later group's copy starts from no state, not from the first group's
 
     def step(layout, values):
         blocks, warnings = [], []
         for k, group in enumerate([layout, *layout.subs]):
             q, notes = quats_of(group, values, read_in)
             translation = translation_of(group, values, read_in)
-            own = plans.setdefault(k, plan if k == 0 else plan.fresh())
+            own = plans.setdefault(k, plan if k == 0 else pristine.fresh())
             q, translation = own(q, translation)
             out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
                                               translation_names=group.translation_names,
