@@ -30,7 +30,7 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
 #: command's own (SPEC §14): what a command does comes first, how rows are
 #: read and written after it.
 HELP_SECTIONS = {
-    "Reading rows": ("columns", "position_columns", "no_header", "delimiter", "decimal", "on_error", "line_buffered", "group",
+    "Reading rows": ("columns", "position_columns", "where", "no_header", "delimiter", "decimal", "on_error", "line_buffered", "group",
                      "time_unit", "explain", "in_format"),
     "Conventions": ("source_kind", "seq", "in_seq", "scalar_last", "radians", "passive", "wrap", "scale",
                     "convention", "in_convention", "out_convention", "in_axes", "out_axes", "no_canonical",
@@ -332,6 +332,10 @@ def stream_options(func=None, *, holds: str = "the rotation"):
     @click.option("--position-columns", metavar="X,Y,Z",
                   help="Which input columns hold a pose's position (names or 1-based indices), for rows whose "
                        "header does not say (ros2 topic echo --csv).")
+    @click.option("--where", "where", metavar="COLUMN=VALUE", multiple=True,
+                  help="Keep only the rows whose text in COLUMN is VALUE, as written (COLUMN!=VALUE: is not); "
+                       "repeatable, all must hold. COLUMN as --columns names it, or a unique ending: "
+                       "child_frame_id. Filters the stream, not FILE; rows left out are not skipped rows.")
     @click.option("--no-header", is_flag=True, help="The first line is data, not a header.")
     @click.option("--delimiter", metavar="CHAR",
                   help="The input's field delimiter, e.g. ';' (tab, space) [default: comma, tab or spaces, "
@@ -355,14 +359,25 @@ def stream_options(func=None, *, holds: str = "the rotation"):
                   help=f"Read the rows as {', '.join(IN_FORMATS)} whatever their header says (tum: timestamp tx ty "
                        "tz qx qy qz qw by position) [default: found from the first bytes and the header].")
     @functools.wraps(func)
-    def wrapper(*args, columns, position_columns, no_header, delimiter, decimal, on_error, line_buffered, group,
+    def wrapper(*args, columns, position_columns, where, no_header, delimiter, decimal, on_error, line_buffered, group,
                 time_unit, explain, in_format, **kwargs):
         options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
                                 delimiter, group=group, time_unit=time_unit, explain=explain, in_format=in_format,
-                                decimal=decimal, position_columns=position_columns)
+                                decimal=decimal, position_columns=position_columns, where=where_conditions(where))
         return func(*args, stream=options, **kwargs)
 
     return wrapper
+
+
+def where_conditions(items: tuple[str, ...]) -> tuple:
+    """--where's conditions; a malformed one is bad usage."""
+    from ..engine.where import parse_conditions
+    from ..io.lines import StreamError
+
+    try:
+        return tuple(parse_conditions(items))
+    except StreamError as exc:
+        raise click.UsageError(str(exc)) from None
 
 
 continuous_option = click.option(

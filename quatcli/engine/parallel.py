@@ -24,9 +24,9 @@ from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import closing
 
-from ..io.fastparse import parse
 from ..io.memory import keep_freed_memory
 from .chunks import evaluate_chunk
+from .where import parse_kept
 
 _HEADER = struct.Struct("<Q")
 
@@ -172,7 +172,7 @@ def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: b
     ``render`` rendered, its blocks then dropped) by ``workers`` forked
     processes, in chunk order: (rows seen, result, rendered bytes or None)."""
     def work(raw):
-        chunk = parse(raw, layout)
+        chunk = parse_kept(raw, layout)
         result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
         rendered = None
         if render is not None:

@@ -17,7 +17,6 @@ import click
 from ..io import kinds
 from ..core.quaternion import FloatArray
 from ..io.decimal import with_decimal
-from ..io.fastparse import parse
 from ..io.layout import Layout, make_layout
 from ..io.columns import resolve_columns
 from ..io.lines import StreamError, delimiter_option, is_number, sheet_hint
@@ -27,6 +26,7 @@ from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .accounting import RowAccounting
 from .chunks import ChunkResult, evaluate_chunk
+from .where import bind, parse_kept
 from .trajectories import check_trajectory_targets, picker, trajectory_for
 from . import runtime
 if TYPE_CHECKING:
@@ -81,6 +81,7 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
                          extra="time" if options.extra_time else options.extra_column,
                          trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit,
                          positions=positions)
+    layout.where = bind(list(options.where), layout)
     if positions is not None and set(positions) & set(layout.value_columns[:layout.rotation_at + layout.rotation_width]):
         raise StreamError(f"--position-columns: {', '.join(str(c + 1) for c in positions)} overlap the columns "
                           f"read as the rotation or time ({', '.join(str(c + 1) for c in layout.rotation_columns)})",
@@ -280,7 +281,7 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
                 yield result
             return
     for raw in reader.chunks():
-        chunk = parse(raw, layout)
+        chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
         if prepare is not None:
             prepare(chunk)
@@ -305,7 +306,7 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
             return
         chunks = itertools.chain(ahead, chunks)
     for raw in chunks:
-        chunk = parse(raw, layout)
+        chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
         _process_chunk(chunk, layout, step, settings, writer, accounting)
 

@@ -68,6 +68,8 @@ class Layout:
     #: and its form in the first row (None: an integer; else its decimals).
     extra_roles: list[str] = field(default_factory=list)
     extra_forms: list[int | None] = field(default_factory=list)
+    #: --where (SPEC §17): the rows kept, an engine.where.RowFilter, or None.
+    where: object | None = None
 
     @property
     def shown(self) -> list[int]:
