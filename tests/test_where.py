@@ -143,3 +143,76 @@ def test_where_on_mean_keeps_one_frame():
     mean = v[:, -1]
     got = named(result.stdout, "qx,qy,qz,qw")[0]
     assert min(np.abs(got - mean).max(), np.abs(got + mean).max()) < 1e-9
+
+
+# --- Resampling refuses to blend two frames; --inverse swaps them (SPEC §17) ---
+
+ROS2 = ("time,header.frame_id,child_frame_id,transform.translation.x,transform.translation.y,"
+        "transform.translation.z,transform.rotation.x,transform.rotation.y,transform.rotation.z,transform.rotation.w")
+
+
+def test_slerp_refuses_keys_of_two_frames_ros1():
+    text, _ = tf_export(12)
+    result = run("slerp", "--step", "5ms", input=text)
+    assert result.exit_code == 1
+    message = result.stderr
+    # rows 1 and 2 of the export are lines 2 and 3 (after the header)
+    assert "lines 2 and 3 are keys of different frames" in message
+    assert "field.transforms0.header.frame_id, field.transforms0.child_frame_id: odom, base_link then map, odom" \
+        in message
+    assert "--where child_frame_id=base_link" in message
+    assert result.stdout.count("\n") <= 2  # nothing blended across the frames
+
+
+def test_slerp_one_frame_against_scipy():
+    """With --where the odom→base_link keys are slerped as scipy's Slerp does."""
+    from scipy.spatial.transform import Slerp
+
+    text, rows = tf_export(24)
+    result = run("slerp", "--step", "5ms", "--where", "child_frame_id=base_link", "--convention", "ros",
+                 "--precision", "exact", input=text)
+    assert result.exit_code == 0, result.output
+    keys = [r for r in rows if r["field.transforms0.child_frame_id"] == "base_link"]
+    stamps = np.array([int(r["%time"]) for r in keys])
+    key_q = Rotation.from_quat([[float(r[T + f"rotation.{a}"]) for a in "xyzw"] for r in keys])
+    got = list(csv.DictReader(io.StringIO(result.stdout)))
+    times = np.array([int(r["%time"]) for r in got])
+    assert times[0] == stamps[0] and times[-1] == stamps[-1] and np.all(np.diff(times) == 5_000_000)
+    assert {r["field.transforms0.child_frame_id"] for r in got} == {"base_link"}
+    expected = Slerp((stamps - stamps[0]) / 1e9, key_q)((times - stamps[0]) / 1e9).as_quat()
+    q = np.array([[float(r[T + f"rotation.q{a}"]) for a in "xyzw"] for r in got])
+    np.testing.assert_allclose(np.abs(np.sum(q * expected, axis=1)), 1.0, atol=1e-12)
+
+
+def test_slerp_refuses_two_frames_ros2_and_a_change_across_chunks():
+    """A ROS 2 export (header.frame_id, child_frame_id): the frame changes
+    only after 70 000 rows, in the second block of rows."""
+    lines = [ROS2]
+    for k in range(70_002):
+        child = "base_link" if k < 70_000 else "laser"
+        lines.append(f"{k * 0.01:.2f},odom,{child},0,0,0,0,0,0,1")
+    result = run("slerp", "--step", "0.05", "--time-unit", "s", "--quiet", input="\n".join(lines) + "\n")
+    assert result.exit_code == 1
+    assert "lines 70001 and 70002 are keys of different frames (child_frame_id: base_link then laser)" \
+        in result.stderr
+
+
+@pytest.mark.parametrize("extra", [[], ["--line-buffered"]])
+def test_inverse_swaps_frame_and_child_frame(extra):
+    text, rows = tf_export(15)
+    result = run("convert", "--inverse", "--convention", "ros", "--precision", "exact", *extra, input=text)
+    assert result.exit_code == 0, result.output
+    got = list(csv.DictReader(io.StringIO(result.stdout)))
+    parent, child = "field.transforms0.header.frame_id", "field.transforms0.child_frame_id"
+    assert [(r[parent], r[child]) for r in got] == [(r[child], r[parent]) for r in rows]
+    for m_got, m in zip(output_matrices(result.stdout), matrices(rows), strict=True):
+        np.testing.assert_allclose(m_got, np.linalg.inv(m), atol=1e-9)
+
+
+def test_inverse_leaves_a_lone_frame_id():
+    """A PoseStamped names one frame: nothing to swap with."""
+    text = ("time,header.frame_id,pose.position.x,pose.position.y,pose.position.z,pose.orientation.x,"
+            "pose.orientation.y,pose.orientation.z,pose.orientation.w\n1.0,map,1,2,3,0,0,0,1\n")
+    result = run("convert", "--inverse", "--convention", "ros", input=text)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines()[1].split(",")[1] == "map"

@@ -26,7 +26,7 @@ def explain(layout: Layout, label: str = "", plan=None) -> None:
     if schema is not None and schema.time is not None:
         source = schema.time_unit_from or "assumed: no name or value says"
         click.echo(f"  time: {schema.names[schema.time]!r} in {schema.time_unit} ({source})", file=sys.stderr)
-    if layout.where is not None:
+    if layout.where is not None and layout.where.conditions:
         click.echo(f"  rows kept: those where {layout.where.explain()} (--where; the others are left out, "
                    "not counted as skipped)", file=sys.stderr)
     if plan is not None:

@@ -243,6 +243,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                      dedupe=None):
     from ..io.writer import STATELESS_FORMATS
     from .parallel import workers_wanted
+    from .frame_columns import check_one_frame, frame_slots
     from .streaming import evaluated
 
     conv = settings.conv
@@ -267,6 +268,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     next_sample = 0  # index on the grid of the next sample to write
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
     text_names = [names[c] for c in layout.shown]
+    frames = frame_slots(text_names)  # keys of two frames are two transforms, never blended (SPEC §17)
     sub_conv = [sub_conventions(sub, conv) for sub in layout.subs]
     rate_scale = clock.per_second * (180 / np.pi if conv.degrees else 1.0)
     pose_columns = pose_position(layout, targets)  # --to pose: tx, ty, tz go into [R|t]
@@ -354,6 +356,9 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             keys = Keys(offsets, by_kind["quat"], extras.read(by_kind["extras"], offsets), text, result.lines,
                         [by_kind[f"group{k}"] for k in range(len(layout.subs))],
                         written_angles(by_kind.get("written"), layout.seq, replace(conv, reading=keys_reading(layout, conv))))
+            check_one_frame((last.text if last is not None else []) + text,
+                            keys.lines if last is None else np.concatenate([last.lines, keys.lines]),
+                            text_names, frames, accounting.prefix)
             if grid is None and at is None:
                 origin = keys.t[0] if grid_start is None else clock.offset(grid_start)
                 if origin < keys.t[0] and extrapolate != "hold":

@@ -81,7 +81,7 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
                          extra="time" if options.extra_time else options.extra_column,
                          trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit,
                          positions=positions)
-    layout.where = bind(list(options.where), layout)
+    layout.where = bind(list(options.where), layout, inverts=inverts(options.plan))
     if positions is not None and set(positions) & set(layout.value_columns[:layout.rotation_at + layout.rotation_width]):
         raise StreamError(f"--position-columns: {', '.join(str(c + 1) for c in positions)} overlap the columns "
                           f"read as the rotation or time ({', '.join(str(c + 1) for c in layout.rotation_columns)})",
@@ -90,6 +90,13 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
         if note := positions_left(layout, first, options.plan):
             layout.warnings.append(note)
     return layout
+
+
+def inverts(plan) -> bool:
+    """Whether a plan inverts each row (its frames then swap)."""
+    from .plan import Inverse
+
+    return plan is not None and any(isinstance(step, Inverse) for step in plan.steps)
 
 
 def positions_left(layout: Layout, first: list[str], plan) -> str | None:

@@ -9,7 +9,7 @@ million Python strings."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -77,11 +77,13 @@ def find_column(name: str, header: list[str] | None, n_fields: int) -> int:
 @dataclass
 class RowFilter:
     """Conditions bound to a layout: each one's place among the rows'
-    passed-through text (``slots``), all of which must hold."""
+    passed-through text (``slots``), all of which must hold; and the
+    (parent, child) frame columns an inverse swaps (``swaps``)."""
 
     conditions: list[Condition]
     slots: list[int]
     names: list[str]
+    swaps: list[tuple[int, int]] = field(default_factory=list)
 
     def explain(self) -> str:
         return " and ".join(f"{n}{'=' if c.equal else '!='}{c.value}" for c, n in zip(self.conditions, self.names))
@@ -98,10 +100,29 @@ class RowFilter:
         return keep
 
     def apply(self, chunk: Chunk) -> Chunk:
-        """The chunk's rows that hold; bad rows stay (they are reported,
-        whatever their text)."""
+        """The chunk's rows that hold, their frames swapped when the plan
+        inverts them; bad rows stay (they are reported, whatever their text)."""
         n = len(chunk.lines)
         if not n or chunk.text is None:
+            return chunk
+        return self._swap(self._filter(chunk, n)) if self.swaps else self._filter(chunk, n)
+
+    def _swap(self, chunk: Chunk) -> Chunk:
+        if isinstance(chunk.text, TextSlots):
+            columns = list(chunk.text.columns)
+            for a, b in self.swaps:
+                columns[a], columns[b] = columns[b], columns[a]
+            return Chunk(chunk.lines, chunk.values, chunk.errors, TextSlots(columns))
+        rows = []
+        for row in chunk.text:
+            row = list(row)
+            for a, b in self.swaps:
+                row[a], row[b] = row[b], row[a]
+            rows.append(row)
+        return Chunk(chunk.lines, chunk.values, chunk.errors, rows)
+
+    def _filter(self, chunk: Chunk, n: int) -> Chunk:
+        if not self.conditions:
             return chunk
         keep = self.keep(chunk.text, n)
         if chunk.errors:
@@ -126,10 +147,16 @@ def _equal_bytes(cells: np.ndarray, value: bytes) -> np.ndarray:
     return (cells == want).all(axis=1)
 
 
-def bind(conditions: list[Condition], layout) -> RowFilter | None:
+def bind(conditions: list[Condition], layout, *, inverts: bool = False) -> RowFilter | None:
     """The conditions placed among ``layout``'s passed-through columns; a
-    column the command reads as numbers is bad usage (its text is gone)."""
-    if not conditions:
+    column the command reads as numbers is bad usage (its text is gone).
+    ``inverts``: the rows' poses are inverted, so each transform's
+    ``frame_id`` and ``child_frame_id`` swap (SPEC §17)."""
+    from .frame_columns import swapped_pairs
+
+    names_of = [layout.header[c] for c in layout.passthrough] if layout.header else []
+    swaps = swapped_pairs(names_of) if inverts else []
+    if not conditions and not swaps:
         return None
     slots, names = [], []
     for cond in conditions:
@@ -139,7 +166,7 @@ def bind(conditions: list[Condition], layout) -> RowFilter | None:
                               "or time); --where compares a text column, as written", usage=True)
         slots.append(layout.passthrough.index(column))
         names.append(layout.header[column] if layout.header else f"column{column + 1}")
-    return RowFilter(conditions, slots, names)
+    return RowFilter(conditions, slots, names, swaps)
 
 
 def parse_kept(raw, layout) -> Chunk:
