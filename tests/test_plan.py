@@ -227,3 +227,43 @@ def test_explain_prints_the_steps_in_order():
     args = run("convert", "aa:0,0,1,90", "--inverse", "--in-axes", "RDF/RDF", "--out-axes", "RFU/RUB", "--explain")
     assert args.exit_code == 0 and args.stdout == ""
     assert "steps: read → inverse → axes RDF→RFU/RUB → write quat" in args.stderr
+
+
+def test_compose_files_inside_the_fixed_poses_against_4x4():
+    """--before-file/--after-file (SPEC §17), row by row: T = A·A_FILE·P·B_FILE·B,
+    then the axes change and the scale, as for fixed poses."""
+    rng = np.random.default_rng(19)
+    for trial in range(60):
+        n = 4
+        poses = random_poses(rng, n)
+        before_file, after_file = random_poses(rng, n), random_poses(rng, n)
+        axes = random_axes(rng)
+        scale = 1.0 if rng.random() < 0.4 else float(rng.uniform(0.1, 3))
+        sides = rng.choice(["before", "after", "both"])
+        before = after = np.eye(4)
+        args = ["compose", "--to", "pose", "--precision", "exact", *axes_args(axes, scale)]
+        files = {}
+        if sides in ("before", "both"):
+            files["before"] = before_file
+        if sides in ("after", "both"):
+            files["after"] = after_file
+        if rng.random() < 0.5:
+            before = random_poses(rng, 1)[0]
+            args += ["--before", literal(before)]
+        if rng.random() < 0.5:
+            after = random_poses(rng, 1)[0]
+            args += ["--after", literal(after)]
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            for side, file_poses in files.items():
+                path = f"{tmp}/{side}.csv"
+                with open(path, "w") as f:
+                    f.write(rows_text(file_poses))
+                args += [f"--{side}-file", path]
+            result = run(*args, input=rows_text(poses))
+        expected = []
+        for k, m in enumerate(poses):
+            a_file = files["after"][k] if "after" in files else np.eye(4)
+            b_file = files["before"][k] if "before" in files else np.eye(4)
+            expected.append(reframe_and_scale(after @ a_file @ m @ b_file @ before, axes, scale))
+        assert_poses(output_poses(result), expected, " ".join(args))

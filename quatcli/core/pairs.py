@@ -69,13 +69,13 @@ def associate(reference: IndexArray, estimate: IndexArray, max_diff: int,
     reference = np.asarray(reference, dtype=np.int64)
     estimate = np.asarray(estimate, dtype=np.int64) + np.int64(offset)
     if len(estimate) > len(reference):
-        short, long = _nearest_ticks(reference, estimate, max_diff)
+        short, long = nearest_ticks(reference, estimate, max_diff)
         return short, long
-    short, long = _nearest_ticks(estimate, reference, max_diff)
+    short, long = nearest_ticks(estimate, reference, max_diff)
     return long, short
 
 
-def _nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[IndexArray, IndexArray]:
+def nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[IndexArray, IndexArray]:
     """(indices into ``short`` that have a partner, their partners in
     ``long``): the nearest stamp, the later at a tie, within ``max_diff``;
     in O((N + M) log M), on stamps in any order."""

@@ -94,6 +94,31 @@ class Compose(Step):
 
 
 @dataclass
+class ComposeFile(Step):
+    """Each row composed with its own pose of FILE (SPEC §17), inside the
+    fixed --before/--after: ``after`` gives A_FILE·P, ``before`` P·B_FILE.
+    The partners come with each block (:meth:`Plan.__call__`'s
+    ``partners``: (q, t) a row, in the input's axes); ``join`` is the
+    :class:`~quatcli.engine.association.FileJoin` that finds them."""
+
+    side: str
+    path: str
+    join: object = field(default=None, repr=False)
+
+    def __call__(self, q, t, partner=None):
+        fq, ft = partner
+        if self.side == "after":
+            rotated = unit_and_norm(hamilton(fq, q))[0]
+            return rotated, None if t is None else rotate_points(fq, t) + ft
+        rotated = unit_and_norm(hamilton(q, fq))[0]
+        return rotated, None if t is None else rotate_points(q, ft) + t
+
+    def explain(self) -> str:
+        how = self.join.match.explain() if self.join is not None else "row by row"
+        return f"{self.side} {self.path} ({how})"
+
+
+@dataclass
 class Chain(Step):
     """--cumulative (the running composition) or --delta (each row's step
     from the one before), world or ``body``. It keeps the last row of one
@@ -164,10 +189,18 @@ class Plan:
     #: The representations written at the end (--to), for :meth:`explain`.
     writes: tuple[str, ...] = ()
 
-    def __call__(self, q: FloatArray, t: Translation = None) -> tuple[FloatArray, Translation]:
+    def __call__(self, q: FloatArray, t: Translation = None,
+                 partners: dict[str, tuple[FloatArray, FloatArray]] | None = None) -> tuple[FloatArray, Translation]:
+        """The steps applied in turn; ``partners`` holds each
+        :class:`ComposeFile` step's poses for these rows, by side."""
         for step in self.steps:
-            q, t = step(q, t)
+            q, t = step(q, t, partners[step.side]) if isinstance(step, ComposeFile) else step(q, t)
         return q, t
+
+    @property
+    def files(self) -> list["ComposeFile"]:
+        """The steps that compose each row with a pose of FILE."""
+        return [step for step in self.steps if isinstance(step, ComposeFile)]
 
     @property
     def moves_poses(self) -> bool:
@@ -177,7 +210,7 @@ class Plan:
     @property
     def stateless(self) -> bool:
         """Each row's result depends on that row alone (workers may share a stream)."""
-        return not any(isinstance(step, Chain) for step in self.steps)
+        return not any(isinstance(step, (Chain, ComposeFile)) for step in self.steps)
 
     def fresh(self) -> "Plan":
         """The same plan with its own state (a group of --group all)."""
@@ -193,13 +226,16 @@ class Plan:
 
 
 def build_plan(conv, targets=(), *, inverse: bool = False, before: Compose | None = None,
-               after: Compose | None = None, chain: Chain | None = None) -> Plan:
+               after: Compose | None = None, chain: Chain | None = None,
+               files: tuple[ComposeFile, ...] = ()) -> Plan:
     """The plan of SPEC §16's order from a command's options: ``conv`` (a
     :class:`~quatcli.io.kinds.Conventions`) gives the axes change and the
-    output scale; rows and arguments are read without it, in the input's axes."""
+    output scale; rows and arguments are read without it, in the input's axes.
+    ``files`` (SPEC §17) go inside the fixed poses: T = A·A_FILE·P·B_FILE·B."""
     steps: list[Step] = []
     if inverse:
         steps.append(Inverse())
+    steps += sorted(files, key=lambda f: f.side != "before")
     steps += [s for s in (before, after, chain) if s is not None]
     frame = conv.frame
     if frame is not None and not frame.identity:

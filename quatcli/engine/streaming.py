@@ -26,7 +26,7 @@ from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .accounting import RowAccounting
 from .chunks import ChunkResult, evaluate_chunk
-from .where import bind, parse_kept
+from .where import bind, inverts, parse_kept
 from .trajectories import check_trajectory_targets, picker, trajectory_for
 from . import runtime
 if TYPE_CHECKING:
@@ -90,13 +90,6 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
         if note := positions_left(layout, first, options.plan):
             layout.warnings.append(note)
     return layout
-
-
-def inverts(plan) -> bool:
-    """Whether a plan inverts each row (its frames then swap)."""
-    from .plan import Inverse
-
-    return plan is not None and any(isinstance(step, Inverse) for step in plan.steps)
 
 
 def positions_left(layout: Layout, first: list[str], plan) -> str | None:
@@ -237,6 +230,7 @@ def run_rows(
     names_for: Callable[[Layout], list[str]],
     step: Callable[[Layout, FloatArray], Processed],
     stateless: bool = False,
+    prepare: Callable | None = None,
 ) -> None:
     """Read rows, and for each chunk call ``step(layout, values)`` on the good
     rows; write what it returns; account for every row. A ``stateless`` step
@@ -245,7 +239,7 @@ def run_rows(
     accounting = None
     with closing(open_sources(settings, reporter, options, role, names_for)) as sources:
         for reader, layout, writer, accounting in sources:
-            _run_source(reader, layout, writer, accounting, settings, options, step, stateless)
+            _run_source(reader, layout, writer, accounting, settings, options, step, stateless, prepare)
     if accounting is not None:
         accounting.finish()
 
@@ -298,10 +292,14 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
         yield result
 
 
-def _run_source(reader, layout, writer, accounting, settings, options, step, stateless) -> None:
+def _run_source(reader, layout, writer, accounting, settings, options, step, stateless, prepare=None) -> None:
     """One source's chunks through ``step``: in worker processes when the
-    step is stateless and the source is long (a second block)."""
+    step is stateless and the source is long (a second block). ``prepare(chunk,
+    layout)`` may add values to each chunk first (a FILE's partner poses)."""
     chunks = reader.chunks()
+    if prepare is not None:
+        prepare(None, layout)  # the source's layout, once
+        stateless = False
     if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
         from .parallel import workers_wanted
 
@@ -315,6 +313,8 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
     for raw in chunks:
         chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
+        if prepare is not None:
+            prepare(chunk, layout)
         _process_chunk(chunk, layout, step, settings, writer, accounting)
 
 
@@ -326,6 +326,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     plan's own steps change them. Each group of --group all runs its own
     copy of the plan (a --cumulative series per group)."""
     from .plan import reading
+    from .association import file_partners
 
     if settings.fmt == "kitti" and tuple(targets) == ("quat",):
         targets = plan.writes = ("pose",)  # KITTI is [R|t]
@@ -335,14 +336,17 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     options.plan = plan
     read_in = reading(settings.conv)
     plans: dict[int, "Plan"] = {}
+    files = plan.files
+    prepare, partners_of = file_partners(files)
 
     def step(layout, values):
         blocks, warnings = [], []
+        partners, left_out = partners_of(values)
         for k, group in enumerate([layout, *layout.subs]):
             q, notes = quats_of(group, values, read_in)
             translation = translation_of(group, values, read_in)
             own = plans.setdefault(k, plan if k == 0 else plan.fresh())
-            q, translation = own(q, translation)
+            q, translation = own(q, translation, partners)
             out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
                                               translation_names=group.translation_names,
                                               translation_anchor=translation_anchor(group))
@@ -353,11 +357,14 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
                         block.anchor = group.default_anchor
             blocks += out
             warnings += notes + more
-        return blocks, warnings
+        return (blocks, warnings) if left_out is None else (blocks, warnings, left_out)
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
-             stateless=plan.stateless and hemisphere is None)
+             stateless=plan.stateless and hemisphere is None, prepare=prepare)
+    for file_step in files:
+        file_step.join.finish(reporter)
+
 
 
 def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:

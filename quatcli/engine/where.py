@@ -169,6 +169,13 @@ def bind(conditions: list[Condition], layout, *, inverts: bool = False) -> RowFi
     return RowFilter(conditions, slots, names, swaps)
 
 
+def inverts(plan) -> bool:
+    """Whether a plan inverts each row (its frames then swap)."""
+    from .plan import Inverse
+
+    return plan is not None and any(isinstance(step, Inverse) for step in plan.steps)
+
+
 def parse_kept(raw, layout) -> Chunk:
     """A raw block parsed, then the rows --where keeps (all of them without one)."""
     from ..io.fastparse import parse
