@@ -6,7 +6,7 @@ from ..core.quaternion import InvalidRotationError
 from ..io.kinds import TRANSLATION_NAMES
 from ..io.literal import INPUT_KINDS
 from ..io.table import Block
-from .options import IN_FORMATS, QuatcliCommand, reference_options, shared_options, stream_options, to_option
+from .options import IN_FORMATS, QuatcliCommand, match_key_option, reference_options, shared_options, stream_options, to_option
 from ..engine.runtime import DataError, Reporter, emit_rotations, wants_stream
 from ..io.spool import Spool
 
@@ -21,8 +21,9 @@ Examples:
 """)
 @click.argument("files", nargs=-1)
 @reference_options("Rows of poses instead: the similarity that lays their positions onto FILE's (Umeyama), rows "
-                   "paired as distance pairs them (by row, or with --match-time by time as evo does).",
+                   "paired by row, or each row with FILE's nearest in time (--match-time) or of its key (--match-key).",
                    "With --match-time: the rows' time column.")
+@match_key_option
 @click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
 @click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
               help="Kind of FILE's bare numbers (as --from).")
@@ -35,7 +36,7 @@ Examples:
 @to_option("quat")
 @stream_options(holds="the vectors ux,uy,uz,vx,vy,vz (and a weight)")
 @shared_options(writes_rotations=True)
-def align(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
+def align(files, against, match_time, match_key, against_columns, against_from, against_in_format, time_offset,
           correct_scale, apply, targets, stream, settings):
     """The rotation R that best turns vectors u into v: the one minimising
     Σ w‖v − R·u‖² over rows ux,uy,uz,vx,vy,vz (optional weight), as scipy's
@@ -55,9 +56,9 @@ def align(files, against, match_time, against_columns, against_from, against_in_
     reporter = Reporter(settings)
     if against is not None:
         _against(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
-                 correct_scale, apply, targets, stream, settings, reporter)
+                 correct_scale, apply, targets, stream, settings, reporter, match_key)
         return
-    given = [name for name, value in (("--match-time", match_time), ("--correct-scale", correct_scale),
+    given = [name for name, value in (("--match-time", match_time), ("--match-key", match_key), ("--correct-scale", correct_scale),
                                       ("--apply", apply), ("--time-offset", time_offset),
                                       ("--against-columns", against_columns)) if value]
     if given:
@@ -95,7 +96,7 @@ def align(files, against, match_time, against_columns, against_from, against_in_
 
 
 def _against(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
-             correct_scale, apply, targets, stream, settings, reporter) -> None:
+             correct_scale, apply, targets, stream, settings, reporter, match_key=None) -> None:
     from decimal import Decimal, InvalidOperation
 
     from ..engine.evaluation import Pairing, Reading
@@ -114,7 +115,11 @@ def _against(files, against, match_time, against_columns, against_from, against_
             offset = float(Decimal(time_offset))
         except InvalidOperation:
             raise click.BadParameter(f"expected seconds, found {time_offset!r}", param_hint="--time-offset") from None
-    pairing = Pairing(match_time, offset, correct_scale=correct_scale, offset_text=time_offset)
+    if match_key is not None and match_time is not None:
+        raise click.UsageError("--match-key and --match-time pair rows two ways: give one")
+    # The stream drives (SPEC §17): each row with FILE's nearest in time, or FILE's row of its key.
+    pairing = Pairing(match_time, offset, correct_scale=correct_scale, offset_text=time_offset, key=match_key,
+                      driven=True)
     found = align_against(settings, reporter, stream, targets, against, pairing,
                           Reading(against_columns, against_from, against_in_format), apply=apply)
     if found is None:

@@ -15,9 +15,11 @@ from ..io.table import Block
 from ..engine.keyframe_columns import parse_duration
 from ..core.pose_errors import POSITIONAL, RELATIONS
 from ..io.rows import TextSlots
-from ..engine.association import stamps_of
-from ..engine.evaluation import Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, taken
-from .options import IN_FORMATS, ROTATION, KindList, QuatcliCommand, reference_options, shared_options, stream_options
+from ..engine.association import key_column, stamps_of, world_to_camera
+from ..engine.evaluation import (Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, row_keys,
+                                 taken)
+from .options import (IN_FORMATS, ROTATION, KindList, QuatcliCommand, match_key_option, reference_options,
+                      shared_options, stream_options)
 from ..engine.runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
 
@@ -39,6 +41,7 @@ Examples:
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @reference_options("Rows: each against the same row of FILE (its ground truth), FILE read by its own header.",
                    "With --match-time: the rows' time column.")
+@match_key_option
 @click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
 @click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
               help="Kind of FILE's bare numbers (as --from).")
@@ -78,7 +81,7 @@ Examples:
                    "in these representations.")
 @stream_options
 @shared_options
-def distance(rotations, against, match_time, against_columns, against_from, against_in_format, time_offset,
+def distance(rotations, against, match_time, match_key, against_columns, against_from, against_in_format, time_offset,
              relations, align, correct_scale, align_origin, n_to_align, delta, delta_unit, pairs_from_reference,
              delta_time, all_pairs, summary, targets, stream, settings):
     """The angle between rotations, in degrees (--radians).
@@ -100,9 +103,13 @@ def distance(rotations, against, match_time, against_columns, against_from, agai
     targets = tuple(targets or ())
     pairing = pose_pairing(match_time, time_offset, relations, align, correct_scale, align_origin, n_to_align, delta,
                            delta_unit, pairs_from_reference, delta_time, all_pairs)
+    if match_key is not None:
+        if match_time is not None:
+            raise click.UsageError("--match-key and --match-time pair rows two ways: give one")
+        pairing = replace(pairing, key=match_key)
     reading = Reading(against_columns, against_from, against_in_format)
     if against is None:
-        given = [name for name, value in (("--match-time", match_time), ("--delta", delta),
+        given = [name for name, value in (("--match-time", match_time), ("--match-key", match_key), ("--delta", delta),
                                           ("--delta-time", delta_time), ("--against-columns", against_columns),
                                           ("--against-from", against_from),
                                           ("--against-in-format", against_in_format))
@@ -263,10 +270,12 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
     needs = "--align" if pairing.aligned else "--delta-unit m" if pairing.metres else "--pose-relation " + \
         ",".join(r for r in pairing.relations if r in POSITIONAL)
     ref = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column, reading=reading,
-                    positions=needs if pairing.positions else False)
+                    positions=needs if pairing.positions else False, key=pairing.key)
     columns = _names(settings, pairing.relations)
     own = [*columns, *representation_names(targets, conv)]
     time_name: list[str] = []
+    key_name: list[str] = []
+    facing: list[bool] = []  # the rows' poses are world-to-camera (COLMAP)
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
@@ -299,9 +308,12 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             if pairing.positions and layout.translation_at is None:
                 raise DataError(f"the rows carry no position (a TUM, EuRoC or KITTI row, tx,ty,tz columns), which "
                                 f"{needs} needs")
+            names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
             if pairing.timed:  # the time's text, kept for exact stamps (SPEC §16)
-                names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
                 time_name[:] = [names[layout.value_columns[-1]]]
+            if pairing.key is not None:
+                key_name[:] = [names[key_column(pairing.key, layout)]]
+            facing[:] = [world_to_camera(reader, layout)]
             # Parsed in a helper process (the step keeps no state) while FILE is parsed in another.
             for result in evaluated(reader, layout, accounting, step, settings, helper=True):
                 results.append(result)
@@ -315,6 +327,11 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             return
         rows = _rows(results, unit or "s", time_name)
         results.clear()  # the chunks' blocks, now joined, are let go
+        if key_name and rows.blocks:
+            rows.keys = row_keys(rows.blocks, key_name[0])
+        rows.world_to_camera = bool(facing and facing[0])
+        if pairing.positions and (rows.world_to_camera or ref.world_to_camera):
+            reporter.notice("world-to-camera poses (COLMAP) are compared as cameras: centres C = −Rᵀt")
         found = evaluate(rows, ref, pairing, relative=bool(targets))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
         if found.alignment is not None:

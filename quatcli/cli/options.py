@@ -391,6 +391,12 @@ inverse_option = click.option(
          "into world-to-camera. --explain prints the order of the steps.")
 
 
+match_key_option = click.option(
+    "--match-key", metavar="NAME",
+    help="With --against: rows paired with FILE's by the exact text of column NAME in both (COLMAP's NAME: images "
+         "by file name, in any order); a row whose key FILE lacks is left out, counted once.")
+
+
 def reference_options(against_help: str, time_help: str):
     """--against FILE, --match-time TOL and --time-column: rows against a
     reference file's, row by row or nearest in time (distance, plot)."""

@@ -342,3 +342,53 @@ def file_partners(files):
         return partners, ~found
 
     return prepare, partners_of
+
+
+def key_pairs(file_keys: np.ndarray, row_keys: np.ndarray, file_lines: np.ndarray,
+              path: str) -> tuple[np.ndarray, np.ndarray]:
+    """(FILE indices, row indices) of the rows whose key FILE holds, in
+    the rows' order: the stream drives (distance, align --match-key)."""
+    table = index_keys(PoseTable(path, np.zeros((len(file_keys), 4)), np.zeros((len(file_keys), 3)), file_lines,
+                                 keys=file_keys))
+    index, found = by_key(table, row_keys)
+    return index[found], np.flatnonzero(found)
+
+
+def driven_pairs(reference: Decimals, rows: Decimals, tolerance: Decimal,
+                 offset: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(FILE indices, row indices) by time with the stream driving: each row
+    with FILE's nearest stamp within ``tolerance`` (exact seconds), the
+    later at a tie, whichever file is the longer (align --against; distance
+    keeps evo's rule, :func:`associate_exact`)."""
+    moved = offset is not None and Decimal(offset) != 0
+    (ref_ticks, row_ticks), k = common_ticks(reference, rows, also=decimal_exponent(offset) if moved else None)
+    shift = int(Decimal(offset).scaleb(-k).to_integral_value()) if moved else 0
+    within = int(tolerance.scaleb(-k).to_integral_value(ROUND_FLOOR))
+    rows_found, partners = pairs.nearest_ticks(row_ticks + np.int64(shift), ref_ticks, within)
+    return partners, rows_found
+
+
+def world_to_camera(reader, layout) -> bool:
+    """Whether a source's poses are world-to-camera (COLMAP's images.txt):
+    the format says so, or its header is COLMAP's."""
+    said = getattr(reader, "world_to_camera", None)
+    if said is not None:
+        return bool(said)
+    from ..io.formats.colmap import HEADER
+
+    return bool(layout.header) and list(layout.header[:len(HEADER)]) == HEADER
+
+
+def key_column(name: str, layout) -> int:
+    """The rows' --match-key column, as --columns names it; one read as
+    numbers, or none, is bad usage."""
+    from .where import find_column
+
+    try:
+        column = find_column(name, layout.header, layout.n_fields)
+    except ValueError as exc:
+        raise click.UsageError(str(exc).replace("--where", "--match-key")) from None
+    if column not in layout.passthrough:
+        raise click.UsageError(f"--match-key: the rows' {layout.column_name(column)} is read as a number, "
+                               "not matched as written")
+    return column

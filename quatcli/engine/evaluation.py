@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core import pairs
 from ..core.alignment import DegenerateAlignment, Similarity, origin_alignment, umeyama
+from ..core.poses import inverse_pose
 from ..core.pose_errors import POSITIONAL, absolute_errors, path_pairs, relative_errors
 from ..core.quaternion import FloatArray
 from ..io.kinds import Note
@@ -19,7 +20,7 @@ from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
 from ..io.ticks import Decimals
-from .association import associate_exact, duration_seconds, stamps_of
+from .association import associate_exact, driven_pairs, duration_seconds, key_pairs, stamps_of
 from .keyframe_columns import parse_duration, time_text
 from .runtime import DataError, StreamOptions
 
@@ -59,6 +60,11 @@ class Pairing:
     n_to_align: int | None = None
     #: --time-offset as written, added exactly.
     offset_text: str | None = None
+    #: --match-key NAME: rows paired with FILE's of the same text in NAME (SPEC §17).
+    key: str | None = None
+    #: By time with the stream driving (align): each row its nearest FILE row,
+    #: not evo's rule of the shorter file (distance).
+    driven: bool = False
 
     @property
     def timed(self) -> bool:
@@ -80,7 +86,13 @@ class Pairing:
     @property
     def whole(self) -> bool:
         """Whether the rows must be read whole before any is paired."""
-        return self.tolerance is not None or self.relative or self.relations != ("angle",) or self.aligned
+        return self.tolerance is not None or self.relative or self.relations != ("angle",) or self.aligned \
+            or self.key is not None
+
+    @property
+    def rows_drive(self) -> bool:
+        """Whether every pair is a row's (FILE's rows may go unpaired, or twice)."""
+        return self.key is not None or self.driven
 
 
 class Reference:
@@ -89,7 +101,7 @@ class Reference:
     bad row in FILE is an error: the reference must be sound."""
 
     def __init__(self, path: str, settings, reporter, *, timed: bool, time_column: str | None,
-                 reading: Reading = Reading(), positions: bool | str = False):
+                 reading: Reading = Reading(), positions: bool | str = False, key: str | None = None):
         from .streaming import evaluated, open_sources, quats_of, translation_of
 
         # FILE is read by its own header: stdin's --from and --in-seq do not reach it (SPEC §12).
@@ -103,6 +115,10 @@ class Reference:
         #: FILE's positions (with ``positions``) and its stamps as written (``timed``).
         self.positions: FloatArray | None = None
         self.stamps: Decimals | None = None
+        #: --match-key: FILE's keys (bytes); its poses world-to-camera (COLMAP).
+        self.key = key
+        self.keys: np.ndarray | None = None
+        self.world_to_camera = False
 
         def step(layout, values):
             q, notes = quats_of(layout, values, settings.conv)
@@ -115,12 +131,12 @@ class Reference:
                 blocks.append(Block("position", [], translation_of(layout, values, settings.conv)))
             return blocks, notes
 
-        self._timed = timed
+        self._timed = timed or key is not None  # a text column kept: the time's, or the key's
         self._sources = closing(open_sources(settings, reporter, options, "rotation", lambda _: [], writes_rows=False))
         self._iter = self._read(evaluated, step, settings)
         self._buffer = (np.zeros(0, dtype=np.int64), np.zeros((0, 4)))
         self._whole: tuple[np.ndarray, FloatArray, FloatArray] | None = None
-        if timed:
+        if timed or key is not None:
             self.whole()
 
     def _read(self, evaluated, step, settings):
@@ -132,8 +148,18 @@ class Reference:
                                     f"tx,ty,tz columns), which {self.needs} needs")
                 # Only FILE's rotations, positions and times are used: its other columns are not
                 # even cut out, but for the time's text (exact stamps, SPEC §16).
+                from .association import world_to_camera
+                from .where import find_column
+
+                self.world_to_camera = world_to_camera(reader, layout)
                 kept = [layout.value_columns[-1]] if self._timed else []
-                layout = replace(layout, passthrough=kept, trailer=False, exact=[])
+                if self.key is not None:
+                    try:
+                        kept = [find_column(self.key, layout.header, layout.n_fields)]
+                    except ValueError as exc:
+                        raise DataError(f"--against {self.path}: {str(exc).replace('--where: ', '')} "
+                                        "(--match-key)") from None
+                layout = replace(layout, passthrough=kept, trailer=False, exact=[], where=None)
                 for result in evaluated(reader, layout, accounting, step, settings, on_error="fail", helper=True):
                     if result.bad:
                         line, message = result.bad[0]
@@ -152,7 +178,12 @@ class Reference:
                            np.concatenate([p[2] for p in parts]) if parts else np.zeros(0))
             if self.has_positions:
                 self.positions = np.concatenate([p[3] for p in parts]) if parts else np.zeros((0, 3))
-            if self._timed:
+            if self.key is not None:
+                from .association import keys_of
+
+                cells = joined_text([p[4] for p in parts])
+                self.keys = keys_of(cells.columns[0] if isinstance(cells, TextSlots) else cells)
+            elif self._timed:
                 cells = joined_text([p[4] for p in parts])
                 self.stamps = stamps_of(cells, self.unit, self._whole[2])
         return self._whole
@@ -219,6 +250,20 @@ class Rows:
     unit: str
     positions: FloatArray | None = None
     stamps: Decimals | None = None
+    #: --match-key: each row's key (bytes); the poses world-to-camera (COLMAP).
+    keys: np.ndarray | None = None
+    world_to_camera: bool = False
+
+
+def row_keys(blocks: list[Block], name: str) -> np.ndarray:
+    """The key column ``name`` (as the header writes it) of joined blocks, as bytes."""
+    from .association import keys_of
+
+    block = next(b for b in blocks if b.kind == "text" and name in b.names)
+    j = block.names.index(name)
+    if isinstance(block.values, TextSlots):
+        return keys_of(block.values.columns[j])
+    return keys_of([row[j:j + 1] for row in block.values])
 
 
 def joined(results) -> list[Block]:
@@ -268,11 +313,18 @@ class Evaluation:
 def paired_indices(rows: Rows, reference: Reference, pairing: Pairing) -> tuple[np.ndarray, np.ndarray]:
     """(FILE's, the rows') indices of the pairs: by time as evo pairs them,
     on exact stamps, or row k with row k."""
-    _, ref_q, _ = reference.whole()
+    ref_lines, ref_q, _ = reference.whole()
     n_rows, n_ref = len(rows.q), len(ref_q)
+    if pairing.key is not None:
+        ref_index, row_index = key_pairs(reference.keys, rows.keys, ref_lines, reference.path)
+        if len(ref_index) == 0 and n_rows:
+            raise DataError(f"no row has a partner in {reference.path} by {pairing.key}: no key of the rows is "
+                            f"one of FILE's (the rows' first is {rows.keys[0].decode('utf-8', 'replace')!r})")
+        return ref_index, row_index
     if pairing.tolerance is not None:
         tolerance = duration_seconds(pairing.tolerance, rows.unit)
-        ref_index, row_index = associate_exact(reference.stamps, rows.stamps, tolerance, pairing.offset_text)
+        associate = driven_pairs if pairing.driven else associate_exact
+        ref_index, row_index = associate(reference.stamps, rows.stamps, tolerance, pairing.offset_text)
         if len(ref_index) == 0 and n_rows:
             raise DataError(no_pair_message(rows, reference, pairing, float(tolerance)))
         return ref_index, row_index
@@ -312,13 +364,18 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
     n_rows, n_ref = len(rows.q), len(ref_q)
     ref_index, row_index = paired_indices(rows, reference, pairing)
     # Paired by position, the rotations are used as they are: no copy of either file's.
-    by_row = pairing.tolerance is None
+    by_row = pairing.tolerance is None and pairing.key is None
     a = ref_q if by_row else ref_q[ref_index]
     b = rows.q if by_row else rows.q[row_index]
     a_t = b_t = None
     if pairing.positions:
         a_t = reference.positions if by_row else reference.positions[ref_index]
         b_t = rows.positions if by_row else rows.positions[row_index]
+        # World-to-camera poses (COLMAP) are compared as cameras: centres C = −Rᵀt (SPEC §17).
+        if reference.world_to_camera:
+            a, a_t = inverse_pose(a, a_t, canonical=False)
+        if rows.world_to_camera:
+            b, b_t = inverse_pose(b, b_t, canonical=False)
     alignment, aligned_on = aligned(pairing, a, a_t, b, b_t)
     if alignment is not None:
         # APE of positions alone (trans, point) never looks at the rotations: they are not turned.
@@ -344,8 +401,9 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
             turn = pairs.error_rotation(pairs.relative_motion(a, starts, ends), pairs.relative_motion(b, starts, ends))
         written = row_index[ends]
     none = np.zeros(0, dtype=np.int64)
-    return Evaluation(errors, written, turn, _left(n_rows, row_index) if n_rows <= n_ref else none,
-                      _left(n_ref, ref_index) if n_rows > n_ref else none, alignment, aligned_on)
+    rows_left = n_rows <= n_ref or pairing.rows_drive
+    return Evaluation(errors, written, turn, _left(n_rows, row_index) if rows_left else none,
+                      _left(n_ref, ref_index) if not rows_left else none, alignment, aligned_on)
 
 
 def _left(n: int, paired: np.ndarray) -> np.ndarray:
@@ -368,6 +426,12 @@ def no_pair_message(rows: Rows, reference: Reference, pairing: Pairing, toleranc
 def report_unmatched(evaluation: Evaluation, rows: Rows, reference: Reference, pairing: Pairing,
                      reporter, where) -> None:
     """Each row left without a partner, under one topic after the first few."""
+    if pairing.key is not None:
+        if len(evaluation.unmatched_rows):
+            count = len(evaluation.unmatched_rows)
+            reporter.warn(f"{count:,} row{'s' if count != 1 else ''} had no partner in {reference.path} by "
+                          f"{pairing.key} (the first: line {int(rows.lines[evaluation.unmatched_rows[0]])}): left out")
+        return
     for i in evaluation.unmatched_rows:
         reporter.note(where(int(rows.lines[i])),
                       Note(0, f"no row of {reference.path} within {pairing.tolerance} of time "

@@ -15,8 +15,9 @@ from ..core.alignment import DegenerateAlignment, Similarity, umeyama
 from ..io.rows import CHUNK_ROWS, TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from .association import stamps_of
-from .evaluation import Pairing, Reading, Reference, Rows, joined, paired_indices, report_unmatched, taken
+from ..core.poses import inverse_pose
+from .association import key_column, stamps_of, world_to_camera
+from .evaluation import Pairing, Reading, Reference, Rows, joined, paired_indices, report_unmatched, row_keys, taken
 from .runtime import DataError, representation_blocks
 
 
@@ -32,8 +33,10 @@ def align_against(settings, reporter, stream, targets, against: str, pairing: Pa
     stream.wants_translation = True
     stream.targets = tuple(targets)
     reference = Reference(against, settings, reporter, timed=pairing.timed, time_column=stream.time_column,
-                          reading=reading, positions="align --against")
+                          reading=reading, positions="align --against", key=pairing.key)
     time_name: list[str] = []
+    key_name: list[str] = []
+    facing: list[bool] = []
 
     def step(layout, values):
         q, notes = quats_of(layout, values, conv)
@@ -59,6 +62,10 @@ def align_against(settings, reporter, stream, targets, against: str, pairing: Pa
             if layout.translation_at is None:
                 raise DataError("the rows carry no position (a TUM, EuRoC or KITTI row, tx,ty,tz columns), which "
                                 "align --against needs")
+            if pairing.key is not None:
+                names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
+                key_name[:] = [names[key_column(pairing.key, layout)]]
+            facing[:] = [world_to_camera(reader, layout)]
             for result in evaluated(reader, layout, accounting, step, settings):
                 results.append(result)
                 accounting.report_bad(result)
@@ -66,11 +73,18 @@ def align_against(settings, reporter, stream, targets, against: str, pairing: Pa
             raise DataError("no rows to align: the input has no data rows")
         rows = _rows(results, unit or "s", time_name)
         results.clear()  # the chunks' blocks, now joined, are let go
+        if key_name and rows.blocks:
+            rows.keys = row_keys(rows.blocks, key_name[0])
+        rows.world_to_camera = bool(facing and facing[0])
         ref_index, row_index = paired_indices(rows, reference, pairing)
         _, ref_q, _ = reference.whole()
         unmatched = _unmatched(len(rows.q), len(ref_q), ref_index, row_index)
         report_unmatched(unmatched, rows, reference, pairing, reporter, accounting.where)
-        source, target = rows.positions[row_index], reference.positions[ref_index]
+        # World-to-camera poses (COLMAP) are aligned by their centres C = −Rᵀt (SPEC §17).
+        source = centres(rows.q[row_index], rows.positions[row_index]) if rows.world_to_camera else \
+            rows.positions[row_index]
+        target = centres(reference.q[ref_index], reference.positions[ref_index]) if reference.world_to_camera else \
+            reference.positions[ref_index]
         try:
             found = umeyama(source, target, with_scale=pairing.correct_scale)
         except DegenerateAlignment as exc:
@@ -83,12 +97,17 @@ def align_against(settings, reporter, stream, targets, against: str, pairing: Pa
     return None if apply else (found, len(row_index), rmsd)
 
 
+def centres(q, t):
+    """Projection centres C = −Rᵀt of world-to-camera poses."""
+    return inverse_pose(q, t, canonical=False)[1]
+
+
 def _unmatched(n_rows: int, n_ref: int, ref_index, row_index):
     from .evaluation import Evaluation, _left
 
     none = np.zeros(0, dtype=np.int64)
-    return Evaluation({}, row_index, None, _left(n_rows, row_index) if n_rows <= n_ref else none,
-                      _left(n_ref, ref_index) if n_rows > n_ref else none)
+    # The stream drives (SPEC §17): only rows go without a partner.
+    return Evaluation({}, row_index, None, _left(n_rows, row_index), none)
 
 
 def _rows(results, unit: str, time_name: list[str]) -> Rows:
@@ -111,7 +130,11 @@ def _write_moved(writer, rows: Rows, found: Similarity, targets, conv) -> None:
     everyone = np.arange(len(rows.q))
     for start in range(0, len(everyone), CHUNK_ROWS):
         part = everyone[start:start + CHUNK_ROWS]
-        q, t = found.apply(rows.q[part], rows.positions[part])
+        q, t = rows.q[part], rows.positions[part]
+        if rows.world_to_camera:  # moved as cameras, written back world-to-camera
+            q, t = inverse_pose(*found.apply(*inverse_pose(q, t, canonical=False)), canonical=False)
+        else:
+            q, t = found.apply(q, t)
         moved, _ = representation_blocks(q, targets, conv, None, t)
         by_kind = {b.kind: b.values for b in moved}
         out = [replace(b, values=by_kind[b.kind]) if b.kind in by_kind else b
