@@ -194,6 +194,13 @@ def interpolated(table: PoseTable, ticks: np.ndarray, hold: bool) -> tuple[Float
     return q, t, inside | hold
 
 
+def _seconds(ns) -> str:
+    """Integer ns as exact seconds text, trailing zeros dropped."""
+    ns = int(ns)
+    whole, part = divmod(abs(ns), 10 ** 9)
+    return f"{'-' if ns < 0 else ''}{whole}" + (f".{part:09d}".rstrip("0") if part else "")
+
+
 class FileJoin:
     """FILE joined to the stream's rows as they come, the stream driving:
     :meth:`partners` gives each row of a chunk its FILE pose, and whether
@@ -289,7 +296,7 @@ class FileJoin:
             return
         line = int(chunk.lines[good[0]])
         if why == "outside":
-            span = f"[{self.table.ticks[0] * 1e-9:.9f}, {self.table.ticks[-1] * 1e-9:.9f}] s" if len(self.table) else "none"
+            span = f"[{_seconds(self.table.ticks[0])}, {_seconds(self.table.ticks[-1])}] s" if len(self.table) else "none"
             raise DataError(f"line {line}: its time is outside {self.table.path}'s span {span}: "
                             f"{self.option} --interpolate does not extrapolate (--extrapolate hold holds FILE's "
                             "first and last poses)")
