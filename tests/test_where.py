@@ -216,3 +216,24 @@ def test_inverse_leaves_a_lone_frame_id():
     result = run("convert", "--inverse", "--convention", "ros", input=text)
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines()[1].split(",")[1] == "map"
+
+
+def test_where_on_a_long_stream_in_workers():
+    """Blocks of rows parsed in worker processes keep the same rows, in order."""
+    n = 150_000
+    lines = ["t,child_frame_id,qw,qx,qy,qz"]
+    lines += [f"{k},{'base_link' if k % 3 else 'odom'},1,0,0,0" for k in range(n)]
+    result = run("convert", "--where", "child_frame_id!=odom", input="\n".join(lines) + "\n")
+    assert result.exit_code == 0
+    kept = [int(line.split(",", 1)[0]) for line in result.stdout.splitlines()[1:]]
+    assert kept == [k for k in range(n) if k % 3]
+
+
+def test_where_filters_the_stream_not_the_file(tmp_path):
+    """distance --against FILE: FILE's rows are all read, the stream's filtered."""
+    (tmp_path / "ref.csv").write_text("frame,qw,qx,qy,qz\nodom,1,0,0,0\nodom,1,0,0,0\n")
+    rows = "frame,qw,qx,qy,qz\nmap,0,1,0,0\nodom,1,0,0,0\nmap,0,1,0,0\nodom,0.7071067811865476,0.7071067811865476,0,0\n"
+    result = run("distance", "--against", str(tmp_path / "ref.csv"), "--where", "frame=odom", input=rows)
+    assert result.exit_code == 0, result.output
+    angles = [float(line.split(",")[1]) for line in result.stdout.splitlines()[1:]]
+    assert angles == pytest.approx([0.0, 90.0])
