@@ -17,7 +17,6 @@ import click
 from ..io import kinds
 from ..core.quaternion import FloatArray
 from ..io.decimal import with_decimal
-from ..io.fastparse import parse
 from ..io.layout import Layout, make_layout
 from ..io.columns import resolve_columns
 from ..io.lines import StreamError, delimiter_option, is_number, sheet_hint
@@ -27,6 +26,7 @@ from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .accounting import RowAccounting
 from .chunks import ChunkResult, evaluate_chunk
+from .where import bind, inverts, parse_kept
 from .trajectories import check_trajectory_targets, picker, trajectory_for
 from . import runtime
 if TYPE_CHECKING:
@@ -81,6 +81,7 @@ def layout_of(first: list[str], reader: RowReader, settings: Settings, options: 
                          extra="time" if options.extra_time else options.extra_column,
                          trailer=getattr(reader, "trailer", None), group=options.group, time_unit=options.time_unit,
                          positions=positions)
+    layout.where = bind(list(options.where), layout, inverts=inverts(options.plan))
     if positions is not None and set(positions) & set(layout.value_columns[:layout.rotation_at + layout.rotation_width]):
         raise StreamError(f"--position-columns: {', '.join(str(c + 1) for c in positions)} overlap the columns "
                           f"read as the rotation or time ({', '.join(str(c + 1) for c in layout.rotation_columns)})",
@@ -229,6 +230,7 @@ def run_rows(
     names_for: Callable[[Layout], list[str]],
     step: Callable[[Layout, FloatArray], Processed],
     stateless: bool = False,
+    prepare: Callable | None = None,
 ) -> None:
     """Read rows, and for each chunk call ``step(layout, values)`` on the good
     rows; write what it returns; account for every row. A ``stateless`` step
@@ -237,7 +239,7 @@ def run_rows(
     accounting = None
     with closing(open_sources(settings, reporter, options, role, names_for)) as sources:
         for reader, layout, writer, accounting in sources:
-            _run_source(reader, layout, writer, accounting, settings, options, step, stateless)
+            _run_source(reader, layout, writer, accounting, settings, options, step, stateless, prepare)
     if accounting is not None:
         accounting.finish()
 
@@ -280,7 +282,7 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
                 yield result
             return
     for raw in reader.chunks():
-        chunk = parse(raw, layout)
+        chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
         if prepare is not None:
             prepare(chunk)
@@ -290,10 +292,14 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
         yield result
 
 
-def _run_source(reader, layout, writer, accounting, settings, options, step, stateless) -> None:
+def _run_source(reader, layout, writer, accounting, settings, options, step, stateless, prepare=None) -> None:
     """One source's chunks through ``step``: in worker processes when the
-    step is stateless and the source is long (a second block)."""
+    step is stateless and the source is long (a second block). ``prepare(chunk,
+    layout)`` may add values to each chunk first (a FILE's partner poses)."""
     chunks = reader.chunks()
+    if prepare is not None:
+        prepare(None, layout)  # the source's layout, once
+        stateless = False
     if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
         from .parallel import workers_wanted
 
@@ -305,8 +311,10 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
             return
         chunks = itertools.chain(ahead, chunks)
     for raw in chunks:
-        chunk = parse(raw, layout)
+        chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
+        if prepare is not None:
+            prepare(chunk, layout)
         _process_chunk(chunk, layout, step, settings, writer, accounting)
 
 
@@ -318,6 +326,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     plan's own steps change them. Each group of --group all runs its own
     copy of the plan (a --cumulative series per group)."""
     from .plan import reading
+    from .association import file_partners
 
     if settings.fmt == "kitti" and tuple(targets) == ("quat",):
         targets = plan.writes = ("pose",)  # KITTI is [R|t]
@@ -328,14 +337,17 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     read_in = reading(settings.conv)
     plans: dict[int, "Plan"] = {}
     pristine = plan.fresh()  # each later group's copy starts from no state, not from the first group's
+    files = plan.files
+    prepare, partners_of = file_partners(files)
 
     def step(layout, values):
         blocks, warnings = [], []
+        partners, left_out = partners_of(values)
         for k, group in enumerate([layout, *layout.subs]):
             q, notes = quats_of(group, values, read_in)
             translation = translation_of(group, values, read_in)
             own = plans.setdefault(k, plan if k == 0 else pristine.fresh())
-            q, translation = own(q, translation)
+            q, translation = own(q, translation, partners)
             out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
                                               translation_names=group.translation_names,
                                               translation_anchor=translation_anchor(group))
@@ -346,11 +358,14 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
                         block.anchor = group.default_anchor
             blocks += out
             warnings += notes + more
-        return blocks, warnings
+        return (blocks, warnings) if left_out is None else (blocks, warnings, left_out)
 
     run_rows(settings, reporter, options, role="rotation",
              names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
-             stateless=plan.stateless and hemisphere is None)
+             stateless=plan.stateless and hemisphere is None, prepare=prepare)
+    for file_step in files:
+        file_step.join.finish(reporter)
+
 
 
 def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:
