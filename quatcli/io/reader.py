@@ -17,11 +17,13 @@ from .trajectory import READ_AS
 
 
 def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
-                delimiter: str | None | bool = False, scalar_last: bool = False, in_format: str | None = None):
+                delimiter: str | None | bool = False, scalar_last: bool = False, in_format: str | None = None,
+                records: str | None = None):
     """The reader strategy for a binary stream: ``in_format``'s when given
     (--in-format), else the registered format whose signature its first
     bytes show (COLMAP images.txt by its comment header, JSON by a first
-    ``[`` or ``{``, Motive by its metadata line), else delimited rows."""
+    ``[`` or ``{``, Motive by its metadata line), else delimited rows.
+    ``records`` (--records KEY) names a JSON document's list of records."""
     head = stream.readline() if line_buffered else stream.read(4096)
     while head.strip() == b"" and head:
         more = stream.readline() if line_buffered else stream.read(4096)
@@ -39,7 +41,7 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
     if fmt is not None and fmt.rewrite is not None:
         peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual
     elif fmt is not None:
-        return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last)
+        return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last, records=records)
     return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
 
 

@@ -78,7 +78,12 @@ class Writer:
             else:
                 line = self.delimiter.join(quote(n, self.delimiter) for n in names)
                 self.pending = (header_prefix + line + "\n").encode("utf-8", BYTES_KEPT)
-        if self.fmt == "json":
+        #: JSON in the input's shape (SPEC §18): the input format's writer, found
+        #: beside its header form (a bound method of the JSON reader).
+        owner = getattr(header_lines, "__self__", None)
+        self.shaped = owner.json_writer(names, self.out, precision) \
+            if self.fmt in ("json", "jsonl") and hasattr(owner, "json_writer") else None
+        if self.fmt == "json" and self.shaped is None:
             self.out.write(b"[")
         self._flush()
 
@@ -89,6 +94,10 @@ class Writer:
     def write(self, blocks: list[Block]) -> None:
         n = len(blocks[0]) if blocks else 0
         if n == 0:
+            return
+        if self.shaped is not None:
+            self.shaped.write(self.select(blocks) if self.select else blocks)
+            self._flush()
             return
         if self.fmt in STATELESS_FORMATS:
             self.write_rendered(self.render(blocks))
@@ -150,7 +159,9 @@ class Writer:
             self._header()
         if self.aligned is not None:
             self.out.write(self.aligned.flush())
-        if self.fmt == "json":
+        if self.shaped is not None:
+            self.shaped.close()
+        elif self.fmt == "json":
             self.out.write(b"]\n" if self.first_json else b"\n]\n")
         self.out.flush()
 

@@ -21,33 +21,48 @@ from ..lines import BYTES_KEPT, is_data_line
 from ..rows import ROW_ERROR, RawRows, row_blocks
 from . import Format, register
 from ..table import quote
+from .jsonshape import RECORD_KEYS, Shape, ShapeWriter, matrix_fields, matrix_shape
 
 
 class JsonRowError(ValueError):
     """Input that starts like JSON but is not an array or lines of objects."""
 
 
-def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
+def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool, shape: Shape | None = None) -> None:
+    if isinstance(obj, dict) and shape is not None and sorted(obj) == ["w", "x", "y", "z"]:
+        shape.quat_keys[prefix] = list(obj)
     if isinstance(obj, dict):
         for k, v in obj.items():
-            _flatten_key(str(k), v, prefix, out, scalar_last)
+            _flatten_key(str(k), v, prefix, out, scalar_last, shape)
+    elif (form := matrix_shape(obj)) is not None and prefix:
+        # A nested array of numbers is a matrix by its shape, never rows of quaternions (SPEC §18).
+        names, values = matrix_fields(obj, form)
+        out.update({f"{prefix}.{n}": _text(v) for n, v in zip(names, values)})
+        if shape is not None:
+            shape.packed[prefix] = form
     elif isinstance(obj, list):
         for i, v in enumerate(obj):
-            _flatten(v, f"{prefix}[{i}]", out, scalar_last)
+            _flatten(v, f"{prefix}[{i}]", out, scalar_last, shape)
     else:
         out[prefix] = _text(obj)
+        if shape is not None and isinstance(obj, str):
+            shape.strings.add(prefix)
 
 
-def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool) -> None:
+def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool, shape: Shape | None) -> None:
     name = f"{prefix}.{k}" if prefix else k
     own = _own_key(k, v, scalar_last)
     if own is not None:  # quatcli's own keys, under a group's name too ({"Chest": {"quat": …}})
         out.update({f"{prefix}.{n}" if prefix else n: text for n, text in own.items()})
+        if shape is not None:
+            shape.own.setdefault(prefix, []).append(k)
         return
     if isinstance(v, (dict, list)):
-        _flatten(v, name, out, scalar_last)
+        _flatten(v, name, out, scalar_last, shape)
     else:
         out[name] = _text(v)
+        if shape is not None and isinstance(v, str):
+            shape.strings.add(name)
 
 
 def _own_key(k: str, v, scalar_last: bool) -> dict[str, str] | None:
@@ -83,7 +98,7 @@ def _text(value) -> str:
     return str(value)
 
 
-def flatten(obj, *, scalar_last: bool = False) -> dict[str, str]:
+def flatten(obj, *, scalar_last: bool = False, shape: Shape | None = None) -> dict[str, str]:
     """One JSON object as named text fields.
 
     >>> flatten({"t": 0.5, "quat": [1, 0, 0, 0], "orientation": {"x": 0, "w": 1}, "tag": "a,b"})
@@ -92,7 +107,10 @@ def flatten(obj, *, scalar_last: bool = False) -> dict[str, str]:
     if not isinstance(obj, dict):
         raise JsonRowError(f"expected a JSON object, found {type(obj).__name__} {json.dumps(obj)[:40]}")
     out: dict[str, str] = {}
-    _flatten(obj, "", out, scalar_last)
+    try:
+        _flatten(obj, "", out, scalar_last, shape)
+    except ValueError as exc:  # a 4×4 that is no pose
+        raise JsonRowError(str(exc)) from None
     return out
 
 
@@ -111,25 +129,41 @@ class JsonRowReader:
 
     BLOCK_OBJECTS = 4096
 
-    def __init__(self, stream, *, scalar_last: bool = False, line_buffered: bool = False):
+    def __init__(self, stream, *, scalar_last: bool = False, line_buffered: bool = False,
+                 records: str | None = None):
         self.stream = stream
         self.scalar_last = scalar_last
         self.line_buffered = line_buffered
+        #: --records KEY: the document's list of records (else the format's: nerf's ``frames``).
+        self.records = records
         self.header: list[str] | None = None
         self.header_prefix = ""
         self.delimiter = ","
         self.first_line = 0
+        #: How the input was laid out, for JSON out in the same shape (SPEC §18).
+        self.shape = Shape("lines", scalar_last=scalar_last)
+        self.output_format = "json"
         self._objects = self._read()
         self._pending: list[tuple[int, object]] = []
+
+    def header_lines(self, names: list[str], delimiter: str) -> str:
+        """A delimited output's header, as for any rows."""
+        return delimiter.join(quote(n, delimiter) for n in names) + "\n"
+
+    def json_writer(self, names: list[str], out, precision: int | None) -> ShapeWriter:
+        """The writer of JSON in this input's shape (the writer finds it on
+        :meth:`header_lines`, the input format's own output forms)."""
+        return ShapeWriter(self.shape, names, out, precision)
+
 
     def _read(self) -> Iterator[tuple[int, object]]:
         """(line, decoded value) of each object, in order."""
         decoder = json.JSONDecoder()
         first = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
         text_start = first.lstrip(b"\xef\xbb\xbf")
-        if text_start.lstrip()[:1] == b"[":
+        if text_start.lstrip()[:1] == b"[" or self._document(text_start, decoder):
             text = (text_start + self.stream.read()).decode("utf-8", BYTES_KEPT)
-            yield from self._array(text, decoder)
+            yield from self._whole(text, decoder)
             return
         line_no = 1
         buf = text_start
@@ -143,6 +177,45 @@ class JsonRowReader:
             buf += more
         if buf:
             yield from self._line(buf, line_no, decoder)
+
+    def _document(self, head: bytes, decoder) -> bool:
+        """Whether the input is one JSON document rather than JSON lines: its
+        first line is no whole JSON value (a pretty-printed object), or it
+        is one object holding a list of records (--records, nerf's frames)."""
+        line = head.split(b"\n", 1)[0].decode("utf-8", BYTES_KEPT).strip()
+        if not line.startswith("{"):
+            return False
+        try:
+            value, end = decoder.raw_decode(line)
+        except json.JSONDecodeError:
+            return True
+        return line[end:].strip() == "" and isinstance(value, dict) and \
+            _records_key(value, self.records) is not None
+
+    def _whole(self, text: str, decoder) -> Iterator[tuple[int, object]]:
+        try:
+            value = decoder.decode(text)
+        except json.JSONDecodeError as exc:
+            raise JsonRowError(f"line {exc.lineno}: not JSON: {exc.msg} at column {exc.colno}") from None
+        self.shape.indent = _indent(text)
+        if isinstance(value, list):
+            self.shape.kind = "array"
+            yield from self._array(text, decoder, value, text.index("["))
+            return
+        if not isinstance(value, dict):
+            raise JsonRowError(f"expected a JSON array or object, found {type(value).__name__}")
+        key = _records_key(value, self.records)
+        if key is None and self.records is not None:
+            raise JsonRowError(f"--records {self.records}: the document has no list of objects under that key "
+                               f"(its keys: {', '.join(map(str, value)) or 'none'})")
+        if key is None:  # one object: one row
+            self.shape.kind = "object"
+            yield text.count("\n", 0, text.index("{")) + 1, value
+            return
+        self.shape.kind, self.shape.records = "document", key
+        self.shape.skeleton = {k: v for k, v in value.items()}
+        at = _list_start(text, key)
+        yield from self._array(text, decoder, value[key], at)
 
     @classmethod
     def _lines(cls, raws: list[bytes], first_line: int, decoder) -> Iterator[tuple[int, object]]:
@@ -177,15 +250,10 @@ class JsonRowReader:
         yield line_no, value
 
     @staticmethod
-    def _array(text: str, decoder) -> Iterator[tuple[int, object]]:
-        try:
-            values = decoder.decode(text)
-        except json.JSONDecodeError as exc:
-            raise JsonRowError(f"line {exc.lineno}: not JSON: {exc.msg} at column {exc.colno}") from None
-        if not isinstance(values, list):
-            raise JsonRowError("expected a JSON array of objects")
-        # Where each element starts: walk the text once with raw_decode.
-        pos = text.index("[") + 1
+    def _array(text: str, decoder, values: list, at: int) -> Iterator[tuple[int, object]]:
+        """The elements of the list whose ``[`` is at ``at``, each with the
+        line it starts on (the text walked once with raw_decode)."""
+        pos = at + 1
         line = text.count("\n", 0, pos) + 1
         for value in values:
             while text[pos] in " \t\r\n,":
@@ -201,11 +269,12 @@ class JsonRowReader:
         if isinstance(value, JsonRowError):
             return line, f"{ROW_ERROR}{value}"
         try:
-            fields = flatten(value, scalar_last=self.scalar_last)
+            fields = flatten(value, scalar_last=self.scalar_last, shape=self.shape if self.header is None else None)
         except JsonRowError as exc:
             return line, f"{ROW_ERROR}{exc}"
         if self.header is None:
             self.header = list(fields)
+            self.shape.names = set(fields)
         if list(fields) != self.header:
             missing = [k for k in self.header if k not in fields]
             extra = [k for k in fields if k not in self.header]
@@ -233,6 +302,31 @@ class JsonRowReader:
         yield from row_blocks(pending, rows, 1 if self.line_buffered else self.BLOCK_OBJECTS)
 
 
+def _records_key(value: dict, given: str | None) -> str | None:
+    """The key of a document's list of records: --records KEY's, else the
+    first the formats name (nerf's ``frames``, nerfstudio's ``camera_path``)."""
+    for key in (given,) if given is not None else RECORD_KEYS:
+        found = value.get(key)
+        if isinstance(found, list) and all(isinstance(v, dict) for v in found):
+            return key
+    return None
+
+
+def _list_start(text: str, key: str) -> int:
+    """Where the top-level key's list starts in the document's text."""
+    at = text.find(json.dumps(key))
+    return text.index("[", at + len(json.dumps(key)))
+
+
+def _indent(text: str) -> int | None:
+    """The document's indentation (spaces on its second line), or None: one line."""
+    lines = text.strip().split("\n", 2)
+    if len(lines) < 2:
+        return None
+    width = len(lines[1]) - len(lines[1].lstrip(" "))
+    return width or None
+
+
 register(Format("json", starts_like_json,
-                lambda stream, *, line_buffered=False, scalar_last=False, **_:
-                JsonRowReader(stream, scalar_last=scalar_last, line_buffered=line_buffered)))
+                lambda stream, *, line_buffered=False, scalar_last=False, records=None, **_:
+                JsonRowReader(stream, scalar_last=scalar_last, line_buffered=line_buffered, records=records)))
