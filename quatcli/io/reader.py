@@ -10,6 +10,7 @@ import numpy as np
 
 from ..core import names as _names
 from . import formats
+from .formats.colmap_bin import refuse_binary
 from .lines import BYTES_KEPT, comment_header, detect_delimiter, is_header, is_number, split
 from .memory import keep_freed_memory
 from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
@@ -21,7 +22,7 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
                 records: str | None = None):
     """The reader strategy for a binary stream: ``in_format``'s when given
     (--in-format), else the registered format whose signature its first
-    bytes show (COLMAP images.txt by its comment header, JSON by a first
+    bytes show (COLMAP images.bin by its first image, images.txt by its comment header, JSON by a first
     ``[`` or ``{``, Motive by its metadata line), else delimited rows.
     ``records`` (--records KEY) names a JSON document's list of records."""
     head = stream.readline() if line_buffered else stream.read(4096)
@@ -38,6 +39,11 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
                          names_win=in_format == "tum")
     fmt = formats.by_name(in_format) if in_format not in (None, "csv") else \
         None if in_format == "csv" else formats.detect(head)
+    binary = formats.by_name("colmap-bin")
+    if fmt is not None and fmt.name == "colmap" and binary.detects(head):
+        fmt = binary  # --in-format colmap on images.bin: COLMAP's binary model
+    if fmt is not binary:
+        refuse_binary(head)
     if fmt is not None and fmt.rewrite is not None:
         peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual
     elif fmt is not None:
