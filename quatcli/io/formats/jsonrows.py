@@ -34,7 +34,7 @@ def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool, shape: Sh
     if isinstance(obj, dict):
         for k, v in obj.items():
             _flatten_key(str(k), v, prefix, out, scalar_last, shape)
-    elif (form := matrix_shape(obj)) is not None and prefix:
+    elif (form := matrix_shape(obj, prefix.rsplit(".", 1)[-1])) is not None and prefix:
         # A nested array of numbers is a matrix by its shape, never rows of quaternions (SPEC §18).
         names, values = matrix_fields(obj, form)
         out.update({f"{prefix}.{n}": _text(v) for n, v in zip(names, values)})

@@ -49,10 +49,18 @@ def _numbers(x, n: int) -> bool:
         isinstance(a, (int, float)) and not isinstance(a, bool) for a in x)
 
 
-def matrix_shape(value) -> str | None:
+#: Flat lists of 16 numbers that are a 4×4 row by row, by their key:
+#: nerfstudio's camera_path.json ``camera_to_world``.
+FLAT_POSES = ("camera_to_world",)
+
+
+def matrix_shape(value, key: str = "") -> str | None:
     """"4x4", "3x4" or "3x3" for a nested list of numbers of that shape
     (rows first, as nerf's ``transform_matrix`` and quatcli's ``matrix``
-    are written), else None: such arrays are matrices, never quaternions."""
+    are written), "flat4x4" for nerfstudio's ``camera_to_world``, else None:
+    such arrays are matrices, never quaternions."""
+    if key in FLAT_POSES and _numbers(value, 16):
+        return "flat4x4"
     if isinstance(value, list) and len(value) in (3, 4) and all(_numbers(r, len(value[0])) for r in value):
         cols = len(value[0])
         shape = f"{len(value)}x{cols}"
@@ -66,6 +74,9 @@ def matrix_fields(value, shape: str) -> tuple[list[str], list]:
     back so)."""
     if shape == "3x3":
         return list(MATRIX_NAMES), [a for row in value for a in row]
+    if shape == "flat4x4":
+        value = [value[0:4], value[4:8], value[8:12], value[12:16]]
+        shape = "4x4"
     if shape == "4x4" and [float(a) for a in value[3]] != [0.0, 0.0, 0.0, 1.0]:
         raise ValueError(f"a 4×4 matrix's last row must be 0, 0, 0, 1, found {', '.join(map(str, value[3]))}")
     return list(POSE_NAMES), [a for row in value[:3] for a in row]
@@ -132,6 +143,8 @@ def _pack(node: dict, shape: Shape, prefix: str):
     for k, v in list(node.items()):
         if isinstance(v, dict):
             node[k] = _pack(v, shape, f"{prefix}.{k}" if prefix else str(k))
+    if spelled == "flat4x4" and set(node) == set(POSE_NAMES):
+        return [node[n] for n in POSE_NAMES] + ["0", "0", "0", "1"]
     if spelled in ("4x4", "3x4") and set(node) == set(POSE_NAMES):
         rows = [[node[n] for n in POSE_NAMES[i:i + 4]] for i in (0, 4, 8)]
         return rows + [["0", "0", "0", "1"]] if spelled == "4x4" else rows
