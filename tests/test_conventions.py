@@ -354,7 +354,9 @@ def test_identify_cli_best_first_exit_1_when_none():
     s = np.sqrt(0.5)
     out = ok("identify", f"0 0 {s:.7f} {s:.7f}", "0,0,90").stdout.splitlines()
     assert out[0].startswith("rank,residual,reading 1,presets 1,reading 2,presets 2")
-    assert '"quaternion x,y,z,w"' in out[1] and "unity" in out[1]
+    assert '"quaternion x,y,z,w"' in out[1]
+    # Unity's reading of both texts, its Euler angles in its own order: one handedness a row (SPEC §18).
+    assert out[2] == '2,0,"quaternion x,y,z,w",unity unreal,"euler zxy (extrinsic) written x,y,z, degrees",unity'
     none = run("identify", "0.5,0.5,0.5,0.5", "0,0,1,0")
     assert none.exit_code == 1 and "no reading" in none.stderr
     assert run("identify", "1,2").exit_code == 2

@@ -63,3 +63,39 @@ def test_unitys_numbers_against_threejss_are_one_rotation_mirrored():
     assert "mirrored" not in first.split('"')[1]  # the first text is read as written
     same, _ = best(" ".join(f"{v:.7f}" for v in three), " ".join(f"{v:.7f}" for v in three))
     assert "mirrored" not in same  # the same numbers: no mirror needed, listed first
+
+
+def test_scipy_issue_12304s_pair_is_one_rotation():
+    """scipy issue 12304: a w,x,y,z quaternion printed with 4 to 8 digits and
+    the 9-number matrix the reporter's formula made of it. The matrix is off
+    a rotation by 9.3e-7 (the quaternion's norm is 0.99999988), more than its
+    own 8 decimals allow: read as the nearest rotation, it agrees with the
+    quaternion read w first, 4.7e-6° apart as scipy measures them."""
+    q = np.array([0.1729, -0.00259987, 0.984729, 0.0201838])
+    m = np.array([[-0.94019718, -0.01209989, 0.34041434], [0.00185922, 0.99917171, 0.04065018],
+                  [-0.34062424, 0.03885211, -0.93939593]])
+    scipy_angle = np.degrees((Rotation.from_quat(q, scalar_first=True).inv() * Rotation.from_matrix(m)).magnitude())
+    first, result = best(",".join(map(str, q)), ",".join(map(str, m.flatten())))
+    assert '"quaternion w,x,y,z"' in first and "matrix, active (the nearest rotation: off one by 9.3e-07)" in first
+    assert float(first.split(",")[1]) == pytest.approx(scipy_angle, abs=1e-6)
+    # Read x,y,z,w (scipy's from_quat default, the issue's mistake) it is no rotation of that matrix.
+    assert "quaternion x,y,z,w" not in result.stdout
+
+
+def test_equal_numbers_from_programs_of_both_hands_are_listed_as_mirror_images():
+    """Unity (left-handed) and three.js (right-handed) printing the same
+    x,y,z,w: each hand's presets in rows of their own, and a row pairing the
+    two marked as mirror images, never one row that mixes them."""
+    q = Rotation.from_euler("xyz", [20, -35, 50], degrees=True).as_quat()
+    text = " ".join(f"{v:.7f}" for v in q)
+    out = run("identify", text, text, "--format", "csv")
+    assert out.exit_code == 0
+    import csv
+    rows = list(csv.DictReader(out.stdout.splitlines()))
+    for row in rows:
+        one, two = row["presets 1"].split(), row["presets 2"].split()
+        mirror = "mirror image" in row["reading 2"]
+        assert ("unity" in one) == (("unity" in two) != mirror), row  # one hand a row, or marked mirror images
+        assert not ({"unity", "threejs"} <= set(one) or {"unity", "threejs"} <= set(two))
+    assert any("mirror image" in row["reading 2"] and "unity" in row["presets 1"] and "threejs" in row["presets 2"]
+               for row in rows)

@@ -111,7 +111,8 @@ def identify(texts, tol, radians, fmt):
     for n in range(1, len(texts) + 1):
         names += [f"reading {n}", f"presets {n}"]
     rows = [[str(i)] for i in range(1, len(matches) + 1)]
-    readings = [sum(([r.label, " ".join(r.presets()) or "-"] for r in m.readings), []) for m in matches]
+    readings = [sum(([_label(m, i), " ".join(m.presets_of(i)) or "-"] for i in range(len(m.readings))), [])
+                for m in matches]
     settings = Settings(conv=Conventions(), source_kind=None, fmt=fmt, precision=6, header=True, quiet=False,
                         strict=False)
     if settings.output_format == "table":
@@ -131,9 +132,17 @@ def identify(texts, tol, radians, fmt):
         for i, m in enumerate(matches, start=1):
             value = m.residual if radians else np.degrees(m.residual)
             table.add_row(str(i), f"{value:.3g}{unit}",
-                          *(escape(r.label + (f" [{' '.join(r.presets())}]" if r.presets() else ""))
-                            for r in m.readings))
+                          *(escape(_label(m, i) + (f" [{' '.join(m.presets_of(i))}]" if m.presets_of(i) else ""))
+                            for i in range(len(m.readings))))
         Console(no_color=_no_color(), highlight=False).print(table)
         return
     emit([Block("text", names[:1], rows), Block("residual", names[1:2], residual if radians else np.degrees(residual)),
           Block("text", names[2:], readings)], settings)
+
+
+def _label(match, i: int) -> str:
+    """A reading's words, and for a later text of a mirror-image row what it is."""
+    label = match.readings[i].label
+    if match.mirror_images and i > 0:
+        label += ", mirror image (the same numbers from a program of the other handedness)"
+    return label

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 
 from .axisangle import quat_from_rotvec
 from .euler import SEQUENCES, quat_from_euler
-from .frames import PRESETS, Preset, written_order
+from .frames import PRESETS, Preset, is_right_handed, written_order
 from .matrix import nearest_rotation, quat_from_matrix
 from .quaternion import FloatArray, from_scalar_last, unit_distance
 
@@ -49,12 +49,17 @@ class Reading:
     #: Read in the mirror handedness (x flipped: a left-handed engine's numbers against a
     #: right-handed one's, Unity's against three.js's, as UnityGLTF converts them).
     mirrored: bool = False
+    #: A matrix off a rotation by more than its digits allow (the matrix of a quaternion
+    #: printed with fewer digits, scipy issue 12304's): read as the nearest rotation.
+    orthonormalised_from: float | None = None
 
     @property
     def label(self) -> str:
         text = self._label()
         if self.normalised_from is not None:
             text += f" (normalised from norm {self.normalised_from:.6g})"
+        if self.orthonormalised_from is not None:
+            text += f" (the nearest rotation: off one by {self.orthonormalised_from:.2g})"
         if self.mirrored:
             text += ", mirrored (x flipped: left- against right-handed)"
         return text
@@ -145,10 +150,17 @@ def readings(numbers: ArrayLike, decimals, *, significant: int = 0, tol: float |
             out.append(Reading("rotvec", quat_from_rotvec(v, degrees=degrees), 2 * unit_error, degrees=degrees))
     elif len(v) == 9:
         m = v.reshape(3, 3)
-        if np.max(np.abs(m @ m.T - np.eye(3))) <= 6 * e + 1e-12 and np.linalg.det(m) > 0:
+        defect = float(np.max(np.abs(m @ m.T - np.eye(3))))
+        allowed = 6 * e + 1e-12
+        # A matrix computed from a quaternion of fewer digits is off a rotation by what
+        # those digits allow, not its own (scipy issue 12304): up to MATRIX_DEFECT, read
+        # as the nearest rotation, its error widened by how far off it is.
+        if defect <= max(allowed + (tol or 0.0), MATRIX_DEFECT) and np.linalg.det(m) > 0:
+            far = defect > allowed + (tol or 0.0)
             for passive in (False, True):
                 r = nearest_rotation(m.T if passive else m)
-                out.append(Reading("matrix", quat_from_matrix(r), 3 * e, passive=passive))
+                out.append(Reading("matrix", quat_from_matrix(r), 3 * e + (2 * defect if far else 0.0),
+                                   passive=passive, orthonormalised_from=defect if far else None))
     else:
         raise ValueError(f"Expected 3 numbers (Euler angles, a rotation vector), 4 (a quaternion) or 9 "
                          f"(a matrix), got {len(v)}")
@@ -156,6 +168,10 @@ def readings(numbers: ArrayLike, decimals, *, significant: int = 0, tol: float |
         out += [replace(r, q=r.q * _MIRROR, mirrored=True) for r in out]
     return out
 
+
+#: A 9-number text further than this from a rotation (the largest entry of
+#: M·Mᵀ − I) is no matrix: a float32 or a 4-digit quaternion's matrix is within it.
+MATRIX_DEFECT = 1e-3
 
 #: q in the mirror handedness (x flipped): the vector part turns as a pseudovector, (w, x, −y, −z).
 _MIRROR = np.array([1.0, 1.0, -1.0, -1.0])
@@ -173,6 +189,44 @@ class Match:
 
     readings: tuple[Reading, ...]
     residual: float
+    #: The presets that read each text so, all of one handedness but where a
+    #: mirrored reading turns it; None: each reading's own.
+    presets: tuple[tuple[str, ...], ...] | None = None
+    #: Equal numbers from a left- and a right-handed program: mirror images.
+    mirror_images: bool = False
+
+    def presets_of(self, i: int) -> list[str]:
+        return list(self.presets[i]) if self.presets is not None else self.readings[i].presets()
+
+
+def right_handed(p: Preset) -> bool:
+    """Whether a preset's world axes are right-handed (no axes: the maths', right)."""
+    return p.axes is None or is_right_handed(p.axes.split("/")[0])
+
+
+_HAND = {p.name: right_handed(p) for p in PRESETS}
+
+
+def by_handedness(m: Match) -> list[Match]:
+    """A match as one row a consistent handedness: text 1's presets of one
+    hand, the others' of the same (or the other for a mirrored reading); and
+    where the same numbers are read by programs of both hands, a row of them
+    marked as mirror images (SPEC §18)."""
+    lists = [r.presets() for r in m.readings]
+    if len({_HAND[n] for names in lists for n in names}) < 2:
+        return [replace(m, presets=tuple(tuple(x) for x in lists))]
+    rows = []
+    for cross in (False, True):
+        for hand in (True, False):
+            picked = []
+            for i, (r, names) in enumerate(zip(m.readings, lists)):
+                want = hand if i == 0 else hand != (r.mirrored != cross)
+                picked.append(tuple(n for n in names if _HAND[n] == want))
+            if cross and not any(not r.mirrored for r in m.readings[1:]):
+                continue
+            if all(p or not names for p, names in zip(picked, lists)) and any(picked):
+                rows.append(replace(m, presets=tuple(picked), mirror_images=cross))
+    return rows or [replace(m, presets=tuple(tuple(x) for x in lists))]
 
 
 #: At most this many matches are listed: a rotation every convention writes
@@ -211,9 +265,12 @@ def identify(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
                     break
         if len(matches) >= limit:
             break
-    return sorted(matches, key=lambda m: (round(m.residual, 12), sum(r.mirrored for r in m.readings),
-                                          sum(r.normalised_from is not None for r in m.readings),
-                                          -sum(bool(r.presets()) for r in m.readings)))
+    ranked = sorted(matches, key=lambda m: (round(m.residual, 12), sum(r.mirrored for r in m.readings),
+                                            sum(r.normalised_from is not None for r in m.readings),
+                                            -sum(bool(r.presets()) for r in m.readings)))
+    rows = [row for m in ranked for row in by_handedness(m)]
+    # Mirror images after every reading of one handedness, keeping the order otherwise.
+    return sorted(rows, key=lambda m: m.mirror_images)[:limit]
 
 
 def count_matches(texts: list[tuple[ArrayLike, int]], *, tol: float | None = None,
