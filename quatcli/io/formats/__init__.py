@@ -42,5 +42,5 @@ def detect(head: bytes) -> Format | None:
     return next((f for f in REGISTRY if f.detects(head)), None)
 
 
-# images.bin first: its image count's first byte may be a '[' or '{'.
-from . import colmap_bin, colmap, jsonrows, motive  # noqa: E402,F401  each registers itself
+# images.bin first: its image count's first byte may be a "[" or "{"; tf2_echo before JSON: its log lines start with "[".
+from . import colmap_bin, tfecho, colmap, jsonrows, motive  # noqa: E402,F401  each registers itself
