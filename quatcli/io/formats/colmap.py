@@ -21,11 +21,16 @@ from . import Format, register
 HEADER = ["IMAGE_ID", "QW", "QX", "QY", "QZ", "TX", "TY", "TZ", "CAMERA_ID", "NAME"]
 TRAILER = "POINTS2D[]"
 _SIGNATURE = re.compile(rb"^\s*#.*IMAGE_ID,\s*QW,\s*QX,\s*QY,\s*QZ", re.IGNORECASE | re.MULTILINE)
+#: The names line of any images.txt-shaped file, quatcli's own ``--to matrix|pose|euler`` output
+#: included (``IMAGE_ID, r11, …, tz, CAMERA_ID, NAME``), beside the POINTS2D line that says so.
+_NAMES = re.compile(r"^\s*#\s*(IMAGE_ID,.*,\s*CAMERA_ID,\s*NAME)\s*$", re.IGNORECASE)
+_OWN = re.compile(rb"^\s*#\s*IMAGE_ID,.*CAMERA_ID,\s*NAME\s*$\s*^\s*#\s*POINTS2D\[\]", re.IGNORECASE | re.MULTILINE)
 
 
 def looks_like_colmap(head: bytes) -> bool:
-    """Whether the first bytes hold COLMAP's images.txt comment header."""
-    return bool(_SIGNATURE.search(head))
+    """Whether the first bytes hold COLMAP's images.txt comment header (or
+    quatcli's images.txt-shaped output's: other names, the same two lines)."""
+    return bool(_SIGNATURE.search(head) or _OWN.search(head))
 
 
 class ColmapRowReader:
@@ -44,6 +49,8 @@ class ColmapRowReader:
         self.output_delimiter = " "
         self.trailer = TRAILER
         self.first_line = 0
+        #: The comment lines before the first image, written back in their places (SPEC §18).
+        self.comments: list[str] = []
         self._pairs = self._read()
         self._pending: list[tuple[int, str]] = []
 
@@ -65,6 +72,11 @@ class ColmapRowReader:
         lines = self._lines()
         for number, line in lines:
             if not is_data_line(line):
+                names = _NAMES.match(line)
+                if names:  # the file's own names: COLMAP's, or quatcli's matrix, pose or euler columns
+                    self.header = [n.strip() for n in names.group(1).split(",")] + [TRAILER]
+                if line.strip():
+                    self.comments.append(line)
                 continue  # the comments (and any blank line) before the first image
             image = (number, line)
             break
@@ -80,12 +92,15 @@ class ColmapRowReader:
                     image = later
                     break
 
-    @staticmethod
-    def header_lines(names: list[str], delimiter: str) -> str:
+    def header_lines(self, names: list[str], delimiter: str) -> str:
         """The output's header as COLMAP writes it, so the output is read as
-        COLMAP again (by quatcli too)."""
-        return (f"# Image list with two lines of data per image:\n#   {', '.join(names)}\n"
-                f"#   POINTS2D[] as (X, Y, POINT3D_ID)\n")
+        COLMAP again (by quatcli too): the input's comment lines in their
+        order, its names line with the output's names."""
+        own = f"#   {', '.join(names)}"
+        if not any(_NAMES.match(c) for c in self.comments):
+            return (f"# Image list with two lines of data per image:\n{own}\n"
+                    f"#   POINTS2D[] as (X, Y, POINT3D_ID)\n")
+        return "".join((own if _NAMES.match(c) else c) + "\n" for c in self.comments)
 
     def start(self) -> list[str] | None:
         for number, row in self._pairs:
