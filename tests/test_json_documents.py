@@ -133,3 +133,11 @@ def test_records_key_names_the_list_of_records():
     with pytest.raises(ValueError, match="--records frames: the document has no list of objects under that key "
                                          r"\(its keys: version, poses\)"):
         open_reader(io.BytesIO(json.dumps(doc, indent=2).encode()), records="frames").start()
+
+
+def test_json_lines_that_each_hold_a_list_of_frames_stay_lines():
+    lines = [json.dumps({"id": i, "frames": [{"k": 1}], "quat": [1, 0, 0, 0]}) for i in range(3)]
+    out = ok("convert", "--to", "rotvec", input="\n".join(lines) + "\n").stdout.splitlines()
+    assert len(out) == 4 and out[0].startswith("id,frames[0].k,rx,ry,rz")
+    one = ok("convert", "--to", "rotvec", input=json.dumps({"frames": [{"quat": [1, 0, 0, 0]}, {"quat": [0, 0, 0, 1]}]}))
+    assert one.stdout == "rx,ry,rz\n0,0,0\n0,0,180\n"  # one line, one document: its frames are the rows

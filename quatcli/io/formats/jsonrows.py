@@ -182,14 +182,17 @@ class JsonRowReader:
         """Whether the input is one JSON document rather than JSON lines: its
         first line is no whole JSON value (a pretty-printed object), or it
         is one object holding a list of records (--records, nerf's frames)."""
-        line = head.split(b"\n", 1)[0].decode("utf-8", BYTES_KEPT).strip()
+        first, _, rest = head.partition(b"\n")
+        line = first.decode("utf-8", BYTES_KEPT).strip()
         if not line.startswith("{"):
             return False
         try:
             value, end = decoder.raw_decode(line)
         except json.JSONDecodeError:
             return True
-        return line[end:].strip() == "" and isinstance(value, dict) and \
+        # One line holding a list of records, with nothing after it (JSON lines that each
+        # hold such a list are still lines).
+        return line[end:].strip() == "" and not rest.strip() and isinstance(value, dict) and \
             _records_key(value, self.records) is not None
 
     def _whole(self, text: str, decoder) -> Iterator[tuple[int, object]]:
