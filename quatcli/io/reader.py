@@ -10,6 +10,7 @@ import numpy as np
 
 from ..core import names as _names
 from . import formats
+from .formats.colmap_bin import refuse_binary
 from .lines import BYTES_KEPT, comment_header, detect_delimiter, is_header, is_number, split
 from .memory import keep_freed_memory
 from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
@@ -17,11 +18,13 @@ from .trajectory import READ_AS
 
 
 def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
-                delimiter: str | None | bool = False, scalar_last: bool = False, in_format: str | None = None):
+                delimiter: str | None | bool = False, scalar_last: bool = False, in_format: str | None = None,
+                records: str | None = None):
     """The reader strategy for a binary stream: ``in_format``'s when given
     (--in-format), else the registered format whose signature its first
-    bytes show (COLMAP images.txt by its comment header, JSON by a first
-    ``[`` or ``{``, Motive by its metadata line), else delimited rows."""
+    bytes show (COLMAP images.bin by its first image, images.txt by its comment header, JSON by a first
+    ``[`` or ``{``, Motive by its metadata line), else delimited rows.
+    ``records`` (--records KEY) names a JSON document's list of records."""
     head = stream.readline() if line_buffered else stream.read(4096)
     while head.strip() == b"" and head:
         more = stream.readline() if line_buffered else stream.read(4096)
@@ -36,10 +39,15 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
                          names_win=in_format == "tum")
     fmt = formats.by_name(in_format) if in_format not in (None, "csv") else \
         None if in_format == "csv" else formats.detect(head)
+    binary = formats.by_name("colmap-bin")
+    if fmt is not None and fmt.name == "colmap" and binary.detects(head):
+        fmt = binary  # --in-format colmap on images.bin: COLMAP's binary model
+    if fmt is not binary:
+        refuse_binary(head)
     if fmt is not None and fmt.rewrite is not None:
         peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual
     elif fmt is not None:
-        return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last)
+        return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last, records=records)
     return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
 
 
