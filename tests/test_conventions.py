@@ -404,9 +404,9 @@ def test_unity_euler_written_and_read_back_is_the_same_rotation(fmt):
     order themselves: reading them back must not reorder them again."""
     a = ok("convert", "--convention", "unity", "--from", "euler", "10,20,30", "--to", "euler", "--header",
            "--format", fmt).stdout
-    back = ok("convert", "--convention", "unity", "--to", "euler", input=a).stdout
+    back = ok("convert", "--convention", "unity", "--to", "euler", "--format", "csv", input=a).stdout
     assert back.splitlines()[-1] == "10,20,30"
-    plain = ok("convert", "--to", "euler", "--seq", "zxy", input=a).stdout
+    plain = ok("convert", "--to", "euler", "--seq", "zxy", "--format", "csv", input=a).stdout
     assert plain.splitlines()[-1] == "30,10,20"  # z, x, y: the sequence's own order
     if fmt == "jsonl":
         assert '"seq": "zxy", "angles": [30, 10, 20]' in a

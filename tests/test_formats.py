@@ -208,7 +208,7 @@ def test_quatcli_reads_its_own_json(fmt, to):
     q = random_quats(5, seed=71)
     text = "t,qw,qx,qy,qz\n" + "".join(f"{i * 0.5},{','.join(map(r, row))}\n" for i, row in enumerate(q))
     written = ok("convert", "--to", to, "--format", fmt, "--precision", "exact", input=text).stdout
-    back = ok("convert", "--precision", "exact", "--quiet", input=written).stdout
+    back = ok("convert", "--precision", "exact", "--quiet", "--format", "csv", input=written).stdout
     # The quaternion is read and written in place; every other key passes through (SPEC §11).
     assert back.splitlines()[0].startswith("t,qw,qx,qy,qz")
     got = named(back, "t,qw,qx,qy,qz")
@@ -221,7 +221,7 @@ def test_ros_messages_as_json_lines_are_found_by_name():
     lines = [json.dumps({"header": {"stamp": {"sec": 10 + i, "nanosec": 5}, "frame_id": "base, link"},
                          "orientation": dict(zip("xyzw", q[i, [1, 2, 3, 0]].tolist())),
                          "angular_velocity": {"x": 0.1, "y": 0.2, "z": 0.3}}) for i in range(4)]
-    out = ok("euler", input="\n".join(lines) + "\n").stdout.splitlines()
+    out = ok("euler", "--format", "csv", input="\n".join(lines) + "\n").stdout.splitlines()
     header = out[0].split(",")
     assert header[:3] == ["header.stamp.sec", "header.stamp.nanosec", "header.frame_id"]
     import csv
@@ -232,16 +232,16 @@ def test_ros_messages_as_json_lines_are_found_by_name():
 
 def test_json_array_spread_over_lines_names_the_line_of_a_bad_object():
     text = '[\n  {"quat": [1, 0, 0, 0]},\n  {"quat": [0, 0, 0, 0]},\n  {"quat": [0, 0, 0, 1]}\n]\n'
-    fail = run("convert", "--to", "rotvec", input=text)
+    fail = run("convert", "--to", "rotvec", "--format", "csv", input=text)
     assert fail.exit_code == 1 and fail.stdout == "rx,ry,rz\n0,0,0\n" and "line 3: a quaternion must be non-zero" \
         in fail.stderr
-    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", input=text)
+    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", "--format", "csv", input=text)
     assert skip.stdout == "rx,ry,rz\n0,0,0\n0,0,180\n" and "skipped 1 bad row of 3" in skip.stderr
 
 
 def test_json_lines_with_bad_lines_keep_the_accounting():
     text = '{"quat": [1,0,0,0]}\nnot json\n{"quat": [0,0,0,1], "extra": 1}\n[1,2]\n{"quat": [0,1,0,0]}\n'
-    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", input=text)
+    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", "--format", "csv", input=text)
     assert skip.stdout == "rx,ry,rz\n0,0,0\n180,0,0\n"
     assert [int(n) for n in re.findall(r"line (\d+):", skip.stderr)] == [2, 3, 4]
     assert "skipped 3 bad rows of 5" in skip.stderr
@@ -254,12 +254,12 @@ def test_json_lines_read_as_one_block_keep_each_lines_number():
     q = random_quats(300, seed=41)
     lines = [json.dumps({"label": f"row {i}", "quat": row.tolist()}) for i, row in enumerate(q)]
     want = Rotation.from_quat(q, scalar_first=True).as_rotvec(degrees=True)
-    whole = ok("convert", "--to", "rotvec", input="\n".join(lines) + "\n")
+    whole = ok("convert", "--to", "rotvec", "--format", "csv", input="\n".join(lines) + "\n")
     np.testing.assert_allclose(named(whole.stdout, "rx,ry,rz"), want, atol=1e-7)
     bad = list(lines)
     bad[150] = '{"label": "row 150", "quat": [0, 0, 0, 0]}'
     spaced = bad[:100] + ["", "# a comment"] + bad[100:]
-    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", input="\n".join(spaced) + "\n")
+    skip = ok("convert", "--to", "rotvec", "--on-error", "skip", "--format", "csv", input="\n".join(spaced) + "\n")
     np.testing.assert_allclose(named(skip.stdout, "rx,ry,rz"), np.delete(want, 150, axis=0), atol=1e-7)
     assert re.findall(r"line (\d+):", skip.stderr) == ["153"] and "skipped 1 bad row of 300" in skip.stderr
 

@@ -182,9 +182,11 @@ def test_streams(command, stream, on_error):
         reported = len(re.findall(r"\(row skipped\)", result.stderr))
         json_in = starts_like_json(data)
         had_header = not json_in and _first_is_header(data)
-        written = len(out) - (1 if (had_header or json_in) and out else 0)  # JSON's keys make the output's header
-        array = json_in and data.lstrip(b"\xef\xbb\xbf").lstrip()[:1] == b"["  # objects span lines: no count
-        if "--format" not in command and not array:
+        written = len(out) - (1 if had_header and out else 0)
+        # JSON in is JSON out (SPEC §18): JSON lines give a line a row and no header; a document
+        # (an array, an object over several lines) spans lines, so there is no count to check.
+        document = json_in and not all(line.startswith("{") for line in out)
+        if "--format" not in command and not document:
             assert written + reported == rows - (1 if had_header else 0), (data, result.stdout, result.stderr)
 
 

@@ -43,7 +43,7 @@ def transforms_json(T, indent=2):
 def test_a_transforms_json_is_read_whole_and_its_matrices_are_matrices(indent):
     T = poses(6, seed=5)
     _, text = transforms_json(T, indent)
-    out = ok("convert", "--to", "quat", "--precision", "exact", input=text).stdout
+    out = ok("convert", "--to", "quat", "--precision", "exact", "--format", "csv", input=text).stdout
     assert out.splitlines()[0].startswith("file_path,sharpness,transform_matrix.qw")
     got = named(out, "transform_matrix.qw,transform_matrix.qx,transform_matrix.qy,transform_matrix.qz")
     assert len(got) == 6  # one row a frame, not one row for the document, nor four a matrix
@@ -56,7 +56,7 @@ def test_a_matrix_on_one_line_is_not_four_quaternions():
     pose, and its angle is scipy's."""
     T = poses(1, seed=11)
     line = json.dumps({"file_path": "a.png", "transform_matrix": T[0].tolist()})
-    out = ok("convert", "--to", "axis-angle", input=line + "\n").stdout
+    out = ok("convert", "--to", "axis-angle", "--format", "csv", input=line + "\n").stdout
     angle = named(out, "transform_matrix.angle")[0, 0]
     assert angle == pytest.approx(np.degrees(Rotation.from_matrix(T[0, :3, :3]).magnitude()), abs=1e-6)
 
@@ -137,7 +137,7 @@ def test_records_key_names_the_list_of_records():
 
 def test_json_lines_that_each_hold_a_list_of_frames_stay_lines():
     lines = [json.dumps({"id": i, "frames": [{"k": 1}], "quat": [1, 0, 0, 0]}) for i in range(3)]
-    out = ok("convert", "--to", "rotvec", input="\n".join(lines) + "\n").stdout.splitlines()
+    out = ok("convert", "--to", "rotvec", "--format", "csv", input="\n".join(lines) + "\n").stdout.splitlines()
     assert len(out) == 4 and out[0].startswith("id,frames[0].k,rx,ry,rz")
-    one = ok("convert", "--to", "rotvec", input=json.dumps({"frames": [{"quat": [1, 0, 0, 0]}, {"quat": [0, 0, 0, 1]}]}))
+    one = ok("convert", "--to", "rotvec", "--format", "csv", input=json.dumps({"frames": [{"quat": [1, 0, 0, 0]}, {"quat": [0, 0, 0, 1]}]}))
     assert one.stdout == "rx,ry,rz\n0,0,0\n0,0,180\n"  # one line, one document: its frames are the rows

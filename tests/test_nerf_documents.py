@@ -66,7 +66,7 @@ def test_camera_path_json_flat_matrices_are_poses_and_stay_flat():
     doc = {"camera_type": "perspective", "render_height": 480, "seconds": 2.0,
            "camera_path": [{"camera_to_world": m.flatten().tolist(), "fov": 50.0, "aspect": 1.5} for m in mats]}
     text = json.dumps(doc, indent=2)
-    quat = ok("convert", "--to", "quat", "--precision", "exact", input=text).stdout.splitlines()
+    quat = ok("convert", "--to", "quat", "--precision", "exact", "--format", "csv", input=text).stdout.splitlines()
     assert quat[0] == "camera_to_world.qw,camera_to_world.qx,camera_to_world.qy,camera_to_world.qz," \
                       "camera_to_world.tx,camera_to_world.ty,camera_to_world.tz,fov,aspect"
     got = np.array([[float(v) for v in line.split(",")[:4]] for line in quat[1:]])

@@ -539,7 +539,8 @@ def test_json_nests_each_groups_keys_and_reads_back():
     objects = json.loads(out)
     assert set(objects[0]) >= {"Time", "Hips", "Chest", "LeftArm", "Hips.Xposition"}
     assert set(objects[0]["Chest"]) == {"quat", "rotvec"}                  # no key twice in one object
-    back = ok("convert", "--group", "Chest", "--to", "euler", "--seq", "ZXY", "--precision", "exact", input=out).stdout
+    back = ok("convert", "--group", "Chest", "--to", "euler", "--seq", "ZXY", "--precision", "exact", "--format", "csv",
+              input=out).stdout
     np.testing.assert_allclose(named(back, "Chest.Z1,Chest.X2,Chest.Y3"), angles["Chest"], atol=1e-9)
 
 
@@ -577,7 +578,7 @@ def test_json_escapes_bytes_that_are_not_utf8_and_reads_them_back():
     assert as_json.returncode == 0
     assert json.loads(as_json.stdout)[0]["name"].encode("utf-8", "surrogateescape") == b"caf\xe9"
     as_json.stdout.decode("ascii")  # valid JSON text: the byte is an escape, not itself
-    back = process("convert", input=as_json.stdout)
+    back = process("convert", "--format", "csv", input=as_json.stdout)
     assert back.returncode == 0 and back.stdout == data
 
 

@@ -18,7 +18,7 @@ from ..io.table import FORMATS
 from ..engine.runtime import Settings, StreamOptions
 
 #: What --in-format (and distance's --against-in-format) can name: the readers of io.reader.
-IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "json", "csv")
+IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "colmap-bin", "json", "gltf", "tf2_echo", "motive", "csv")
 
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
 # space makes it a positional argument, and every number parser here
@@ -31,7 +31,7 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
 #: read and written after it.
 HELP_SECTIONS = {
     "Reading rows": ("columns", "position_columns", "where", "no_header", "delimiter", "decimal", "on_error", "line_buffered", "group",
-                     "time_unit", "explain", "in_format"),
+                     "time_unit", "explain", "records", "in_format"),
     "Conventions": ("source_kind", "seq", "in_seq", "scalar_last", "radians", "passive", "wrap", "scale",
                     "convention", "in_convention", "out_convention", "in_axes", "out_axes", "no_canonical",
                     "orthonormalize"),
@@ -355,15 +355,19 @@ def stream_options(func=None, *, holds: str = "the rotation"):
     @click.option("--explain", is_flag=True,
                   help="Say on stderr how each column is read (role, group, unit) and the steps applied to each "
                        "row, in order, then stop.")
+    @click.option("--records", metavar="KEY",
+                  help="A JSON document's list of records, by its key [default: the format's own, nerf's frames; "
+                       "else the document is one row].")
     @click.option("--in-format", type=click.Choice(IN_FORMATS), metavar="FORMAT",
                   help=f"Read the rows as {', '.join(IN_FORMATS)} whatever their header says (tum: timestamp tx ty "
                        "tz qx qy qz qw by position) [default: found from the first bytes and the header].")
     @functools.wraps(func)
     def wrapper(*args, columns, position_columns, where, no_header, delimiter, decimal, on_error, line_buffered, group,
-                time_unit, explain, in_format, **kwargs):
+                time_unit, explain, records, in_format, **kwargs):
         options = StreamOptions(columns, on_error, line_buffered, no_header, kwargs.pop("time_column", None),
                                 delimiter, group=group, time_unit=time_unit, explain=explain, in_format=in_format,
-                                decimal=decimal, position_columns=position_columns, where=where_conditions(where))
+                                decimal=decimal, position_columns=position_columns, where=where_conditions(where),
+                                records=records)
         return func(*args, stream=options, **kwargs)
 
     return wrapper

@@ -91,6 +91,8 @@ class StreamOptions:
     plan: object | None = None
     #: --position-columns: the headerless rows' position x, y, z (names or 1-based indices).
     position_columns: str | None = None
+    #: --records KEY: a JSON document's list of records.
+    records: str | None = None
     #: --where COLUMN=VALUE conditions (engine.where.Condition), all of which a kept row meets.
     where: tuple = ()
 

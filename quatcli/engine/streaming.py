@@ -25,6 +25,7 @@ from ..io.rows import Chunk
 from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .accounting import RowAccounting
+from .output import output_delimiter, output_names, stream_output_format
 from .chunks import ChunkResult, evaluate_chunk
 from .where import bind, inverts, parse_kept
 from .trajectories import check_trajectory_targets, picker, trajectory_for
@@ -51,7 +52,7 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     try:
         reader = open_reader(stream, line_buffered=options.line_buffered,
                              no_header=options.no_header, delimiter=delimiter, scalar_last=settings.conv.inp.scalar_last,
-                             in_format=options.in_format)
+                             in_format=options.in_format, records=options.records)
         first = reader.start()
     except ValueError as exc:  # JSON that is no array or lines of objects
         raise DataError(f"{where(1).rsplit('line', 1)[0]}{exc}") from None
@@ -115,41 +116,6 @@ def header_only_names(reader: RowReader, settings: Settings, options: StreamOpti
         return reader.header
 
 
-def output_delimiter(settings: Settings, reader: RowReader) -> str | None:
-    """A stream's csv output keeps the input's delimiter unless --format
-    names one (SPEC §4): a space-separated TUM file stays space-separated."""
-    if settings.fmt is None and settings.output_format == "csv":
-        own = getattr(reader, "output_delimiter", reader.delimiter)
-        return own if own is not None else " "
-    return None
-
-
-def output_names(layout: Layout, own: list[str] | list[tuple[int | None, list[str]]]) -> list[str]:
-    """The output header: the passthrough columns in their places around
-    the command's own parts, names or (anchor, names) pairs (a trailer,
-    written on its own line, has none). No name is written twice: an own
-    column that would repeat a passed-through name takes pandas' mark of a
-    repeat, ``qw.1`` (the original stays as it is)."""
-    parts = own if own and isinstance(own[0], tuple) else [(None, list(own))]
-    text = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.shown]
-    taken = set(text)
-    renamed = []
-    for _, names in parts:
-        fresh = []
-        for name in names:
-            unique, k = name, 0
-            while unique in taken:
-                k += 1
-                unique = f"{name}.{k}"
-            taken.add(unique)
-            fresh.append(unique)
-        renamed.append(fresh)
-    out: list[str] = []
-    for what, i, j in layout.arrange([a for a, _ in parts]):
-        out += renamed[i] if what == "own" else text[i:j]
-    return out
-
-
 def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions, role: str,
                  names_for: Callable[[Layout], list[str]], *, writes_rows: bool = True):
     """Each source in turn (stdin, or the files named, each with its own
@@ -198,7 +164,7 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                                     flush_each=options.line_buffered, delimiter=trajectory.delimiter,
                                     header_prefix=trajectory.header_prefix or "", select=picker(trajectory, layout))
                 elif writer is None:
-                    writer = Writer(settings.output_format, settings.precision, names, with_header=settings.header or layout.header is not None,
+                    writer = Writer(stream_output_format(settings, reader), settings.precision, names, with_header=settings.header or layout.header is not None,
                                     flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
                                     header_prefix=reader.header_prefix,
                                     header_lines=getattr(reader, "header_lines", None), decimal=options.decimal,

@@ -193,7 +193,7 @@ class JsonRowReader:
         # One line holding a list of records, with nothing after it (JSON lines that each
         # hold such a list are still lines).
         return line[end:].strip() == "" and not rest.strip() and isinstance(value, dict) and \
-            _records_key(value, self.records) is not None
+            (self.records is not None or _records_key(value, None) is not None)
 
     def _whole(self, text: str, decoder) -> Iterator[tuple[int, object]]:
         try:

@@ -61,7 +61,8 @@ def matrix_shape(value, key: str = "") -> str | None:
     such arrays are matrices, never quaternions."""
     if key in FLAT_POSES and _numbers(value, 16):
         return "flat4x4"
-    if isinstance(value, list) and len(value) in (3, 4) and all(_numbers(r, len(value[0])) for r in value):
+    if isinstance(value, list) and len(value) in (3, 4) and isinstance(value[0], list) and \
+            all(_numbers(r, len(value[0])) for r in value):
         cols = len(value[0])
         shape = f"{len(value)}x{cols}"
         return shape if shape in ("4x4", "3x4", "3x3") else None
