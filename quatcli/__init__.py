@@ -12,8 +12,31 @@ True
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING
+import sys
+
+
+def _quiet_interrupt(kind, value, traceback, _previous=sys.excepthook) -> None:
+    """A Ctrl-C before quatcli.launcher's handler exists: a new line and
+    status 130 (Python's own for an unhandled KeyboardInterrupt), no traceback."""
+    if issubclass(kind, KeyboardInterrupt):
+        try:
+            sys.stderr.write("\n")
+        except (OSError, ValueError, AttributeError):
+            pass
+        return
+    _previous(kind, value, traceback)
+
+
+# Only for the console script (its argv[0] is the quatcli command): a program
+# that imports quatcli as a library keeps its own traceback for Ctrl-C.
+if sys.argv[:1] and sys.argv[0].replace("\\", "/").rsplit("/", 1)[-1] in ("quatcli", "quatcli.exe"):
+    sys.excepthook = _quiet_interrupt
+
+# Nothing else imported here (not even typing, 4 ms): the console script imports
+# this package before quatcli.launcher's Ctrl-C handler exists, and a Ctrl-C
+# in that window would print a traceback. Type checkers read the constant
+# as typing.TYPE_CHECKING (the typing spec's ``TYPE_CHECKING = False`` form).
+TYPE_CHECKING = False
 
 __version__ = "0.1.0"
 
@@ -154,6 +177,8 @@ __all__ = [
 
 
 def __getattr__(name: str):
+    import importlib
+
     if name == "frames":  # presets and axes: quatcli.frames.PRESETS, FrameChange
         value = importlib.import_module(".core.frames", __name__)
     elif name in _EXPORTS:

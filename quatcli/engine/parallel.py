@@ -27,6 +27,7 @@ from contextlib import closing
 from ..io.fastparse import parse
 from ..io.memory import keep_freed_memory
 from .chunks import evaluate_chunk
+from .runtime import DataError
 
 _HEADER = struct.Struct("<Q")
 
@@ -53,11 +54,50 @@ def _widen(fd: int) -> None:
         pass  # the default size works, only slower
 
 
+class WorkerDied(DataError):
+    """A worker process ended before its reply (the OOM killer's SIGKILL, a
+    crash): a plain error naming it, exit 1, never the closed pipe's quiet
+    141 that ``| head`` gives."""
+
+
 def _send(fd: int, obj) -> None:
+    """Raises BrokenPipeError when the worker is gone. SIGPIPE, at its default
+    for stdout's sake (cli.main), is ignored meanwhile: a dead worker's pipe
+    must not end the run as a closed stdout would."""
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     view = memoryview(_HEADER.pack(len(payload)) + payload)
-    while view:
-        view = view[os.write(fd, view):]
+    old = signal.signal(signal.SIGPIPE, signal.SIG_IGN) if _main_thread() else None
+    try:
+        while view:
+            view = view[os.write(fd, view):]
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGPIPE, old)
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _death(pid: int) -> str:
+    """How worker ``pid`` ended, in words, reaping it."""
+    try:
+        _, status = os.waitpid(pid, 0)
+    except ChildProcessError:
+        return f"a worker process (pid {pid}) ended unexpectedly"
+    if os.WIFSIGNALED(status):
+        sig = os.WTERMSIG(status)
+        try:
+            name = signal.Signals(sig).name
+        except ValueError:
+            name = f"signal {sig}"
+        why = " (the system's out-of-memory killer sends it; QUATCLI_WORKERS=1 runs without workers)" \
+            if sig == signal.SIGKILL else ""
+        return f"a worker process (pid {pid}) was killed by {name}{why}; the output stops before its rows"
+    return f"a worker process (pid {pid}) exited with status {os.WEXITSTATUS(status)} before its reply; " \
+           "the output stops before its rows"
 
 
 def _read_exactly(fd: int, n: int) -> bytes | None:
@@ -108,12 +148,18 @@ class WorkerPool:
             self.workers.append((pid, task_write, result_read))
 
     def submit(self, worker: int, task) -> None:
-        _send(self.workers[worker][1], task)
+        try:
+            _send(self.workers[worker][1], task)
+        except BrokenPipeError:
+            raise WorkerDied(_death(self.workers[worker][0])) from None
 
     def result(self, worker: int):
-        reply = _recv(self.workers[worker][2])
+        try:
+            reply = _recv(self.workers[worker][2])
+        except EOFError:
+            reply = None
         if reply is None:
-            raise RuntimeError("a worker process ended unexpectedly")
+            raise WorkerDied(_death(self.workers[worker][0]))
         status, value = reply
         if status == "error":
             raise RuntimeError(f"in a worker process: {value}")

@@ -4,6 +4,7 @@ header."""
 
 from __future__ import annotations
 
+import codecs
 import re
 from collections.abc import Sequence
 
@@ -16,6 +17,31 @@ from .literal import to_number
 #: the same bytes when written (SPEC §14: never U+FFFD); JSON writes them as
 #: ``\udce9`` escapes, which Python's json reads back to the same bytes.
 BYTES_KEPT = "surrogateescape"
+
+#: How output text becomes bytes: as :data:`BYTES_KEPT`, and a lone surrogate
+#: that no byte was read as (a JSON ``"\ud800"`` escape) as the three bytes
+#: UTF-8 would give it (WTF-8), never an encoding error. JSON output escapes
+#: it instead, so a JSON document in is the same document out.
+BYTES_WRITTEN = "quatcli.written"
+
+
+def _written(exc: UnicodeError):
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text = exc.object[exc.start:exc.end]
+    out = bytearray()
+    for ch in text:
+        code = ord(ch)
+        if 0xDC80 <= code <= 0xDCFF:
+            out.append(code - 0xDC00)  # a byte read through surrogateescape
+        elif 0xD800 <= code <= 0xDFFF:
+            out += ch.encode("utf-8", "surrogatepass")
+        else:
+            raise exc
+    return bytes(out), exc.end
+
+
+codecs.register_error(BYTES_WRITTEN, _written)
 
 
 class StreamError(ValueError):

@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from .lines import BYTES_KEPT
+from .lines import BYTES_WRITTEN
 from .numbers import format_numbers, number_slots, right_justified
 from .table import Block, block_precision
 
@@ -45,13 +45,13 @@ def column_slots(block: Block, j: int, precision: int | None) -> NDArray[np.uint
     if columns is not None:  # text already as byte slots
         return right_justified(columns[j].copy())
     if block.kind in ("text", "trailer"):
-        texts = [row[j].encode("utf-8", BYTES_KEPT) for row in block.values]
+        texts = [row[j].encode("utf-8", BYTES_WRITTEN) for row in block.values]
     else:
         decimals = block_precision(block, precision)
         slots = number_slots(block.values[:, j], decimals)
         if slots is not None:
             return right_justified(slots)
-        texts = [row[0].encode("utf-8", BYTES_KEPT) for row in format_numbers(block.values[:, j:j + 1], decimals)]
+        texts = [row[0].encode("utf-8", BYTES_WRITTEN) for row in format_numbers(block.values[:, j:j + 1], decimals)]
     width = max((len(t) for t in texts), default=0)
     return np.frombuffer(b"".join(t.rjust(width) for t in texts), dtype=np.uint8).reshape(len(texts), width)
 
@@ -87,7 +87,7 @@ class AlignedColumns:
         body = blocks[:-1] if trailer is not None else blocks
         columns = [column_slots(b, j, precision) for b in body for j in range(len(b.names))]
         if columns:
-            extra = None if trailer is None else [row[0].encode("utf-8", BYTES_KEPT) for row in trailer.values]
+            extra = None if trailer is None else [row[0].encode("utf-8", BYTES_WRITTEN) for row in trailer.values]
             self.pending.append((columns, len(columns[0]), extra))
         if hold and not self.header_written and not self.records \
                 and sum(n for _, n, _ in self.pending) < HOLD_ROWS:
@@ -114,7 +114,7 @@ class AlignedColumns:
         if self.header_written:
             return b""
         self.header_written = True
-        line = self.GAP.join(name.encode("utf-8", BYTES_KEPT).rjust(w) for name, w in zip(self.names, self.widths))
+        line = self.GAP.join(name.encode("utf-8", BYTES_WRITTEN).rjust(w) for name, w in zip(self.names, self.widths))
         return (BOLD + line + PLAIN if self.bold else line) + b"\n"
 
     def _lines(self, columns: list[NDArray[np.uint8]], n: int, extra: list[bytes] | None) -> bytes:
@@ -143,7 +143,7 @@ class AlignedColumns:
         value = max(c.shape[1] for c in columns)
         lines = []
         for name, c in zip(self.names, columns):
-            tag = name.encode("utf-8", BYTES_KEPT).ljust(label) + self.GAP
+            tag = name.encode("utf-8", BYTES_WRITTEN).ljust(label) + self.GAP
             tag = BOLD + tag + PLAIN if self.bold else tag
             tags = np.frombuffer(tag, dtype=np.uint8)[None, :].repeat(n, axis=0)
             lines += [tags, _spaces(n, value - c.shape[1]), c, np.full((n, 1), ord("\n"), dtype=np.uint8)]

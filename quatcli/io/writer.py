@@ -11,7 +11,7 @@ from dataclasses import replace
 import numpy as np
 
 from .decimal import SWAP, as_read
-from .lines import BYTES_KEPT
+from .lines import BYTES_WRITTEN
 from .numbers import format_lines
 from .table import Block, block_precision, delimited_lines, json_objects, quote, slot_lines
 from .terminal import PANEL_ROWS, AlignedColumns, first_rows, panel_sections
@@ -30,7 +30,7 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter:
     if not blocks or not len(blocks[0]):
         return b""
     if fmt == "jsonl":
-        return ("\n".join(json_objects(blocks, precision)) + "\n").encode("utf-8", BYTES_KEPT)
+        return ("\n".join(json_objects(blocks, precision)) + "\n").encode("utf-8", BYTES_WRITTEN)
     delimiter = delimiter or _DELIMITERS[fmt]
     if all(b.kind not in ("text", "trailer") for b in blocks):
         groups = [(b.values.shape[1], block_precision(b, precision)) for b in blocks]
@@ -38,7 +38,7 @@ def render_rows(blocks: list[Block], fmt: str, precision: int | None, delimiter:
     fast = slot_lines(blocks, precision, delimiter)
     if fast is not None:
         return fast
-    return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode("utf-8", BYTES_KEPT)
+    return ("\n".join(delimited_lines(blocks, precision, delimiter)) + "\n").encode("utf-8", BYTES_WRITTEN)
 
 
 class Writer:
@@ -74,10 +74,10 @@ class Writer:
         self.pending = b""
         if self.delimiter and with_header and self.fmt != "plain":
             if header_lines is not None:  # the input format's own header form (COLMAP)
-                self.pending = header_lines(names, self.delimiter).encode("utf-8", BYTES_KEPT)
+                self.pending = header_lines(names, self.delimiter).encode("utf-8", BYTES_WRITTEN)
             else:
                 line = self.delimiter.join(quote(n, self.delimiter) for n in names)
-                self.pending = (header_prefix + line + "\n").encode("utf-8", BYTES_KEPT)
+                self.pending = (header_prefix + line + "\n").encode("utf-8", BYTES_WRITTEN)
         if self.fmt == "json":
             self.out.write(b"[")
         self._flush()
@@ -98,7 +98,7 @@ class Writer:
         self._header()
         if self.fmt == "json":
             objects = json_objects(blocks, self.precision)
-            self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode("utf-8", BYTES_KEPT))
+            self.out.write((("\n  " if self.first_json else ",\n  ") + ",\n  ".join(objects)).encode("utf-8", BYTES_WRITTEN))
             self.first_json = False
         else:  # a table on a terminal: each block as it comes, in aligned columns
             sys.stderr.flush()
@@ -126,6 +126,8 @@ class Writer:
     def render(self, blocks: list[Block]) -> bytes:
         """A chunk's rows as this writer writes them, without writing them
         (a worker process renders, the parent writes in order)."""
+        if not blocks or not len(blocks[0]):
+            return b""  # a chunk whose rows were all bad: nothing for a picker to find
         blocks = self.select(blocks) if self.select else blocks
         if self.text_as_read:
             blocks = _text_as_read(blocks)
