@@ -169,8 +169,6 @@ def test_the_forms_real_logs_print_take_the_fast_road():
 QUOTED_ROWS = [
     '"Shot 1",0.5,0.5,0.5,0.5',          # a spreadsheet's quoted label
     '"cube","0.7071","0","0","0.7071"',  # every field quoted ("quote all")
-    ' "spaced" ,  0.5 ,0.5,0.5,0.5',     # spaces outside the quotes
-    '" inner ",0.5,0.5,0.5,0.5',         # and inside them
     '"",1,0,0,0',                        # an empty label
     'plain,1,0,0,0',
     '"row 7, a",1,0,0,"0"',           # the delimiter inside quotes
@@ -204,7 +202,21 @@ def test_quoted_fields_take_the_fast_road_and_read_as_the_csv_reader_reads_them(
     rows = parse(RawRows(1, rows=list(QUOTED_ROWS), lines=np.arange(1, len(QUOTED_ROWS) + 1)), quoted_layout())
     assert fast.values.tolist() == rows.values.tolist()
     assert [list(t) for t in fast.text] == [list(t) for t in rows.text] == [
-        ["Shot 1"], ["cube"], ["spaced"], ["inner"], [""], ["plain"], ["row 7, a"]]
+        ["Shot 1"], ["cube"], [""], ["plain"], ["row 7, a"]]
+
+
+@pytest.mark.parametrize("row, text", [
+    (' "spaced" ,  0.5 ,0.5,0.5,0.5', "spaced"),    # spaces outside the quotes are not the field's
+    ('" inner ",0.5,0.5,0.5,0.5', " inner "),       # those inside it are (SPEC §5)
+    (' bare ,0.5,0.5,0.5,0.5', " bare "),           # and so are an unquoted field's
+    ('\t,0.5,0.5,0.5,0.5', "\t"),
+])
+def test_white_space_of_a_passed_through_field_is_kept_on_either_road(row, text):
+    block = QUOTED_ROWS[0] + "\n" + row + "\n"
+    fast = parse(RawRows(1, blob=block.encode(), count=2), quoted_layout())
+    rows = parse(RawRows(1, rows=[QUOTED_ROWS[0], row], lines=np.arange(1, 3)), quoted_layout())
+    assert [list(t) for t in fast.text] == [list(t) for t in rows.text] == [["Shot 1"], [text]]
+    assert fast.values[1].tolist() == [0.5] * 4
 
 
 @pytest.mark.parametrize("row", LEFT_TO_ROWS)

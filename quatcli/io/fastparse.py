@@ -25,7 +25,7 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
         if parsed is not None:
             return Chunk(np.arange(raw.start, raw.start + n), parsed[0], {}, parsed[1])
     raw.split()
-    return parse_rows(raw.rows, raw.lines, layout)
+    return parse_rows(raw.rows, raw.lines, layout, markers=raw.markers)
 
 
 def _fast_layout(layout: Layout) -> bool:
@@ -79,8 +79,23 @@ def _field_bounds(codes: NDArray[np.uint8], delimiter: str | None, n: int, k: in
         return None
     starts = np.concatenate(([0], separators[:-1] + 1))
     ends = separators.copy()
-    _trim(codes, starts, ends)
     return starts, ends
+
+
+def _as_written(codes: NDArray[np.uint8], raw: tuple[np.ndarray, np.ndarray], starts: np.ndarray,
+                ends: np.ndarray, columns: list[int]) -> bool:
+    """Whether every passed-through field's bounds, trimmed for numbers, are
+    its bytes as written: ``raw``'s, between its delimiters (less a line
+    end's CR), or inside its quotes. A field with white space at its edges
+    goes the row path, which keeps it (SPEC §5: passed-through text is
+    never re-spelled)."""
+    n = len(starts)
+    raw_start, raw_end = (r.reshape(n, -1)[:, columns] for r in raw)
+    raw_end = raw_end - ((raw_end > raw_start) & (codes[np.maximum(raw_end - 1, 0)] == 13))
+    s, e = starts[:, columns], ends[:, columns]
+    plain = (s == raw_start) & (e == raw_end)
+    quoted = (s == raw_start + 1) & (e == raw_end - 1) & (codes[raw_start] == 34)
+    return bool(np.all(plain | quoted))
 
 
 def _unquoted(codes: NDArray[np.uint8], quotes: NDArray[np.bool_], starts: np.ndarray, ends: np.ndarray,
@@ -121,14 +136,21 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
     reads, skips or names it. A CR before the newline is whitespace to the
     parser, so CRLF files stay on this path."""
     k = layout.n_fields
+    if layout.passthrough and b"\x00" in blob:
+        return None  # NUL pads a slot: a field that holds one goes the row path, kept whole
     codes = np.frombuffer(blob, dtype=np.uint8)
     quotes = (codes == 34) if b'"' in blob else None
     bounds = _field_bounds(codes, layout.delimiter, n, k, quotes)
     if bounds is None:
         return None
+    raw = (bounds[0].copy(), bounds[1].copy())
+    _trim(codes, *bounds)
     if quotes is not None and not _unquoted(codes, quotes, *bounds, layout.delimiter):
         return None
     starts, ends = (b.reshape(n, k) for b in bounds)
+    if layout.passthrough and layout.delimiter is not None \
+            and not _as_written(codes, raw, starts, ends, list(layout.passthrough)):
+        return None
     values = _values(blob, codes, starts, ends, layout, quoted=quotes is not None)
     if values is None or values.shape != (n, len(layout.value_columns)):
         return None

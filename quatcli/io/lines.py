@@ -70,29 +70,70 @@ def detect_delimiter(line: str) -> str | None:
     return None
 
 
-def split(line: str, delimiter: str | None) -> list[str]:
+def split(line: str, delimiter: str | None, *, strip: bool = True) -> list[str]:
     """The fields of a line. Fields in double quotes (RFC 4180, as
-    spreadsheets export) may hold the delimiter, and "" is a quote."""
+    spreadsheets export) may hold the delimiter, and "" is a quote.
+    ``strip=False`` keeps white space at a field's edges (a passed-through
+    field is written as it was read, SPEC §5); only the spaces before a
+    quoted field's opening quote are skipped then, as spreadsheets read it."""
+    if '"' in line and not strip and delimiter is not None:
+        return quoted_split(line, delimiter)
     if '"' in line:
         import csv  # only quoted lines need it
 
         try:
             row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
-            return [f.strip() for f in row if delimiter is not None or f != ""]
+            return [_edge(f, strip) for f in row if delimiter is not None or f != ""]
         except csv.Error:  # a stray CR or the like: split plainly; the row checks then name it
             pass
     if delimiter is None:
         return line.split()
-    return [f.strip() for f in line.split(delimiter)]
+    fields = line.split(delimiter)
+    return [f.strip() for f in fields] if strip else fields
 
 
-def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
+def _edge(field: str, strip: bool) -> str:
+    return field.strip() if strip else field
+
+
+class UnclosedQuote(list):
+    """The fields of a line whose double quotes do not close where a field
+    ends (``"open,1,0,0,0``, ``"a"b``): the row's error, not its fields."""
+
+
+_FIELD_PATTERNS: dict[str, re.Pattern] = {}
+
+
+def quoted_split(line: str, delimiter: str) -> list[str]:
+    """RFC 4180 fields of one line, each as written: a quoted field is what
+    its quotes hold ("" a quote; spaces outside the quotes are not the
+    field's), any other field is its text between delimiters, white space
+    and all. An :class:`UnclosedQuote` when a quote opens a field and does
+    not close it there: quatcli reads no line break inside quotes."""
+    pattern = _FIELD_PATTERNS.get(delimiter)
+    if pattern is None:
+        d = re.escape(delimiter)
+        pattern = _FIELD_PATTERNS[delimiter] = re.compile(
+            rf'(?: *"(?P<q>(?:[^"]|"")*)" *|(?P<p>[^{d}]*))(?P<sep>{d}|$)')
+    fields, pos = [], 0
+    while True:
+        m = pattern.match(line, pos)
+        quoted, plain = m.group("q"), m.group("p")
+        if quoted is None and plain.lstrip(" ").startswith('"'):
+            return UnclosedQuote(fields)
+        fields.append(quoted.replace('""', '"') if quoted is not None else plain)
+        if not m.group("sep"):
+            return fields
+        pos = m.end()
+
+
+def split_rows(rows: list[str], delimiter: str | None, *, strip: bool = True) -> list[list[str]]:
     """The fields of many lines: one csv reader for a block with quotes in
     it (a reader per line costs five times as much), else plain splits. An
     unclosed quote would let the reader run on into the next line: then
     every line of the block is split on its own, so a row never takes
-    another's fields."""
-    if delimiter is not None and any('"' in row for row in rows):
+    another's fields. ``strip`` as for :func:`split`."""
+    if strip and delimiter is not None and any('"' in row for row in rows):
         import csv
 
         reader = csv.reader(rows, delimiter=delimiter, skipinitialspace=True)
@@ -101,13 +142,13 @@ def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
             for fields in reader:
                 if reader.line_num != len(out) + 1:
                     break
-                out.append([f.strip() for f in fields])
+                out.append([_edge(f, strip) for f in fields])
             else:
                 if len(out) == len(rows):
                     return out
         except csv.Error:
             pass
-    return [split(row, delimiter) for row in rows]
+    return [split(row, delimiter, strip=strip) for row in rows]
 
 
 def delimiter_option(text: str | None) -> str | None | bool:
@@ -144,8 +185,10 @@ def is_header(fields: list[str], following: list[str] | None) -> bool:
         return True
     if following is None:
         return not has_number
+    # An empty cell is a missing value, not a name: a headerless file whose
+    # first row lacks one field is still data.
     return len(following) == len(fields) and any(
-        is_number(b) and not is_number(a) for a, b in zip(fields, following))
+        a.strip() and is_number(b) and not is_number(a) for a, b in zip(fields, following))
 
 
 def comment_header(comment: str | None, delimiter: str | None, n_fields: int) -> list[str] | None:

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.quaternion import FloatArray
-from .lines import BYTES_KEPT, is_data_line, is_number, sheet_hint, split_rows
+from .lines import BYTES_KEPT, UnclosedQuote, is_data_line, is_number, sheet_hint, split_rows
 from .literal import to_number
 
 #: A row that starts with this is no row: the rest is the reason, found by
@@ -51,6 +51,10 @@ class RawRows:
     rows: list[str] | None = None
     lines: np.ndarray | None = None
     count: int = 0  # lines in the blob
+    #: Rows a reader strategy handed on (JSON, COLMAP), which may carry its
+    #: own finding as ROW_ERROR + message. A text file's rows never do: a
+    #: line of data that starts with NUL is data.
+    markers: bool = False
 
     def split(self) -> RawRows:
         """Decode and split the blob, dropping comments and blank lines."""
@@ -98,18 +102,26 @@ class TextSlots:
         return TextSlots(columns)
 
 
-def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
+def parse_rows(rows: list[str], lines: list[int], layout: Layout, *, markers: bool = False) -> Chunk:
     """Split and parse data lines. A row with the wrong number of fields or
     a non-number where a number belongs gets an error naming what was
-    expected and what was found; the others are parsed exactly (float)."""
+    expected and what was found; the others are parsed exactly (float).
+    Passed-through fields are kept as they were written, white space and
+    NUL included (SPEC §5); ``markers``: rows may be a reader's ROW_ERROR."""
     n = len(rows)
     k = len(layout.value_columns)
     values = np.full((n, k), np.nan)
     errors: dict[int, str] = {}
     text: list[list[str]] | None = [] if layout.passthrough else None
-    for r, (row, fields) in enumerate(zip(rows, split_rows(rows, layout.delimiter))):
-        if row.startswith(ROW_ERROR):  # a reader strategy's own finding (JSON that is no object)
+    for r, (row, fields) in enumerate(zip(rows, split_rows(rows, layout.delimiter, strip=False))):
+        if markers and row.startswith(ROW_ERROR):  # a reader strategy's own finding (JSON that is no object)
             errors[r] = row[1:]
+            if text is not None:
+                text.append([""] * len(layout.passthrough))
+            continue
+        if isinstance(fields, UnclosedQuote):
+            errors[r] = ("a double quote opens a field and does not close where the field ends: a quoted field "
+                         f"must close on its own line, before the next delimiter ({_excerpt(row)!r})")
             if text is not None:
                 text.append([""] * len(layout.passthrough))
             continue
@@ -119,9 +131,9 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout) -> Chunk:
                 text.append([""] * len(layout.passthrough))
             continue
         try:
-            values[r] = [to_number(fields[c]) for c in layout.value_columns]
+            values[r] = [to_number(fields[c].strip()) for c in layout.value_columns]
         except ValueError:
-            bad = next(fields[c] for c in layout.value_columns if not is_number(fields[c]))
+            bad = next(fields[c].strip() for c in layout.value_columns if not is_number(fields[c].strip()))
             errors[r] = f"expected a number, found {_excerpt(bad)!r} ({_excerpt(row)!r}){sheet_hint([bad], None)}"
         if text is not None:
             text.append([fields[c] for c in layout.passthrough])
@@ -171,7 +183,7 @@ def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
             is_data_line(r) and not r.startswith(ROW_ERROR) and "\n" not in r and "\r" not in r for r in rows):
         blob = "".join(r + "\n" for r in rows).encode("utf-8", BYTES_KEPT)
         return RawRows(int(lines[0]), blob=blob, count=len(rows))
-    return RawRows(int(lines[0]), rows=rows, lines=lines)
+    return RawRows(int(lines[0]), rows=rows, lines=lines, markers=True)
 
 
 class Peeked:

@@ -211,6 +211,7 @@ def _json_members(block: Block, row: list[str]) -> list[str]:
 
 _JSON_NUMBER = re.compile(r"-?(0|[1-9]\d*)(\.\d+)?([eE][-+]?\d+)?")
 _ZERO_PADDED = re.compile(r"[-+]?0\d")
+_DECIMAL = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
 
 
 def json_value(text: str) -> str:
@@ -226,12 +227,11 @@ def json_value(text: str) -> str:
 
     if _JSON_NUMBER.fullmatch(text):
         return text
-    if _ZERO_PADDED.match(text):
+    # Only a plain ASCII decimal is a number: Python's float() also takes
+    # "1_000", "١٢" and " 1 ", which are text as written (SPEC §5).
+    if _ZERO_PADDED.match(text) or not _DECIMAL.fullmatch(text):
         return json.dumps(text)
-    try:
-        value = float(text)
-    except ValueError:
-        return json.dumps(text)
+    value = float(text)
     return repr(value) if np.isfinite(value) else json.dumps(text)
 
 
