@@ -77,13 +77,25 @@ class Keyframes:
             raise ValueError(f"Expected values with shape ({len(self.t)}, C), got {v.shape}")
         if not np.isfinite(v).all():
             raise ValueError("Expected finite values, got NaN or infinity")
+        # Unit-free: the curves are solved in u = (t − t₀)/(t_K − t₀) ∈ [0, 1]
+        # and values divided by their columns' largest magnitude, so that
+        # nanosecond stamps give the path seconds give (scipy's RotationSpline
+        # in seconds), and 1e-300 s apart or 1e308 m away nothing overflows
+        # where the exact curve is finite. Halves: t_K − t₀ may pass float64.
+        self._origin = self.t[0] / 2
+        self._half_span = self.t[-1] / 2 - self._origin if len(self.t) > 1 else 0.5
+        self.u = self._unit(self.t)
+        # Powers of two: scaling is exact, so a segment's samples do not depend
+        # on which other keys came with it (slerp streams its keys in chunks).
+        self._scale = np.ldexp(1.0, np.frexp(np.max(np.abs(v), axis=0, initial=0.0))[1] - 1)  # |v| / scale < 2
         self.method, self.shortest = method, shortest
         self.given = q  # the keys as given: what a sample at a key's time returns (its sign as the path has it)
         # squad's tangents take logs of neighbours' quotients with their signs,
         # as numpy-quaternion does on hemisphere-continuous keys; so do its keys.
         self.q = continuous(q) if method == "squad" else q
         self.values = v
-        self.dt = np.diff(self.t)
+        self.scaled = v / self._scale
+        self.dt = np.diff(self.u)  # in u: every curve below is unit-free
         if len(self.t) > 2:
             if method == "squad":
                 self._squad_tangents()
@@ -93,6 +105,16 @@ class Keyframes:
 
     def __len__(self) -> int:
         return len(self.t)
+
+    def _unit(self, s: FloatArray) -> FloatArray:
+        """Times in the keys' unit interval u."""
+        return (s / 2 - self._origin) / self._half_span
+
+    def _per_time(self, per_u: FloatArray, power: int = 1) -> FloatArray:
+        """A derivative in u (d/du, or d²/du²) per time unit (d/dt)."""
+        for _ in range(power):
+            per_u = per_u / 2 / self._half_span
+        return per_u
 
     # Building ----------------------------------------------------------------
 
@@ -146,7 +168,7 @@ class Keyframes:
         ))
 
     def _value_slopes(self) -> None:
-        v, t, dt = self.values, self.t, self.dt
+        v, t, dt = self.scaled, self.u, self.dt
         self.slopes = None
         if len(t) < 3 or not v.shape[1]:
             return
@@ -180,7 +202,10 @@ class Keyframes:
         i = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, max(len(self.t) - 2, 0))
         if len(self.t) == 1:
             return s, i, np.zeros_like(s)
-        return s, i, (s - self.t[i]) / self.dt[i]
+        # τ from the segment's own two times (halved: exact, and their
+        # difference stays finite), whatever the other keys.
+        t = self.t / 2
+        return s, i, (s / 2 - t[i]) / (t[i + 1] - t[i])
 
     def sample(self, query: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Rotations (M, 4), signs as the path has them (continuous along a
@@ -223,9 +248,9 @@ class Keyframes:
         return out
 
     def _values(self, s, i, tau) -> FloatArray:
-        v = self.values
+        v = self.scaled
         if len(self.t) == 1 or not v.shape[1]:
-            return v[np.zeros(len(s), dtype=int) if len(self.t) == 1 else i]
+            return self.values[np.zeros(len(s), dtype=int) if len(self.t) == 1 else i]
         a, b = v[i], v[i + 1]
         w = tau[:, None]
         if self.slopes is None:
@@ -240,9 +265,12 @@ class Keyframes:
             ma, mb = self.second[i], self.second[i + 1]
             left, right = 1.0 - w, w
             out = left * a + right * b + h * h / 6.0 * ((left**3 - left) * ma + (right**3 - right) * mb)
-        # Exact at the keys (the blends above are within an ulp there).
-        out = np.where((s == self.t[i])[:, None], a, out)
-        return np.where((s == self.t[i + 1])[:, None], b, out)
+        # Back to the values' own scale (inf only where the exact curve passes
+        # float64), and exact at the keys, as written (the blends are within an ulp).
+        with np.errstate(over="ignore"):
+            out = out * self._scale
+        out = np.where((s == self.t[i])[:, None], self.values[i], out)
+        return np.where((s == self.t[i + 1])[:, None], self.values[i + 1], out)
 
     # Rates -------------------------------------------------------------------
 
@@ -276,14 +304,15 @@ class Keyframes:
             alpha = calc.rate_from_rotvec_dot(rotvec, rotvec_ddot) + calc.acceleration_nonlinear_term(rotvec, rotvec_dot)
             if frame == "world":
                 alpha = _turn(self._rotations(s, i, tau), alpha)
+            alpha = self._per_time(alpha, 2)
         held = (raw < self.t[0]) | (raw > self.t[-1])
         return np.where(held[:, None], 0.0, alpha) + 0.0
 
     def _spline_rotvecs(self, s, i, derivatives: int = 0) -> list[FloatArray]:
         """The spline's rotation vector r(x) = ((c0·x + c1)·x + c2)·x on segment i
-        at x = s − t_i, then as many of its derivatives as asked (up to 2)."""
+        at x = u(s) − u_i, then as many of its derivatives as asked (up to 2), in u."""
         c = self.coefficients[:, i]
-        x = (s - self.t[i])[:, None]
+        x = (self._unit(s) - self.u[i])[:, None]
         out = [((c[0] * x + c[1]) * x + c[2]) * x]
         if derivatives >= 1:
             out.append((3 * c[0] * x + 2 * c[1]) * x + c[2])
@@ -297,10 +326,12 @@ class Keyframes:
             return np.zeros((len(s), 3))
         q = self.q
         method = self.method if K > 2 or self.method == "nlerp" else "slerp"
-        h = self.dt[i]
+        # Per time unit from the segment's own duration (a segment's rates do
+        # not depend on the other keys); the spline's, solved in u, converted.
+        h = 2 * (self.t[i + 1] / 2 - self.t[i] / 2)
         if method == "spline":
             rotvec, rotvec_dot = self._spline_rotvecs(s, i, 1)
-            body = calc.rate_from_rotvec_dot(rotvec, rotvec_dot)
+            body = self._per_time(calc.rate_from_rotvec_dot(rotvec, rotvec_dot))
             omega = body if frame == "body" else _turn(self._rotations(s, i, tau), body)
         elif method == "slerp":
             rel = hamilton(unit_inverse(q[i]), q[i + 1])

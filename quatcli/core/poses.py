@@ -18,7 +18,9 @@ from numpy.typing import ArrayLike
 
 from .matrix import ORTHONORMAL_TOLERANCE, matrix_defects, rotate_points
 from .measures import cumulative, delta
-from .quaternion import FloatArray, as_array, as_quat, finish, hamilton, unit_and_norm, unit_inverse
+from .quaternion import (
+    FloatArray, InvalidRotationError, as_array, as_quat, finish, hamilton, unit_and_norm, unit_inverse,
+)
 
 
 def transform_points(q: ArrayLike, t: ArrayLike, points: ArrayLike, *, inverse: bool = False,
@@ -121,7 +123,23 @@ def cumulative_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
         running = cumulative(q, canonical=False)
         rotations = unit_and_norm(hamilton(running, pq))[0]
         translations = rotate_points(running, pt + np.cumsum(rotate_points(unit_inverse(running), t), axis=0))
+    check_series(translations)
     return finish(rotations, canonical=canonical), translations + 0.0
+
+
+def check_series(values: FloatArray) -> None:
+    """A running series is checked where it is computed: the first row
+    whose result overflows is named, and only it (every later row carries
+    its inf; without it they may be finite). Raised before a stream's
+    running state moves on, so that the rows before it are kept and the
+    series continues from them when the row is skipped."""
+    bad = ~np.isfinite(values).all(axis=-1).reshape(-1)
+    if bad.any():
+        first = np.zeros_like(bad)
+        first[np.argmax(bad)] = True
+        raise InvalidRotationError.where(first, lambda i: "the running result overflows float64 at this row (it "
+                                                          "would be written as inf or NaN): the input's magnitude "
+                                                          "is too large")
 
 
 def delta_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
@@ -141,4 +159,5 @@ def delta_poses(q: ArrayLike, t: ArrayLike, *, body: bool = False,
         translations = rotate_points(unit_inverse(before_q), t - before_t)
     else:
         translations = t - rotate_points(rotations, before_t)
+    check_series(translations)
     return finish(rotations, canonical=canonical), translations + 0.0

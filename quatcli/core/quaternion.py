@@ -130,7 +130,8 @@ def unit_and_norm(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     scaled = a / np.where(scale > 0, scale, 1.0)
     length = np.sqrt(np.sum(scaled * scaled, axis=-1, keepdims=True))
     unit = scaled / np.where(length > 0, length, 1.0)
-    return unit, (scale * length)[..., 0]
+    with np.errstate(over="ignore"):  # a norm past float64 is inf; its unit vector is still exact
+        return unit, (scale * length)[..., 0]
 
 
 def identity(n: int | None = None) -> FloatArray:
@@ -240,7 +241,9 @@ def check_quat(q: ArrayLike) -> FloatArray:
         finite = np.isfinite(flat[odd]).all(axis=-1)
         _, norms[odd] = unit_and_norm(np.where(finite[:, None], flat[odd], 0.0))
         norms[np.flatnonzero(odd)[~finite]] = np.nan
-    finite = np.isfinite(norms)
+    # The components decide, not the norm: (1e308, 1e308, 1e308, 1e308) is
+    # (0.5, 0.5, 0.5, 0.5), though its norm, 2e308, is no float64 (inf).
+    finite = ~np.isnan(norms)
     bad = ~finite | (norms == 0)
     if bad.any():
         raise InvalidRotationError.where(

@@ -53,6 +53,33 @@ class ChunkResult:
     lines: np.ndarray  # of the rows in ``blocks``
 
 
+def non_finite_inputs(layout: Layout, values: np.ndarray, ok: np.ndarray) -> list[tuple[int, str]]:
+    """(row, reason) for the good rows with NaN or inf in a value column
+    that is not a rotation's nor a keyframe time (whose readers say so in
+    their own words): a position, a keyframe's extra number. Said as what
+    it is, before any result is computed, so that no NaN in passes for an
+    overflow out (SPEC §6)."""
+    if not values.size:
+        return []
+    own = set()
+    for group in [layout, *layout.subs]:
+        own.update(range(group.rotation_at, group.rotation_at + group.rotation_width))
+    if layout.has_time:
+        own.add(0)
+    others = [i for i in range(values.shape[1]) if i not in own]
+    if not others:
+        return []
+    found = ~np.isfinite(values[:, others]) & ok[:, None]
+    positions = {i for group in [layout, *layout.subs] for i in (group.translation_at or ())}
+    out = []
+    for row in np.flatnonzero(found.any(axis=1)).tolist():
+        i = others[int(np.argmax(found[row]))]
+        what = "a position" if i in positions else "a number"
+        out.append((row, f"{what} must be finite, found {float(values[row, i])!r} in "
+                         f"{layout.column_name(layout.value_columns[i])}"))
+    return out
+
+
 def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error: str) -> ChunkResult:
     """Run ``step`` on the good rows of a chunk and decide, without any I/O,
     what is written, warned and reported. Pure, so a worker process can do it."""
@@ -60,6 +87,9 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
     bad = dict(chunk.errors)
     ok = np.ones(n, dtype=bool)
     ok[list(bad)] = False
+    for row, reason in non_finite_inputs(layout, chunk.values, ok):
+        bad[row] = reason
+        ok[row] = False
     while True:
         good = np.flatnonzero(ok)
         try:

@@ -161,6 +161,8 @@ class WorkerPool:
         if reply is None:
             raise WorkerDied(_death(self.workers[worker][0]))
         status, value = reply
+        if status == "data":
+            raise DataError(value)
         if status == "error":
             raise RuntimeError(f"in a worker process: {value}")
         return value
@@ -243,6 +245,8 @@ def _serve(task_fd: int, result_fd: int, work: Callable) -> None:
                 break
             try:
                 reply = ("ok", work(task))
+            except DataError as exc:  # the data's fault: the parent says it as it would itself
+                reply = ("data", exc.message)
             except Exception as exc:  # sent to the parent, which reports it
                 reply = ("error", f"{type(exc).__name__}: {exc}")
             _send(result_fd, reply)

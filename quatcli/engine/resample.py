@@ -193,6 +193,20 @@ def write_in_order(tasks, work, workers: int, writer, reporter: Reporter) -> Non
             writer.write_rendered(rendered)
 
 
+def _check_samples(blocks, times, spell) -> None:
+    """No NaN or inf is written (SPEC §6): the curves are unit-free, so a
+    sample is non-finite only where the exact curve passes float64 (keys
+    near 1.8e308 overshooting): an error naming the sample's time."""
+    numeric = [b.values for b in blocks if b.kind not in ("text", "trailer") and len(b)]
+    if not numeric:
+        return
+    bad = ~np.isfinite(np.hstack(numeric)).all(axis=1)
+    if bad.any():
+        first = int(np.argmax(bad))
+        raise DataError(f"the sample at time {spell(times[first])} passes float64's range (the curve through the "
+                        "keyframes there is larger than 1.8e308): no inf or NaN is written")
+
+
 def parse_at(at_text) -> list[str]:
     """--at's times as they were written (integer stamps stay exact)."""
     tokens = [t for text in at_text for t in re.split(r"[\s,\[\]()]+", text) if t]
@@ -295,6 +309,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                    for what, i, j in layout.arrange([b.anchor for b in out])]
         else:
             out = [out[i] for what, i, _ in layout.arrange([b.anchor for b in out]) if what == "own"]
+        _check_samples(out, times, clock.text)
         return out, [(f"time {clock.text(times[n.row])}", n) for n in notes]
 
     def emit(times, path: Path, keys: Keys):

@@ -36,6 +36,7 @@ from ..core.quaternion import (
     from_scalar_last,
     identity,
     to_scalar_last,
+    unit_and_norm,
 )
 from .notes import ONE_BY_ONE, Note, Warnings, topic_notes  # noqa: F401  (kinds.Note and friends, as before)
 
@@ -282,11 +283,19 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
         norms = check_quat(q)
         off = np.abs(norms - 1.0)
         rows = np.flatnonzero(off > conv.norm_tol)
-        warnings += topic_notes(rows, off[rows], lambda i: f"quaternion norm is {norms[i]:.9g}, not 1: normalised",
-                                "rows had a non-unit norm", lambda i: f"{norms[i]:.9g}",
+        def shown(i: int) -> str:
+            return f"{norms[i]:.9g}" if np.isfinite(norms[i]) else "beyond float64 (over 1.8e+308)"
+
+        warnings += topic_notes(rows, off[rows], lambda i: f"quaternion norm is {shown(i)}, not 1: normalised",
+                                "rows had a non-unit norm", shown,
                                 "quaternion norm is not 1: normalised")
-        # Unit to the last ulps: kept as written, so exact output reads back identical.
-        return np.where((off > UNIT_ULPS)[:, None], q / norms[:, None], q), warnings
+        # Unit to the last ulps: kept as written, so exact output reads back identical;
+        # a norm past float64 (finite components) is scaled before it is divided by.
+        unit = q / np.where(np.isfinite(norms), norms, 1.0)[:, None]
+        huge = ~np.isfinite(norms)
+        if huge.any():
+            unit[huge] = unit_and_norm(q[huge])[0]
+        return np.where((off > UNIT_ULPS)[:, None], unit, q), warnings
     if kind == "matrix":
         if values.shape[1] == 16:
             R, translation, ok = split_homogeneous(values.reshape(-1, 4, 4))
