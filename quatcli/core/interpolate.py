@@ -196,19 +196,22 @@ class Grid:
     [1305031103.913354]
     """
 
-    def __init__(self, start: float, *, step: float | None = None, fps: float | None = None):
+    def __init__(self, start: float, *, step: float | None = None, fps: float | None = None, per: float = 1.0):
+        """``per``: time units a second, with ``fps`` (1e9 for ns stamps):
+        sample k is start + k·per/fps, one rounding (k/30 s is k/30 exactly,
+        as keys authored at 30 fps are; k·(1/30) is an ulp off at k = 23)."""
         if (step is None) == (fps is None) or not (step or fps) > 0:
             raise ValueError(f"Expected one positive step or fps, got step={step}, fps={fps}")
         self.start = float(start)
-        self.step, self.fps = step, fps
-        self.spacing = step if step is not None else 1.0 / fps
-        decimals = [_decimals(self.start), _decimals(step) if step is not None else _decimals(1.0 / fps)]
+        self.step, self.fps, self.per = step, fps, float(per)
+        self.spacing = step if step is not None else self.per / fps
+        decimals = [_decimals(self.start), _decimals(self.spacing)]
         self.decimals = None if None in decimals else max(decimals)
 
     def times(self, first: int, stop: int) -> FloatArray:
         """The times of samples first, …, stop − 1."""
         k = np.arange(first, stop, dtype=np.float64)
-        t = self.start + (k * self.step if self.step is not None else k / self.fps)
+        t = self.start + (k * self.step if self.step is not None else k * self.per / self.fps)
         if self.decimals is not None and self.decimals:
             # Only where t·10^d is an exact integer in float64, so that the
             # rounding lands on the double nearest the decimal.

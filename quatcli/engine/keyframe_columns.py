@@ -11,6 +11,7 @@ from dataclasses import replace
 import click
 import numpy as np
 
+from ..io.kinds import below_full
 from ..io.numbers import integer_slots
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
@@ -122,7 +123,7 @@ def on_circle(angles: np.ndarray, period, positive: np.ndarray) -> np.ndarray:
     """Angles wrapped into the range each column uses: [0, period) where
     ``positive``, (−½, ½]·period elsewhere."""
     p = np.asarray(period, dtype=np.float64)
-    wrapped = np.where(positive, np.mod(angles, p), -(np.mod(-angles + p / 2, p) - p / 2))
+    wrapped = np.where(positive, below_full(np.mod(angles, p), p), -(np.mod(-angles + p / 2, p) - p / 2))
     return np.where(wrapped == -p / 2, p / 2, wrapped) + 0.0
 
 

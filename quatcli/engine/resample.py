@@ -58,6 +58,8 @@ class KeyframeSteps:
         #: Per other group's column: written in [0, 360) rather than (−180, 180],
         #: as the first keys write it (an Euler group's headings, ArduPilot's yaw).
         self.positive: list[np.ndarray] | None = None
+        #: The same for the rotation's own Euler columns ([0, 360) keys give [0, 360) samples).
+        self.main_positive: np.ndarray | None = None
 
     def __call__(self, layout, values):
         times = values[:, 0]
@@ -93,6 +95,9 @@ class KeyframeSteps:
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
         if layout.kind == "euler":  # --method euler takes keys written in --seq as written
             blocks.append(Block("written", [], values[:, layout.rotation_at:layout.rotation_at + 3]))
+        if self.main_positive is None and len(values):
+            self.main_positive = _euler_range(values[:, layout.rotation_at:layout.rotation_at + layout.rotation_width],
+                                              layout, self.conv.inp.degrees)
         if self.positive is None and len(values):
             self.positive = [_euler_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
                                              self.conv.inp.degrees) for sub in layout.subs]
@@ -102,6 +107,21 @@ class KeyframeSteps:
             blocks.append(Block(f"group{k}", [], q_sub))
             warnings += more
         return (blocks, warnings, left_out) if self.dedupe is not None else (blocks, warnings)
+
+
+def _in_input_range(blocks, layout, conv, positive) -> list:
+    """Euler samples of keys written in [0, 360) (a heading) in that range
+    too, when the samples are in the keys' own sequence and column order
+    and --wrap does not say otherwise: keys written 350, 10 never give −10."""
+    if positive is None or not positive.any() or conv.wrap or layout.kind != "euler":
+        return blocks
+    seq = layout.seq or conv.seq
+    out = []
+    for b in blocks:
+        if b.kind == "euler" and b.seq == seq and not b.order and not conv.written_perm(seq):
+            b = replace(b, values=on_circle(b.values, 360.0 if conv.degrees else 2 * np.pi, positive))
+        out.append(b)
+    return out
 
 
 def _euler_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
@@ -293,6 +313,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         translation = numbers[:, pose_places] if pose_places else None
         own, notes = blocks_of(method, q, path.extra, targets, conv, hemisphere) if method in TEACHING_METHODS \
             else representation_blocks(q, targets, conv, hemisphere, translation)
+        own = _in_input_range(own, layout, conv, steps.main_positive)
         out = [clock.block(times, layout.value_columns[0]), *own]
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
@@ -374,7 +395,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if origin < keys.t[0] and extrapolate != "hold":
                     raise DataError(f"--start {time_text(grid_start)} is before the first keyframe's time "
                                     f"{clock.text(keys.t[0])} (--extrapolate hold holds it)")
-                grid = Grid(origin, step=clock.step)
+                grid = Grid(origin, step=clock.step) if step is not None or fps is None else \
+                    Grid(origin, fps=fps, per=clock.per_second)
                 if grid_end is not None:
                     end_count = grid.count_until(clock.offset(grid_end))
                 # Samples before the first key hold it (--extrapolate hold).

@@ -111,7 +111,9 @@ def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
             is_literal = True
         except LiteralError:
             is_literal = False
-        is_file = not is_literal and os.path.isfile(text)
+        # Any file that is not a directory: a FIFO (``<(…)``), /dev/stdin
+        # behind a pipe, /dev/null are read as --against and --at-file read them.
+        is_file = not is_literal and os.path.exists(text) and not os.path.isdir(text)
         if not is_literal and not is_file and "-" != text:
             if os.path.isdir(text):
                 raise DataError(f"{argument_label(i)}: {text!r} is a directory, not {what} or a file of rows")

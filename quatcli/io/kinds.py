@@ -424,9 +424,16 @@ def in_written_order(angles: FloatArray, seq: str, conv: Conventions) -> FloatAr
         for i, letter in enumerate(seq.lower()):
             if letter in conv.wrap:
                 # (−180°, 0) moves up a turn; 0 stays 0 (never −0.0), 180° stays 180°.
-                angles[:, i] = np.where(angles[:, i] < 0, angles[:, i] + full, angles[:, i]) + 0.0
+                angles[:, i] = below_full(np.where(angles[:, i] < 0, angles[:, i] + full, angles[:, i]), full)
     perm = conv.written_perm(seq)
     return angles[:, perm] if perm else angles
+
+
+def below_full(angles: FloatArray, full: float) -> FloatArray:
+    """Angles in [0, full): one a hair below 0 (−1e-14°) moved up a turn is
+    full itself in float64, or prints as it: that is 0 (``--wrap 360`` never
+    writes 360; the hair is below the 9 decimals written)."""
+    return np.where(full - angles < 5e-10, 0.0, angles) + 0.0
 
 
 def _numbers(values: FloatArray) -> str:
