@@ -63,11 +63,23 @@ def is_data_line(line: str) -> bool:
 def detect_delimiter(line: str) -> str | None:
     if '"' in line:
         line = re.sub(r'"[^"]*"', "", line)  # a comma inside quotes delimits nothing
+    check_line_ends(line)
     if "," in line:
         return ","
     if "\t" in line:
         return "\t"
     return None
+
+
+def check_line_ends(line: str) -> None:
+    """A carriage return inside the first line (outside quotes): the file's
+    lines end in CR alone (classic Mac OS, some exporters), which reads as
+    one long line. Said so, not as a row of a strange width."""
+    inner = line.rstrip("\r")
+    if "\r" in inner:
+        raise StreamError(f"the first line holds {inner.count(chr(13))} carriage returns (CR) and no line feed after "
+                          "them: lines that end in CR alone are not read; convert them first "
+                          "(tr '\\r' '\\n' < FILE)")
 
 
 def split(line: str, delimiter: str | None, *, strip: bool = True) -> list[str]:
