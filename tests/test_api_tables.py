@@ -40,8 +40,10 @@ def test_numbered_euler_columns_say_their_sequence():
     q = quatcli.quat_from_euler(table, seq="xyz")
     assert_same_rotation(q.to_numpy(), Rotation.from_euler("xyz", ANGLES[:, ::-1], degrees=True)
                          .as_quat(scalar_first=True))
+    # No seq given: the names say it (issue 33), as scipy's from_euler("xyz", …) reads them.
+    assert_same_rotation(quatcli.quat_from_euler(table).to_numpy(), q.to_numpy())
     with pytest.raises(ValueError, match="naming xyz.*seq='xyz'"):
-        quatcli.quat_from_euler(table)  # ZYX by default: the columns say otherwise
+        quatcli.quat_from_euler(table, seq="ZYX")  # a seq the columns contradict
     with pytest.raises(ValueError, match="columns named by axis"):
         quatcli.quat_from_euler(pd.DataFrame(ANGLES, columns=["a", "b", "c"]))  # never by position
 

@@ -81,6 +81,10 @@ def quat_from_davenport(axes: ArrayLike, order: str, angles: ArrayLike, *, degre
     bad = ~np.isfinite(flat).all(axis=-1)
     if bad.any():
         raise InvalidRotationError.where(bad, lambda i: "Davenport angles must be finite, found NaN or infinity")
+    # Each axis set with its angles, leading axes broadcast: axes (2, 3, 3)
+    # with angles (3,) are two rotations, as scipy's from_davenport gives.
+    theta = np.broadcast_to(theta, shape + theta.shape[-1:])
+    n = np.broadcast_to(n, shape + n.shape[-2:])
     s, c = sin_cos(theta / 2.0, degrees=degrees)
     q = np.zeros(shape + (4,))
     q[..., 0] = 1.0

@@ -79,10 +79,11 @@ def _from_euler_kernel(angles: FloatArray, out: FloatArray, *, seq: str, degrees
 
 
 @tables.tabular("quat", tables=("angles",), naming=tables.scalar_last_of)
-def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True, canonical: bool = True,
+def quat_from_euler(angles: ArrayLike, *, seq: str | None = None, degrees: bool = True, canonical: bool = True,
                     scalar_last: bool = False) -> FloatArray:
     """Unit quaternions (canonical unless ``canonical=False``) of Euler
-    angles (..., 3), listed in the order of ``seq``.
+    angles (..., 3), listed in the order of ``seq``: by default the one a
+    table's column names say (``x1,y2,z3`` is extrinsic xyz), else ZYX.
 
     >>> import numpy as np
     >>> np.allclose(quat_from_euler([90, 0, 0]), [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])  # yaw 90°
@@ -91,6 +92,8 @@ def quat_from_euler(angles: ArrayLike, *, seq: str = "ZYX", degrees: bool = True
     ...             quat_from_euler([30, 20, 10], seq="xyz"))
     True
     """
+    if seq is None:
+        seq = (tables.euler_seq_of(angles) if tables.is_table(angles) else None) or "ZYX"
     check_seq(seq)
     a = tables.read_euler(angles, seq) if tables.is_table(angles) else np.asarray(angles, dtype=np.float64)
     if a.ndim == 0 or a.shape[-1] != 3:

@@ -403,6 +403,7 @@ def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *
     True
     """
     path = Keyframes(times, keys, values, method=method, shortest=shortest)
+    shape = np.shape(query)  # the samples come back in the query's own shape: (2, 2) gives (2, 2, 4)
     s = np.asarray(query, dtype=np.float64).reshape(-1)
     if not np.isfinite(s).all():
         raise ValueError("Expected finite query times, got NaN or infinity")
@@ -413,8 +414,8 @@ def interpolate_keyframes(times: ArrayLike, keys: ArrayLike, query: ArrayLike, *
         first = s[np.flatnonzero(outside)[0]]
         raise ValueError(f"query time {first:g} is outside the keyframes' [{path.t[0]:g}, {path.t[-1]:g}]")
     q, v = path.sample(s)
-    q = finish(q, canonical=canonical)
-    return (q, v + 0.0) if values is not None else q
+    q = finish(q, canonical=canonical).reshape(shape + (4,))
+    return (q, (v + 0.0).reshape(shape + v.shape[-1:])) if values is not None else q
 
 
 def resample(

@@ -88,8 +88,10 @@ class AlignSum:
     over chunks of vector pairs; :meth:`solve` gives the rotation R
     minimising Σ wᵢ ‖vᵢ − R uᵢ‖² (Kabsch), and whether it is unique."""
 
-    #: Singular values below this fraction of the largest count as zero.
-    RANK_TOLERANCE = 1e-10
+    #: Singular values below this fraction of the largest count as zero:
+    #: numpy's matrix_rank tolerance (3·ε), the rounding of B itself. A
+    #: looser one (1e-10) took weights [1e10, 1] for a single direction.
+    RANK_TOLERANCE = 3 * np.finfo(float).eps
 
     def __init__(self) -> None:
         self.matrix = np.zeros((3, 3))
@@ -164,6 +166,11 @@ def align(u: ArrayLike, v: ArrayLike, weights: ArrayLike | None = None, *, retur
         raise ValueError(f"Expected at most one infinite weight, got {len(primary)}")
     if return_sensitivity and (len(primary) or len(u) == 1):
         raise ValueError("Expected finite weights and more than one vector pair for the sensitivity matrix")
+    if len(primary) or len(u) == 1:
+        k = int(primary[0]) if len(primary) else 0
+        if not (np.any(u[k]) and np.any(v[k])):  # no direction to align: scipy raises too
+            raise ValueError(f"Cannot align zero length primary vectors (pair {k}: u {u[k].tolist()}, "
+                             f"v {v[k].tolist()})")
     if len(primary):
         q, rmsd, unique = _align_to_primary(u, v, w, int(primary[0]))
         return (np.roll(q, -1) if scalar_last else q), rmsd, unique

@@ -89,6 +89,14 @@ def read(obj, kind: str, name: str) -> np.ndarray:
     return values.reshape(values.shape[:-1] + (3, 3)) if kind == "matrix" else values
 
 
+def euler_seq_of(obj) -> str | None:
+    """The sequence a table's numbered Euler columns name (``x1,y2,z3``:
+    extrinsic xyz), or None when they name none."""
+    keys = [_names.split_unit(n)[0] for n in _labels(obj)]
+    numbered = {int(m.group(2)): m.group(1) for k in keys if (m := _NUMBERED.match(k))}
+    return "".join(numbered[p] for p in (1, 2, 3)) if sorted(numbered) == [1, 2, 3] else None
+
+
 def read_euler(obj, seq: str) -> np.ndarray:
     """Euler angles in the order of ``seq``, from columns that name their
     axis: numbered as quatcli writes them (``Z1,Y2,X3``: the header tells
