@@ -56,31 +56,39 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
 
         if all_seqs:
             raise click.UsageError("--all-seqs takes rotation arguments, not a stream")
-        unwrapper = Unwrapper(360.0 if conv.degrees else 2 * np.pi) if unwrap else None
+        period = 360.0 if conv.degrees else 2 * np.pi
+        # One state for each group of --group all (its plan, its unwrapping), as convert keeps.
+        plans: dict[int, object] = {}
+        unwrappers: dict[int, Unwrapper] = {}
 
         def step(layout, values):
-            q, warnings = quats_of(layout, values, read_in)
-            q, translation = plan(q, translation_of(layout, values, read_in))
-            if writes_euler and layout.kind == "euler" and layout.seq != conv.seq:
-                rotation = values[:, 1:] if layout.has_time else values
-                warnings += input_gimbal_notes(rotation, layout.seq, conv)
-            blocks, notes = representation_blocks(q, targets, conv, translation=translation,
-                                                  translation_names=layout.translation_names,
-                                                  translation_anchor=translation_anchor(layout))
-            for block in blocks:
-                if block.kind != "translation":
-                    block.group = group_name(layout)
-            if unwrapper is not None:
-                for block in blocks:
-                    if block.kind == "euler":
-                        block.values = unwrapper(block.values)
-            return blocks, warnings + notes
+            blocks, warnings = [], []
+            for k, group in enumerate([layout, *layout.subs]):
+                q, notes = quats_of(group, values, read_in)
+                own = plans.setdefault(k, plan if k == 0 else plan.fresh())
+                q, translation = own(q, translation_of(group, values, read_in))
+                if writes_euler and group.kind == "euler" and group.seq != conv.seq:
+                    rotation = values[:, group.rotation_at:group.rotation_at + group.rotation_width]
+                    notes += input_gimbal_notes(rotation, group.seq, conv)
+                out, more = representation_blocks(q, targets, conv, translation=translation,
+                                                  translation_names=group.translation_names,
+                                                  translation_anchor=translation_anchor(group))
+                for block in out:
+                    if block.kind != "translation":
+                        block.group = group_name(group)
+                        if k:
+                            block.anchor = group.default_anchor
+                    if unwrap and block.kind == "euler":
+                        block.values = unwrappers.setdefault(k, Unwrapper(period))(block.values)
+                blocks += out
+                warnings += notes + more
+            return blocks, warnings
 
         stream.wants_translation = wanted_translation(targets, conv, moves_poses=plan.moves_poses)
         stream.plan = plan
         run_rows(settings, reporter, stream, role="rotation",
                  names_for=lambda layout: output_columns(layout, targets, conv), step=step,
-                 stateless=unwrapper is None)
+                 stateless=not unwrap and plan.stateless)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
