@@ -273,3 +273,112 @@ def test_records_never_crash_delete_or_repeat_a_name(stream, command):
     # Whatever the command did not act on keeps its name (and so its place's meaning).
     kept = [n for n in names if n in ("label", "seq", "frame", "fov", "heading")]
     assert all(n in header for n in kept), (command, text, header)
+
+
+# --- issue 33: the families the fuzz lacked ------------------------------------------------
+
+_SPECIAL = st.sampled_from(["1e308", "-1e308", "1.7976931348623157e308", "5e-324", "-0.0", "0", "1e-310",
+                            "nan", "inf", "-inf", "NaN", "1e400", "0x1p3", "1_0", "١", " 1", "+.5"])
+_BAD_OUT = re.compile(r"(^|[,\t ])[-+]?(nan|inf|infinity)($|[,\t ])", re.IGNORECASE | re.MULTILINE)
+
+
+def clean_check(result) -> None:
+    check(result)
+    assert "internal error" not in result.output, result.output
+
+
+@FUZZ
+@given(st.lists(st.sampled_from(["a.", "b_", "Hips/", "left.hand.", "q2_"]), min_size=2, max_size=4, unique=True),
+       st.lists(st.lists(_SPECIAL | NUMBERS.map(number_text), min_size=4, max_size=4), min_size=1, max_size=5),
+       st.sampled_from([["convert", "--to", "euler"], ["euler"], ["mean"], ["convert", "--inverse", "--to", "all"],
+                        ["euler", "--unwrap"], ["mean", "--to", "rotvec"]]),
+       st.sampled_from(["fail", "skip"]))
+def test_several_groups_with_prefixes_and_special_numbers(prefixes, quats, command, on_error):
+    header = ["id"] + [f"{p}{n}" for p in prefixes for n in ("qw", "qx", "qy", "qz")]
+    rows = [[str(i)] + [x for _ in prefixes for x in q] for i, q in enumerate(quats)]
+    text = "\n".join(",".join(r) for r in [header, *rows]) + "\n"
+    result = CliRunner().invoke(cli, [*command, "--group", "all", "--on-error", on_error], input=text)
+    clean_check(result)
+    assert not _BAD_OUT.search(result.stdout), (text, result.stdout)  # SPEC §6: no NaN or inf written
+    if result.exit_code == 0 and command[0] != "mean":
+        out_header = result.stdout.splitlines()[0].split(",")
+        assert len(out_header) == len(set(out_header))
+        assert all(any(n.startswith(p) for n in out_header) for p in prefixes)
+        skipped = len(re.findall(r"\(row skipped\)", result.stderr))
+        assert len(result.stdout.splitlines()) - 1 + skipped == len(rows)
+
+
+_FIELD_BYTES = st.text(st.sampled_from(["\x00", " ", "\t", "_", "1", ".", "e", "-", "١", "é", "x", "\x0b", "\x1f"]),
+                       max_size=6)
+
+
+@FUZZ
+@given(st.lists(_FIELD_BYTES, min_size=1, max_size=6), st.sampled_from([",", "\t", ";"]),
+       st.sampled_from([["convert"], ["convert", "--to", "euler"], ["euler"], ["compose", "--before", "q:1,0,0,0"]]))
+def test_passed_through_bytes_come_back_as_they_went(labels, delimiter, command):
+    if delimiter != ",":
+        labels = [label.replace(delimiter, "") for label in labels]
+        if delimiter == "\t":  # a field of white space alone at an edge of a tab row is its delimiter's
+            labels = [label.strip(" \t") or "x" for label in labels]
+    rows = [delimiter.join([label, "1", "0", "0", "0"]) for label in labels]
+    text = delimiter.join(["label", "qw", "qx", "qy", "qz"]) + "\n" + "\n".join(rows) + "\n"
+    args = [*command, "--delimiter", delimiter] if delimiter == ";" else command
+    result = CliRunner().invoke(cli, args, input=text)
+    clean_check(result)
+    assert result.exit_code == 0, (text, result.output)
+    got = [line.split(delimiter)[0] for line in result.stdout.split("\n")[1:-1]]
+    assert got == labels, (text, result.stdout)
+
+
+_JSON_ODD = st.sampled_from(['"\\ud800"', '"\\udfff\\ud800"', '"\\u0000"', '" x "', '"\\t"', "1e400", "-0",
+                             '"1_000"', "null", "true", "[]", "{}", '"١٢"', "1e-400", '"\\n"'])
+
+
+@FUZZ
+@given(st.lists(_JSON_ODD, min_size=1, max_size=4), st.sampled_from(['"tag"', '"t\\ud800g"', '"\\u0000"', '" k "']),
+       st.sampled_from(["json", "jsonl", "csv", "tsv"]), st.booleans())
+def test_json_oddities_in_values_and_keys(values, key, fmt, lines):
+    objects = [f'{{{key}: {v}, "qw": 1, "qx": 0, "qy": 0, "qz": 0}}' for v in values]
+    text = "\n".join(objects) + "\n" if lines else "[" + ",\n".join(objects) + "]\n"
+    result = CliRunner().invoke(cli, ["convert", "--format", fmt], input=text.encode("utf-8"))
+    clean_check(result)
+    if result.exit_code == 0 and fmt == "json":
+        import json
+
+        json.loads(result.stdout_bytes)  # a JSON document out, lone surrogates and all
+
+
+@FUZZ
+@given(st.sampled_from(["fifo", "/dev/stdin", "/dev/null"]), st.lists(st.lists(NUMBERS.map(number_text), min_size=4,
+                                                                                 max_size=4).map(",".join), max_size=4),
+       st.sampled_from([["convert"], ["euler"], ["mean"], ["convert", "--to", "euler"]]))
+def test_files_that_are_not_regular_files_are_read(kind, rows, command):
+    import threading
+
+    data = ("\n".join(rows) + "\n").encode() if rows else b""
+    if kind == "fifo":
+        path = f"/tmp/quatcli-fuzz-{os.getpid()}-{threading.get_ident()}"
+        os.mkfifo(path)
+        feeder = threading.Thread(target=lambda: open(path, "wb").write(data))
+        feeder.start()
+        try:
+            result = CliRunner().invoke(cli, [*command, path])
+        finally:
+            feeder.join()
+            os.unlink(path)
+    elif kind == "/dev/null":
+        data = b""
+        result = CliRunner().invoke(cli, [*command, "/dev/null"])
+    else:
+        import subprocess
+        import sys
+
+        result = subprocess.run([sys.executable, "-m", "quatcli", *command, "/dev/stdin"], input=data,
+                                capture_output=True, timeout=120)
+        assert result.returncode in (0, 1) and b"Traceback" not in result.stderr
+        assert b"neither a rotation nor a file" not in result.stderr
+        return
+    clean_check(result)
+    assert "neither a rotation nor a file" not in result.output
+    if not data:
+        assert result.exit_code in (0, 1) and (result.exit_code == 0 or command == ["mean"])

@@ -181,8 +181,11 @@ def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
     rows = [r for _, r in block]
     if lines[-1] - lines[0] == len(rows) - 1 and all(
             is_data_line(r) and not r.startswith(ROW_ERROR) and "\n" not in r and "\r" not in r for r in rows):
-        blob = "".join(r + "\n" for r in rows).encode("utf-8", BYTES_KEPT)
-        return RawRows(int(lines[0]), blob=blob, count=len(rows))
+        try:
+            blob = "".join(r + "\n" for r in rows).encode("utf-8", BYTES_KEPT)
+            return RawRows(int(lines[0]), blob=blob, count=len(rows))
+        except UnicodeEncodeError:  # a JSON "\ud800": no byte stands for it; the rows go on as text
+            pass
     return RawRows(int(lines[0]), rows=rows, lines=lines, markers=True)
 
 
