@@ -26,7 +26,8 @@ def test_a_cumulative_overflow_names_its_own_line_and_keeps_the_rows_before(n, b
     xs[bad - 1] = xs[bad] = 1e308  # the row before is finite (1e308 + k), this one passes 1.8e308
     result = run("compose", "--cumulative", input=pose_rows(xs))
     assert result.exit_code == 1
-    sums = np.cumsum(xs)
+    with np.errstate(over="ignore"):  # the oracle's own running sum passes float64 there
+        sums = np.cumsum(xs)
     first_inf = int(np.argmax(~np.isfinite(sums)))
     assert f"line {first_inf + 2}: the running result overflows" in result.output
     assert first_inf == bad
