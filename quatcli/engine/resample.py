@@ -12,8 +12,6 @@ so a nanosecond stamp never passes through a float whole.
 
 from __future__ import annotations
 
-import re
-import sys
 from contextlib import closing
 from dataclasses import replace
 
@@ -27,9 +25,10 @@ from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.kinds import Note
 from ..io.table import Block
-from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, pose_position, positive_range,
+from .keyframe_columns import (UNIT_NAMES, Clock, Extras, keyframe_parts, on_circle, pose_position,
                                rate_names, sub_conventions, time_text)
 from .runtime import DataError, Reporter, representation_blocks
+from .samples import at_offset, check_samples, euler_range, in_input_range, parse_at, write_in_order
 from .teaching import TeachingPath, blocks_of, explain_segments, keys_reading, warn_pairs, written_angles
 
 #: The most samples computed and written at once: the grid streams in
@@ -58,6 +57,8 @@ class KeyframeSteps:
         #: Per other group's column: written in [0, 360) rather than (−180, 180],
         #: as the first keys write it (an Euler group's headings, ArduPilot's yaw).
         self.positive: list[np.ndarray] | None = None
+        #: The same for the rotation's own Euler columns ([0, 360) keys give [0, 360) samples).
+        self.main_positive: np.ndarray | None = None
 
     def __call__(self, layout, values):
         times = values[:, 0]
@@ -93,8 +94,11 @@ class KeyframeSteps:
         blocks = [Block("time", ["time"], times[:, None]), Block("quat", [], q), Block("extras", [], extras)]
         if layout.kind == "euler":  # --method euler takes keys written in --seq as written
             blocks.append(Block("written", [], values[:, layout.rotation_at:layout.rotation_at + 3]))
+        if self.main_positive is None and len(values):
+            self.main_positive = euler_range(values[:, layout.rotation_at:layout.rotation_at + layout.rotation_width],
+                                              layout, self.conv.inp.degrees)
         if self.positive is None and len(values):
-            self.positive = [_euler_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
+            self.positive = [euler_range(values[:, sub.rotation_at:sub.rotation_at + sub.rotation_width], sub,
                                              self.conv.inp.degrees) for sub in layout.subs]
         for k, sub in enumerate(layout.subs):
             q_sub, more = self.quats_of(sub, values, replace(self.conv, reading=sub_conventions(sub, self.conv),
@@ -102,14 +106,6 @@ class KeyframeSteps:
             blocks.append(Block(f"group{k}", [], q_sub))
             warnings += more
         return (blocks, warnings, left_out) if self.dedupe is not None else (blocks, warnings)
-
-
-def _euler_range(raw: np.ndarray, sub, degrees: bool) -> np.ndarray | None:
-    """For an Euler group's columns, whether the input writes each in
-    [0, 360) (:func:`positive_range`); None for other kinds."""
-    if sub.kind != "euler":
-        return None
-    return positive_range(raw, 360.0 if (sub.degrees if sub.degrees is not None else degrees) else 2 * np.pi)
 
 
 class Keys:
@@ -176,33 +172,6 @@ class Path:
 
     def rates(self, times, frame):
         return self.main.rates(times, frame=frame)
-
-
-def write_in_order(tasks, work, workers: int, writer, reporter: Reporter) -> None:
-    """``work(task)`` → (rendered bytes, [(where, note)]) for each task, on
-    forked workers, written and reported in task order: the output is what
-    one process would write."""
-    from .parallel import in_order
-
-    writer.out.flush()
-    sys.stderr.flush()
-    with closing(in_order(tasks, work, workers)) as results:
-        for rendered, notes in results:
-            for where, note in notes:
-                reporter.note(where, note)
-            writer.write_rendered(rendered)
-
-
-def parse_at(at_text) -> list[str]:
-    """--at's times as they were written (integer stamps stay exact)."""
-    tokens = [t for text in at_text for t in re.split(r"[\s,\[\]()]+", text) if t]
-    for token in tokens:
-        try:
-            if not np.isfinite(float(token)):
-                raise ValueError
-        except ValueError:
-            raise click.UsageError(f"--at: expected finite times, found {token!r}") from None
-    return tokens
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
@@ -281,6 +250,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
         translation = numbers[:, pose_places] if pose_places else None
         own, notes = blocks_of(method, q, path.extra, targets, conv, hemisphere) if method in TEACHING_METHODS \
             else representation_blocks(q, targets, conv, hemisphere, translation)
+        own = in_input_range(own, layout, conv, steps.main_positive)
         out = [clock.block(times, layout.value_columns[0]), *own]
         if rates:
             out.append(Block("rates", rate_names(rates, conv), path.rates(times, rates) * rate_scale))
@@ -297,6 +267,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                    for what, i, j in layout.arrange([b.anchor for b in out])]
         else:
             out = [out[i] for what, i, _ in layout.arrange([b.anchor for b in out]) if what == "own"]
+        check_samples(out, times, clock.text)
         return out, [(f"time {clock.text(times[n.row])}", n) for n in notes]
 
     def emit(times, path: Path, keys: Keys):
@@ -364,7 +335,8 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 if origin < keys.t[0] and extrapolate != "hold":
                     raise DataError(f"--start {time_text(grid_start)} is before the first keyframe's time "
                                     f"{clock.text(keys.t[0])} (--extrapolate hold holds it)")
-                grid = Grid(origin, step=clock.step)
+                grid = Grid(origin, step=clock.step) if step is not None or fps is None else \
+                    Grid(origin, fps=fps, per=clock.per_second)
                 if grid_end is not None:
                     end_count = grid.count_until(clock.offset(grid_end))
                 # Samples before the first key hold it (--extrapolate hold).
@@ -411,7 +383,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     if at is not None:
         every = Keys.join(kept)
         path = every.path(method, long_path, reporter, accounting.prefix, conv)
-        query = np.array([_at_offset(token, clock) for token in at], dtype=np.float64)
+        query = np.array([at_offset(token, clock) for token in at], dtype=np.float64)
         outside = (query < every.t[0]) | (query > every.t[-1])
         if extrapolate == "error" and outside.any():
             first = at[int(np.flatnonzero(outside)[0])]
@@ -430,9 +402,3 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
             raise DataError(f"--end {time_text(grid_end)} is after the last keyframe's time "
                             f"{clock.text(last.t[-1])} (--extrapolate hold holds it)")
         emit_grid(recent, grid.count_until(clock.offset(grid_end)), path)  # beyond the last key: held
-
-
-def _at_offset(token: str, clock: Clock) -> float:
-    if clock.integer and token.lstrip("+-").isdigit():
-        return float(int(token) - int(clock.origin))
-    return clock.offset(float(token))

@@ -4,6 +4,7 @@ header."""
 
 from __future__ import annotations
 
+import codecs
 import re
 from collections.abc import Sequence
 
@@ -16,6 +17,31 @@ from .literal import to_number
 #: the same bytes when written (SPEC §14: never U+FFFD); JSON writes them as
 #: ``\udce9`` escapes, which Python's json reads back to the same bytes.
 BYTES_KEPT = "surrogateescape"
+
+#: How output text becomes bytes: as :data:`BYTES_KEPT`, and a lone surrogate
+#: that no byte was read as (a JSON ``"\ud800"`` escape) as the three bytes
+#: UTF-8 would give it (WTF-8), never an encoding error. JSON output escapes
+#: it instead, so a JSON document in is the same document out.
+BYTES_WRITTEN = "quatcli.written"
+
+
+def _written(exc: UnicodeError):
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text = exc.object[exc.start:exc.end]
+    out = bytearray()
+    for ch in text:
+        code = ord(ch)
+        if 0xDC80 <= code <= 0xDCFF:
+            out.append(code - 0xDC00)  # a byte read through surrogateescape
+        elif 0xD800 <= code <= 0xDFFF:
+            out += ch.encode("utf-8", "surrogatepass")
+        else:
+            raise exc
+    return bytes(out), exc.end
+
+
+codecs.register_error(BYTES_WRITTEN, _written)
 
 
 class StreamError(ValueError):
@@ -37,6 +63,7 @@ def is_data_line(line: str) -> bool:
 def detect_delimiter(line: str) -> str | None:
     if '"' in line:
         line = re.sub(r'"[^"]*"', "", line)  # a comma inside quotes delimits nothing
+    check_line_ends(line)
     if "," in line:
         return ","
     if "\t" in line:
@@ -44,29 +71,81 @@ def detect_delimiter(line: str) -> str | None:
     return None
 
 
-def split(line: str, delimiter: str | None) -> list[str]:
+def check_line_ends(line: str) -> None:
+    """A carriage return inside the first line (outside quotes): the file's
+    lines end in CR alone (classic Mac OS, some exporters), which reads as
+    one long line. Said so, not as a row of a strange width."""
+    inner = line.rstrip("\r")
+    if "\r" in inner:
+        raise StreamError(f"the first line holds {inner.count(chr(13))} carriage returns (CR) and no line feed after "
+                          "them: lines that end in CR alone are not read; convert them first "
+                          "(tr '\\r' '\\n' < FILE)")
+
+
+def split(line: str, delimiter: str | None, *, strip: bool = True) -> list[str]:
     """The fields of a line. Fields in double quotes (RFC 4180, as
-    spreadsheets export) may hold the delimiter, and "" is a quote."""
+    spreadsheets export) may hold the delimiter, and "" is a quote.
+    ``strip=False`` keeps white space at a field's edges (a passed-through
+    field is written as it was read, SPEC §5); only the spaces before a
+    quoted field's opening quote are skipped then, as spreadsheets read it."""
+    if '"' in line and not strip and delimiter is not None:
+        return quoted_split(line, delimiter)
     if '"' in line:
         import csv  # only quoted lines need it
 
         try:
             row = next(csv.reader([line], delimiter=delimiter or " ", skipinitialspace=True), [])
-            return [f.strip() for f in row if delimiter is not None or f != ""]
+            return [_edge(f, strip) for f in row if delimiter is not None or f != ""]
         except csv.Error:  # a stray CR or the like: split plainly; the row checks then name it
             pass
     if delimiter is None:
         return line.split()
-    return [f.strip() for f in line.split(delimiter)]
+    fields = line.split(delimiter)
+    return [f.strip() for f in fields] if strip else fields
 
 
-def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
+def _edge(field: str, strip: bool) -> str:
+    return field.strip() if strip else field
+
+
+class UnclosedQuote(list):
+    """The fields of a line whose double quotes do not close where a field
+    ends (``"open,1,0,0,0``, ``"a"b``): the row's error, not its fields."""
+
+
+_FIELD_PATTERNS: dict[str, re.Pattern] = {}
+
+
+def quoted_split(line: str, delimiter: str) -> list[str]:
+    """RFC 4180 fields of one line, each as written: a quoted field is what
+    its quotes hold ("" a quote; spaces outside the quotes are not the
+    field's), any other field is its text between delimiters, white space
+    and all. An :class:`UnclosedQuote` when a quote opens a field and does
+    not close it there: quatcli reads no line break inside quotes."""
+    pattern = _FIELD_PATTERNS.get(delimiter)
+    if pattern is None:
+        d = re.escape(delimiter)
+        pattern = _FIELD_PATTERNS[delimiter] = re.compile(
+            rf'(?: *"(?P<q>(?:[^"]|"")*)" *|(?P<p>[^{d}]*))(?P<sep>{d}|$)')
+    fields, pos = [], 0
+    while True:
+        m = pattern.match(line, pos)
+        quoted, plain = m.group("q"), m.group("p")
+        if quoted is None and plain.lstrip(" ").startswith('"'):
+            return UnclosedQuote(fields)
+        fields.append(quoted.replace('""', '"') if quoted is not None else plain)
+        if not m.group("sep"):
+            return fields
+        pos = m.end()
+
+
+def split_rows(rows: list[str], delimiter: str | None, *, strip: bool = True) -> list[list[str]]:
     """The fields of many lines: one csv reader for a block with quotes in
     it (a reader per line costs five times as much), else plain splits. An
     unclosed quote would let the reader run on into the next line: then
     every line of the block is split on its own, so a row never takes
-    another's fields."""
-    if delimiter is not None and any('"' in row for row in rows):
+    another's fields. ``strip`` as for :func:`split`."""
+    if strip and delimiter is not None and any('"' in row for row in rows):
         import csv
 
         reader = csv.reader(rows, delimiter=delimiter, skipinitialspace=True)
@@ -75,13 +154,13 @@ def split_rows(rows: list[str], delimiter: str | None) -> list[list[str]]:
             for fields in reader:
                 if reader.line_num != len(out) + 1:
                     break
-                out.append([f.strip() for f in fields])
+                out.append([_edge(f, strip) for f in fields])
             else:
                 if len(out) == len(rows):
                     return out
         except csv.Error:
             pass
-    return [split(row, delimiter) for row in rows]
+    return [split(row, delimiter, strip=strip) for row in rows]
 
 
 def delimiter_option(text: str | None) -> str | None | bool:
@@ -118,8 +197,10 @@ def is_header(fields: list[str], following: list[str] | None) -> bool:
         return True
     if following is None:
         return not has_number
+    # An empty cell is a missing value, not a name: a headerless file whose
+    # first row lacks one field is still data.
     return len(following) == len(fields) and any(
-        is_number(b) and not is_number(a) for a, b in zip(fields, following))
+        a.strip() and is_number(b) and not is_number(a) for a, b in zip(fields, following))
 
 
 def comment_header(comment: str | None, delimiter: str | None, n_fields: int) -> list[str] | None:

@@ -90,14 +90,19 @@ def open_images_bin(stream, *, line_buffered: bool = False, **_) -> ColmapRowRea
     return ColmapRowReader(io.BytesIO(images_txt(stream.read())), line_buffered=line_buffered)
 
 
+#: The first bytes of binary files people pipe by mistake: PNG, JPEG, gzip, zip, a ROS 1 bag, SQLite (a ROS 2 bag).
+BINARY_MAGIC = (b"\x89PNG", b"\xff\xd8\xff", b"\x1f\x8b", b"PK\x03\x04", b"#ROSBAG", b"SQLite format 3\0")
+
+
 def refuse_binary(head: bytes) -> None:
     """Binary input to a text reader: an error naming what it looks like,
     never its bytes (they would be echoed to the terminal in a row's error)."""
     first = head[:4096]
-    control = sum(b < 9 or 13 < b < 32 for b in first)
-    if b"\0" not in first and control * 20 <= len(first):  # text: no NUL, under 5 % control bytes
+    # A NUL or a control byte inside a text field is data (SPEC §5 passes it through);
+    # binary files show runs of NULs (a little-endian count's high bytes) or a known magic.
+    if b"\0\0\0\0" not in first and not first.startswith(BINARY_MAGIC):
         return
-    raise BinaryInputError("the input is binary, not rows of text (a NUL or control bytes in its first "
+    raise BinaryInputError("the input is binary, not rows of text (NUL runs or a binary signature in its first "
                            f"{min(len(head), 4096)} bytes); quatcli reads text rows, JSON, COLMAP images.txt and "
                            "images.bin (an image count, then images whose quaternions have norm 1)")
 

@@ -142,13 +142,18 @@ class JsonRowReader:
         self.first_line = 0
         #: How the input was laid out, for JSON out in the same shape (SPEC §18).
         self.shape = Shape("lines", scalar_last=scalar_last)
-        self.output_format = "json"
         self._objects = self._read()
         self._pending: list[tuple[int, object]] = []
 
     def header_lines(self, names: list[str], delimiter: str) -> str:
         """A delimited output's header, as for any rows."""
         return delimiter.join(quote(n, delimiter) for n in names) + "\n"
+
+    @property
+    def output_format(self) -> str:
+        """The format the input's own shape is written in (SPEC §18): JSON
+        lines for lines, JSON for a document, an array or one object."""
+        return "jsonl" if self.shape.kind == "lines" else "json"
 
     def json_writer(self, names: list[str], out, precision: int | None) -> ShapeWriter:
         """The writer of JSON in this input's shape (the writer finds it on
