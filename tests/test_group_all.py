@@ -26,6 +26,8 @@ COMMANDS = {
     ("euler", "--unwrap"): "same",
     ("mean",): "prefixed",
     ("mean", "--to", "euler"): "prefixed",
+    ("compose", "--cumulative"): "same",
+    ("compose", "--delta", "--body"): "same",
 }
 
 PREFIXES = ["a.", "b_", "Hips/", "left.hand.", "q2_"]
