@@ -10,13 +10,7 @@ from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
 from ..engine.keyframe_columns import Unwrapper
 from ..engine.plan import build_plan, reading
-from ..engine.runtime import (
-    Reporter,
-    argument_label,
-    emit,
-    representation_blocks,
-    wants_stream,
-)
+from ..engine.runtime import Reporter, argument_label, emit, wants_stream
 
 
 @click.command(cls=QuatcliCommand, short_help="Euler angles of rotations, with gimbal-lock warnings.", epilog="""\b
@@ -55,33 +49,26 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     plan = build_plan(conv, targets, inverse=inverse)
     read_in = reading(conv)
     if wants_stream(rotations, stream):
-        from ..engine.streaming import (group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of,  # only streams pay for the reader
-                                wanted_translation)
+        from ..engine.streaming import (  # only streams pay for the reader
+            GroupPlans, group_blocks, output_columns, quats_of, run_rows, translation_of, wanted_translation)
 
         if all_seqs:
             raise click.UsageError("--all-seqs takes rotation arguments, not a stream")
         period = 360.0 if conv.degrees else 2 * np.pi
         # One state for each group of --group all (its plan, its unwrapping), as convert keeps.
-        plans: dict[int, object] = {}
+        plans = GroupPlans(plan)
         unwrappers: dict[int, Unwrapper] = {}
 
         def step(layout, values):
             blocks, warnings = [], []
             for k, group in enumerate([layout, *layout.subs]):
                 q, notes = quats_of(group, values, read_in)
-                own = plans.setdefault(k, plan if k == 0 else plan.fresh())
-                q, translation = own(q, translation_of(group, values, read_in))
+                q, translation = plans(k)(q, translation_of(group, values, read_in))
                 if writes_euler and group.kind == "euler" and group.seq != conv.seq:
                     rotation = values[:, group.rotation_at:group.rotation_at + group.rotation_width]
                     notes += input_gimbal_notes(rotation, group.seq, conv)
-                out, more = representation_blocks(q, targets, conv, translation=translation,
-                                                  translation_names=group.translation_names,
-                                                  translation_anchor=translation_anchor(group))
+                out, more = group_blocks(group, k, q, translation, targets, conv)
                 for block in out:
-                    if block.kind != "translation":
-                        block.group = group_name(group)
-                        if k:
-                            block.anchor = group.default_anchor
                     if unwrap and block.kind == "euler":
                         block.values = unwrappers.setdefault(k, Unwrapper(period))(block.values)
                 blocks += out

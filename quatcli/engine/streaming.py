@@ -301,8 +301,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     options.wants_translation = wanted_translation(targets, settings.conv, plan.moves_poses)
     options.plan = plan
     read_in = reading(settings.conv)
-    plans: dict[int, "Plan"] = {}
-    pristine = plan.fresh()  # each later group's copy starts from no state, not from the first group's
+    plans = GroupPlans(plan)
     files = plan.files
     prepare, partners_of = file_partners(files)
 
@@ -312,16 +311,8 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
         for k, group in enumerate([layout, *layout.subs]):
             q, notes = quats_of(group, values, read_in)
             translation = translation_of(group, values, read_in)
-            own = plans.setdefault(k, plan if k == 0 else pristine.fresh())
-            q, translation = own(q, translation, partners)
-            out, more = representation_blocks(q, targets, settings.conv, hemisphere, translation,
-                                              translation_names=group.translation_names,
-                                              translation_anchor=translation_anchor(group))
-            for block in out:
-                if block.kind != "translation":
-                    block.group = group_name(group)
-                    if k:
-                        block.anchor = group.default_anchor
+            q, translation = plans(k)(q, translation, partners)
+            out, more = group_blocks(group, k, q, translation, targets, settings.conv, hemisphere)
             blocks += out
             warnings += notes + more
         return (blocks, warnings) if left_out is None else (blocks, warnings, left_out)
@@ -332,6 +323,34 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     for file_step in files:
         file_step.join.finish(reporter)
 
+
+
+class GroupPlans:
+    """One copy of a plan per rotation group (--group all), each with its
+    own state: a later group's copy is taken before any group has run, so
+    b's --cumulative chain never starts from a's last row."""
+
+    def __init__(self, plan: "Plan"):
+        self.first, self.pristine = plan, plan.fresh()
+        self.copies: dict[int, "Plan"] = {}
+
+    def __call__(self, k: int) -> "Plan":
+        return self.copies.setdefault(k, self.first if k == 0 else self.pristine.fresh())
+
+
+def group_blocks(group: Layout, k: int, q: FloatArray, translation: FloatArray | None, targets, conv,
+                 hemisphere=None) -> tuple[list[Block], kinds.Warnings]:
+    """The output blocks of the ``k``-th group's rows, named with its prefix
+    and, after the first group, standing where its own columns stood."""
+    out, notes = representation_blocks(q, targets, conv, hemisphere, translation,
+                                       translation_names=group.translation_names,
+                                       translation_anchor=translation_anchor(group))
+    for block in out:
+        if block.kind != "translation":
+            block.group = group_name(group)
+            if k:
+                block.anchor = group.default_anchor
+    return out, notes
 
 
 def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:
