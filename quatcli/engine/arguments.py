@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
+
 import click
+
 from ..core.quaternion import FloatArray
-from ..io.arguments import parse_arguments
-from .plan import Plan, reading
+from ..io.arguments import argument_label, parse_arguments
 from ..io.kinds import TRANSLATION_NAMES
 from ..io.table import Block
+from .plan import Plan, reading
 from .runtime import Hemisphere, Reporter, Settings, emit, emit_rotations, read_poses, representation_blocks
 
 
@@ -35,7 +37,7 @@ def emit_poses(q: FloatArray, t: FloatArray | None, targets: Sequence[str], sett
     """Write poses (or rotations, ``t`` None) that went through a plan."""
     blocks, notes = representation_blocks(q, targets, settings.conv, hemisphere, t)
     for note in notes:
-        reporter.note(f"argument {note.row + 1}", note)
+        reporter.note(argument_label(note.row), note)
     emit(blocks, settings)
 
 

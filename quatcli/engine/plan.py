@@ -250,6 +250,4 @@ def reading(conv):
     """The conventions rows and arguments are read in under a plan: the
     input's, with no axes change (the plan's :class:`Reframe` does it, after
     the steps that work in the input's axes)."""
-    from dataclasses import replace
-
     return conv if conv.frame is None else replace(conv, frame=None)
