@@ -19,6 +19,8 @@ field_chars = st.one_of(
     st.characters(blacklist_categories=("Cs",), blacklist_characters=',"\n\r'),
 )
 fields = st.text(field_chars, min_size=0, max_size=8)
+#: A row's first field: a line whose text starts with ``#`` is a comment, not a row (SPEC §4).
+first_fields = fields.filter(lambda f: not f.lstrip().startswith("#"))
 
 _JSON_DECIMAL = re.compile(r"[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
 
@@ -28,7 +30,7 @@ def rows_with(labels: list[str]) -> str:
 
 
 @settings(max_examples=120, deadline=None)
-@given(st.lists(fields, min_size=1, max_size=6))
+@given(st.lists(first_fields, min_size=1, max_size=6))
 def test_csv_writes_every_passed_through_field_as_it_came(labels):
     result = run("convert", input=rows_with(labels))
     assert result.exit_code == 0, result.output
@@ -37,7 +39,7 @@ def test_csv_writes_every_passed_through_field_as_it_came(labels):
 
 
 @settings(max_examples=120, deadline=None)
-@given(st.lists(fields, min_size=1, max_size=6))
+@given(st.lists(first_fields, min_size=1, max_size=6))
 def test_json_keeps_text_as_text_and_only_json_numbers_as_numbers(labels):
     result = run("convert", "--format", "jsonl", input=rows_with(labels))
     assert result.exit_code == 0, result.output
