@@ -4,9 +4,9 @@ import numpy as np
 from ..core.measures import AlignSum
 from ..core.quaternion import InvalidRotationError
 from ..io.kinds import TRANSLATION_NAMES
-from ..io.literal import INPUT_KINDS
 from ..io.table import Block
-from .options import IN_FORMATS, QuatcliCommand, match_key_option, reference_options, shared_options, stream_options, to_option
+from .options import (QuatcliCommand, against_reading_options, match_key_option, reference_options, shared_options,
+                      stream_options, to_option)
 from ..engine.runtime import DataError, Reporter, emit_rotations, wants_stream
 from ..io.spool import Spool
 
@@ -24,11 +24,7 @@ Examples:
                    "paired by row, or each row with FILE's nearest in time (--match-time) or of its key (--match-key).",
                    "With --match-time: the rows' time column.")
 @match_key_option
-@click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
-@click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
-              help="Kind of FILE's bare numbers (as --from).")
-@click.option("--against-in-format", type=click.Choice(IN_FORMATS),
-              help="Read FILE as this format whatever its header (as --in-format).")
+@against_reading_options
 @click.option("--time-offset", metavar="S", help="With --match-time: seconds added to the rows' times first.")
 @click.option("--correct-scale", is_flag=True, help="With --against: a similarity (Sim(3), with s), not SE(3).")
 @click.option("--apply", is_flag=True, help="With --against: write the rows moved by it instead: (R_a·R, s·R_a·t + "

@@ -9,7 +9,6 @@ import numpy as np
 
 from ..core.pairs import turn_between
 from ..core.quaternion import unit_distance
-from ..io.literal import INPUT_KINDS
 from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
 from ..engine.keyframe_columns import parse_duration
@@ -18,7 +17,7 @@ from ..io.rows import TextSlots
 from ..engine.association import key_column, stamps_of, world_to_camera
 from ..engine.evaluation import (Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, row_keys,
                                  taken)
-from .options import (IN_FORMATS, ROTATION, KindList, QuatcliCommand, match_key_option, reference_options,
+from .options import (ROTATION, KindList, QuatcliCommand, against_reading_options, match_key_option, reference_options,
                       shared_options, stream_options)
 from ..engine.runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
                       representation_names, wants_stream)
@@ -42,11 +41,7 @@ Examples:
 @reference_options("Rows: each against the same row of FILE (its ground truth), FILE read by its own header.",
                    "With --match-time: the rows' time column.")
 @match_key_option
-@click.option("--against-columns", metavar="A,B,…", help="Which columns of FILE hold its rotation (as --columns).")
-@click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
-              help="Kind of FILE's bare numbers (as --from).")
-@click.option("--against-in-format", type=click.Choice(IN_FORMATS),
-              help="Read FILE as this format whatever its header (as --in-format).")
+@against_reading_options
 @click.option("--time-offset", metavar="S",
               help="With --match-time: seconds added to the rows' times before they are matched (evo's --t_offset), "
                    "exactly as written.")

@@ -401,6 +401,20 @@ match_key_option = click.option(
          "by file name, in any order); a row whose key FILE lacks is left out, counted once.")
 
 
+def against_reading_options(func):
+    """How FILE of --against is read, as the rows' own switches read them:
+    --against-columns, --against-from, --against-in-format (distance, align)."""
+    for option in reversed((
+            click.option("--against-columns", metavar="A,B,…",
+                         help="Which columns of FILE hold its rotation (as --columns)."),
+            click.option("--against-from", type=click.Choice(INPUT_KINDS, case_sensitive=False),
+                         help="Kind of FILE's bare numbers (as --from)."),
+            click.option("--against-in-format", type=click.Choice(IN_FORMATS),
+                         help="Read FILE as this format whatever its header (as --in-format)."))):
+        func = option(func)
+    return func
+
+
 def reference_options(against_help: str, time_help: str):
     """--against FILE, --match-time TOL and --time-column: rows against a
     reference file's, row by row or nearest in time (distance, plot)."""
