@@ -13,14 +13,18 @@ Examples:
   quatcli convert q:0,0,0,1 --to all
   quatcli convert --to euler < examples/keyframes.csv > angles.csv
   quatcli convert --inverse < examples/images.txt   # COLMAP world-to-camera → camera poses
+  quatcli convert --in-format gltf --world examples/arm.gltf   # each node's world pose
 """)
 @click.argument("rotations", nargs=-1, type=ROTATION)
 @to_option("quat")
 @inverse_option
+@click.option("--world", is_flag=True,
+              help="--in-format gltf: each node's world pose (its parents' composed: world = parent_world · local) "
+                   "instead of its local one.")
 @continuous_option
 @stream_options
 @shared_options
-def convert(rotations, targets, inverse, continuous, stream, settings):
+def convert(rotations, targets, inverse, world, continuous, stream, settings):
     """Write every ROTATION in the asked representation(s).
 
     A ROTATION is KIND:NUMBERS (quat, matrix, axis-angle, rotvec, euler, or
@@ -38,6 +42,10 @@ def convert(rotations, targets, inverse, continuous, stream, settings):
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     plan = build_plan(settings.conv, targets, inverse=inverse)
+    if world:
+        if stream.in_format != "gltf":
+            raise click.UsageError("--world composes a glTF file's node parents: give --in-format gltf")
+        stream.in_format = "gltf-world"
     if wants_stream(rotations, stream):
         from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
 

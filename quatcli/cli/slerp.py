@@ -22,6 +22,7 @@ Examples:
   quatcli slerp --at 0.5,1.25 --at 2 --extrapolate hold < examples/keyframes.csv
   quatcli slerp --at-file examples/camera_stamps.txt --dedupe last < examples/keyframes.csv
   quatcli slerp --fps 30 --method spline --rates body < examples/camera.csv
+  quatcli slerp --in-format gltf examples/arm.gltf --fps 4 --animation Wave --to euler
 """)
 @click.argument("start", required=False, type=ROTATION, metavar="[START|FILE]")
 @click.argument("end", required=False, type=ROTATION)
@@ -59,12 +60,14 @@ Examples:
 @click.option("--time-column", metavar="NAME|INDEX",
               help="Keyframes on stdin: the time column [default: t, time, timestamp, stamp or %time, "
                    "else the first column not used by the rotation].")
+@click.option("--animation", metavar="NAME|INDEX",
+              help="--in-format gltf: the animation to sample [default: the file's only one].")
 @to_option("quat")
 @continuous_option
 @stream_options
 @shared_options
 def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, time_step, fps, extrapolate, rates, grid_start, grid_end,
-          targets, continuous, stream, settings):
+          animation, targets, continuous, stream, settings):
     """Spherical linear interpolation from START to END, or through keyframes on stdin.
 
     Constant angular speed along the shortest path (at most 180°) unless
@@ -84,6 +87,11 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
         raise click.UsageError(f"--long keeps the signs for slerp; --method {method} always takes the shortest path")
     sampling = [name for name, given in (("--at", at_times), ("--at-file", at_file), ("--step", time_step),
                                          ("--fps", fps)) if given not in (None, ())]
+    if animation is not None and stream.in_format != "gltf":
+        raise click.UsageError("--animation names a glTF file's animation: give --in-format gltf")
+    if stream.in_format == "gltf":
+        _gltf(start, end, sampling, fps, method, rates, animation, targets, hemisphere, stream, settings, reporter)
+        return
     if start is None or start == "-" or (end is None and wants_stream([start], stream)):
         if len(sampling) != 1:
             raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --at-file FILE, "
@@ -159,6 +167,21 @@ def _teaching_pair(method, start, end, q, t, targets, settings, reporter, hemisp
     for note in notes:
         reporter.note(label(note.row), note)
     emit([Block("t", ["t"], t[:, None]), *blocks], settings, label)
+
+
+def _gltf(start, end, sampling, fps, method, rates, animation, targets, hemisphere, stream, settings, reporter):
+    """A glTF animation sampled by its own samplers' interpolation (SPEC §18)."""
+    if sampling != ["--fps"]:
+        raise click.UsageError("--in-format gltf samples the animation with --fps F (from 0 to its last key)"
+                               + (f", given {' and '.join(sampling)}" if sampling else ""))
+    if method != "slerp" or rates:
+        raise click.UsageError("--in-format gltf: each channel is sampled by its own sampler's interpolation; "
+                               "--method and --rates do not apply")
+    if end is not None or not wants_stream([] if start in (None, "-") else [start], stream):
+        raise click.UsageError("--in-format gltf reads one glTF or .glb FILE (or stdin)")
+    from ..engine.gltf_sampling import sample_animation
+
+    sample_animation(settings, reporter, stream, targets, hemisphere, fps=fps, animation=animation)
 
 
 def _stamps(path: str):

@@ -42,7 +42,7 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
     binary = formats.by_name("colmap-bin")
     if fmt is not None and fmt.name == "colmap" and binary.detects(head):
         fmt = binary  # --in-format colmap on images.bin: COLMAP's binary model
-    if fmt is not binary:
+    if fmt is not binary and not (fmt is not None and fmt.binary):
         refuse_binary(head)
     if fmt is not None and fmt.rewrite is not None:
         peeked = fmt.rewrite(peeked)  # a header of several lines made one, then rows as usual

@@ -22,6 +22,8 @@ class Format:
     detects: Callable[[bytes], bool]
     open: Callable | None = None
     rewrite: Callable | None = None
+    #: Its files may be binary (a .glb): the reader's refusal of binary input does not apply.
+    binary: bool = False
 
 
 #: The formats, in the order they are tried on a stream's first bytes.

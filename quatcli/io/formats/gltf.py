@@ -6,21 +6,22 @@ so) and scale ``sx,sy,sz``. A node's ``matrix`` (16 numbers, column-major,
 glTF 2.0 §5.25) is decomposed into T·R·S; defaults are the spec's (no
 translation, the identity, unit scale).
 
-Not yet: animations (Appendix C's LINEAR, STEP, CUBICSPLINE sampling),
-``--world`` (the parents composed), the binary .glb container.
+``convert --world`` composes the parents (world = parent_world · local, as
+4×4 matrices, then decomposed again); a ``.glb`` is read as its JSON chunk.
+Animations are sampled by ``slerp`` (:mod:`.gltf_animation`).
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import json
 
 import numpy as np
 
 from ..lines import BYTES_KEPT
 from ..rows import Peeked
 from . import Format, register
+from .gltf_data import GltfError, load, looks_like_glb
 
 NAMES = ("node", "parent", "tx", "ty", "tz", "qx", "qy", "qz", "qw", "sx", "sy", "sz")
 
@@ -28,6 +29,8 @@ NAMES = ("node", "parent", "tx", "ty", "tz", "qx", "qy", "qz", "qw", "sx", "sy",
 def looks_like_gltf(head: bytes) -> bool:
     """A JSON object whose first bytes name glTF's ``asset`` (with its
     ``version``, which the spec requires) and its nodes or scenes."""
+    if looks_like_glb(head):
+        return True
     text = head.lstrip(b"\xef\xbb\xbf").lstrip()
     return text[:1] == b"{" and b'"asset"' in head and b'"version"' in head and \
         (b'"nodes"' in head or b'"scenes"' in head or b'"scene"' in head)
@@ -36,49 +39,102 @@ def looks_like_gltf(head: bytes) -> bool:
 def trs_of_matrix(m: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A column-major 4×4's translation, x,y,z,w rotation and scale (a
     negative determinant is put in the x scale)."""
+    if not isinstance(m, list) or len(m) != 16:
+        raise GltfError(f"glTF: a node matrix has 16 numbers, found {m!r:.60}")
+    return trs_of(np.asarray(m, dtype=np.float64).reshape(4, 4).T)  # glTF stores columns first
+
+
+def trs_of(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A 4×4 (rows first) as T·R·S: translation, x,y,z,w rotation, scale."""
     from ...core.matrix import quat_from_matrix
     from ...core.quaternion import to_scalar_last
 
-    M = np.asarray(m, dtype=np.float64).reshape(4, 4).T  # glTF stores columns first
     A = M[:3, :3]
     s = np.linalg.norm(A, axis=0)
     if np.linalg.det(A) < 0:
         s[0] = -s[0]
     if np.any(s == 0):
-        raise ValueError("a node matrix with a zero scale has no rotation")
+        raise GltfError("glTF: a node matrix with a zero scale has no rotation")
     q = to_scalar_last(quat_from_matrix(A / s, check=False))
     return M[:3, 3], q, s
 
 
-def node_rows(doc: dict) -> list[list[str]]:
-    """The document's nodes as rows of NAMES."""
-    nodes = doc.get("nodes") or []
-    parent = {c: i for i, n in enumerate(nodes) for c in n.get("children", [])}
-    rows = []
+def matrix_of(t, q, s) -> np.ndarray:
+    """T·R·S as a 4×4 (rows first), q in glTF's x, y, z, w."""
+    from ...core.matrix import matrix_from_quat
+
+    M = np.eye(4)
+    M[:3, :3] = matrix_from_quat(np.asarray(q, dtype=np.float64), scalar_last=True) * np.asarray(s)
+    M[:3, 3] = t
+    return M
+
+
+def local_trs(node: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A node's local translation, x,y,z,w rotation and scale (the spec's defaults)."""
+    if "matrix" in node:
+        return trs_of_matrix(node["matrix"])
+    return (np.asarray(node.get("translation", [0.0, 0.0, 0.0]), dtype=np.float64),
+            np.asarray(node.get("rotation", [0.0, 0.0, 0.0, 1.0]), dtype=np.float64),
+            np.asarray(node.get("scale", [1.0, 1.0, 1.0]), dtype=np.float64))
+
+
+def parents(nodes: list) -> dict[int, int]:
+    """Each child's parent index; a node listed by two parents, or a cycle, is an error."""
+    parent: dict[int, int] = {}
     for i, n in enumerate(nodes):
-        if "matrix" in n:
-            t, q, s = trs_of_matrix(n["matrix"])
-        else:
-            t = np.asarray(n.get("translation", [0.0, 0.0, 0.0]), dtype=np.float64)
-            q = np.asarray(n.get("rotation", [0.0, 0.0, 0.0, 1.0]), dtype=np.float64)
-            s = np.asarray(n.get("scale", [1.0, 1.0, 1.0]), dtype=np.float64)
-        rows.append([str(n.get("name", i)), str(parent.get(i, "")),
-                     *(repr(float(v)) for v in (*t, *q, *s))])
-    return rows
+        for c in n.get("children", []):
+            if c in parent:
+                raise GltfError(f"glTF: node {c} is a child of nodes {parent[c]} and {i}: a node has one parent")
+            parent[c] = i
+    for i in range(len(nodes)):
+        seen, at = {i}, i
+        while at in parent:
+            at = parent[at]
+            if at in seen:
+                raise GltfError(f"glTF: node {i}'s parents make a cycle")
+            seen.add(at)
+    return parent
 
 
-def as_rows(stream) -> Peeked:
-    """The glTF document as delimited rows with a header, for the row reader."""
-    text = stream.read().decode("utf-8", BYTES_KEPT)
+def world_matrices(nodes: list, local: list[np.ndarray]) -> list[np.ndarray]:
+    """Each node's world 4×4: parent_world · local, from the roots down."""
+    parent = parents(nodes)
+    world: dict[int, np.ndarray] = {}
+
+    def of(i: int) -> np.ndarray:
+        if i not in world:
+            world[i] = local[i] if i not in parent else of(parent[i]) @ local[i]
+        return world[i]
+
+    return [of(i) for i in range(len(nodes))]
+
+
+def node_rows(doc: dict, *, world: bool = False) -> list[list[str]]:
+    """The document's nodes as rows of NAMES: local TRS, or (``world``)
+    the parents' composed in."""
+    nodes = doc.get("nodes") or []
+    parent = parents(nodes)
+    trs = [local_trs(n) for n in nodes]
+    if world:
+        trs = [trs_of(M) for M in world_matrices(nodes, [matrix_of(*x) for x in trs])]
+    return [[str(n.get("name", i)), str(parent.get(i, "")), *(repr(float(v)) for v in np.concatenate(trs[i]))]
+            for i, n in enumerate(nodes)]
+
+
+def as_rows(stream, *, world: bool = False) -> Peeked:
+    """The glTF document (or .glb) as delimited rows with a header, for the row reader."""
     try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"glTF: line {exc.lineno}: not JSON: {exc.msg} at column {exc.colno}") from None
+        doc, _ = load(stream.read())
+        rows = node_rows(doc, world=world)
+    except GltfError as exc:
+        raise ValueError(str(exc)) from None
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(NAMES)
-    writer.writerows(node_rows(doc))
+    writer.writerows(rows)
     return Peeked(io.BytesIO(b""), out.getvalue().encode("utf-8", BYTES_KEPT))
 
 
-register(Format("gltf", looks_like_gltf, rewrite=as_rows))
+register(Format("gltf", looks_like_gltf, rewrite=as_rows, binary=True))
+#: ``convert --world``: the same nodes, the parents composed; never detected, only named.
+register(Format("gltf-world", lambda head: False, rewrite=lambda stream: as_rows(stream, world=True), binary=True))
