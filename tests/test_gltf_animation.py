@@ -289,3 +289,64 @@ def test_a_glb_of_nodes_converts(tmp_path):
     assert [(r["node"], r["tx"], r["ty"], r["tz"]) for r in rows(out.stdout)] == [("n", "1.0", "2.0", "3.0")]
     out = run("convert", str(tmp_path / "n.glb"))  # found by its magic
     assert out.exit_code == 0 and out.stdout.startswith("node,"), out.stderr
+
+
+# Khronos glTF-Sample-Models 2.0/BoxAnimated/glTF-Embedded/BoxAnimated.gltf (© Cesium, CC BY 4.0,
+# written by COLLADA2GLTF): its two animations' accessors and buffer views as the file has them, and
+# the bytes they read from its base64 buffer (bytes 0–80 and 7760–7784); the mesh bytes left out.
+BOX_KEYS = "AAAAgAAAAIAAAACAAACAvwAAgD8AAAAAAAAAABJ1RS4AAAAAAAAAAAAAAAAAAAAArkchQAAAAAAAAAAArkchQAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+BOX_TIMES = "AACgPwAAIEAAAAAAAACgPwAAIEBHVW1A"
+
+
+def box_animated():
+    data = bytearray(9308)
+    data[0:80] = base64.b64decode(BOX_KEYS)[:80]
+    data[7760:7784] = base64.b64decode(BOX_TIMES)
+    acc = [{"bufferView": 2, "byteOffset": 0, "componentType": 5126, "count": 2, "type": "SCALAR"},
+           {"bufferView": 3, "byteOffset": 0, "componentType": 5126, "count": 2, "type": "VEC4"},
+           {"bufferView": 2, "byteOffset": 8, "componentType": 5126, "count": 4, "type": "SCALAR"},
+           {"bufferView": 4, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3"}]
+    return {"asset": {"generator": "COLLADA2GLTF", "version": "2.0"}, "scene": 0, "scenes": [{"nodes": [3, 0]}],
+            "nodes": [{"children": [1], "rotation": [-0.0, -0.0, -0.0, -1.0]}, {"children": [2]},
+                      {"mesh": 0, "rotation": [-0.0, -0.0, -0.0, -1.0]}, {"mesh": 1}],
+            "animations": [{"channels": [{"sampler": 0, "target": {"node": 2, "path": "rotation"}}],
+                            "samplers": [{"input": 0, "interpolation": "LINEAR", "output": 1}]},
+                           {"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                            "samplers": [{"input": 2, "interpolation": "LINEAR", "output": 3}]}],
+            "accessors": acc,
+            "bufferViews": [{"buffer": 0, "byteOffset": 7784, "byteLength": 1524},
+                            {"buffer": 0, "byteOffset": 80, "byteLength": 7680, "byteStride": 12},
+                            {"buffer": 0, "byteOffset": 7760, "byteLength": 24},
+                            {"buffer": 0, "byteOffset": 0, "byteLength": 32},
+                            {"buffer": 0, "byteOffset": 32, "byteLength": 48}],
+            "buffers": [{"byteLength": 9308,
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(data)).decode()}]}
+
+
+def test_box_animated_as_khronos_ships_it(tmp_path):
+    path = tmp_path / "BoxAnimated.gltf"
+    path.write_text(json.dumps(box_animated(), indent=4))
+    # Animation 0: the inner box (node 2, unnamed: its index) turns from −identity to 180° about x
+    # between 1.25 s and 2.5 s, held at its first key before; the keys' dot is −4.5e-11, so
+    # Appendix C's shortest path flips the second: +90° about x halfway, at 1.875 s.
+    out = run("slerp", "--in-format", "gltf", str(path), "--fps", "8", "--animation", "0", "--to", "axis-angle",
+              "--precision", "exact")
+    assert out.exit_code == 0, out.stderr
+    got = {float(r["time"]): r for r in rows(out.stdout)}
+    assert sorted(got) == [k / 8 for k in range(21)] and {r["node"] for r in got.values()} == {"2"}
+    for t in (0, 0.5, 1.25):
+        assert float(got[t]["angle"]) == pytest.approx(0, abs=1e-6)
+    half = got[1.875]
+    assert [float(half[k]) for k in ("ax", "ay", "az", "angle")] == pytest.approx([1, 0, 0, 90], abs=1e-6)
+    assert float(got[2.5]["angle"]) == pytest.approx(180, abs=1e-6)
+    # Animation 1: the outer node 0 rises to 2.52 at 1.25 s, stays, and is back at 0 at 3.708 s (the
+    # grid's last sample, 3.625 s, is before the last key: the grid stops at the animation's end).
+    out = run("slerp", "--in-format", "gltf", str(path), "--fps", "8", "--animation", "1", "--precision", "exact")
+    assert out.exit_code == 0, out.stderr
+    got = {float(r["time"]): float(r["ty"]) for r in rows(out.stdout)}
+    assert max(got) == 3.625
+    t0, t1, t2, t3 = 0.0, 1.25, 2.5, float(np.float32(3.708329916000366))
+    lift = np.float32(2.52).item()
+    for t, y in got.items():
+        want = lift * t / t1 if t < t1 else lift if t <= t2 else lift * (t3 - t) / (t3 - t2)
+        assert y == pytest.approx(want, abs=1e-6), t
