@@ -39,6 +39,8 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
     """
     from ..engine.plan import build_plan
 
+    if settings.fmt == "nerf":
+        settings, targets, inverse = _nerf(settings, stream, targets, inverse, rotations)
     reporter = Reporter(settings)
     hemisphere = Hemisphere() if continuous else None
     plan = build_plan(settings.conv, targets, inverse=inverse)
@@ -56,3 +58,50 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
     from ..engine.arguments import run_arguments
 
     run_arguments(rotations, plan, targets, settings, reporter, hemisphere, explain=stream.explain)
+
+
+def _nerf(settings, stream, targets, inverse, rotations):
+    """--format nerf writes camera-to-world 4×4s (SPEC §18): --to pose, and
+    COLMAP's world-to-camera poses inverted and re-expressed as nerfstudio's
+    colmap_to_json does, unless --inverse or axes say otherwise."""
+    from dataclasses import replace
+
+    from ..core.frames import FrameChange
+    from ..io.formats.nerf import COLMAP_AXES
+
+    if click.get_current_context().get_parameter_source("targets") == click.core.ParameterSource.DEFAULT:
+        targets = ("pose",)
+    elif tuple(targets) != ("pose",):
+        raise click.UsageError(f"--format nerf writes each frame's transform_matrix: --to pose, not --to "
+                               f"{','.join(targets)}")
+    if not inverse and settings.conv.frame is None and _source_format(stream, rotations) in ("colmap", "colmap-bin"):
+        settings = replace(settings, conv=replace(settings.conv, frame=FrameChange(*COLMAP_AXES)))
+        inverse = True
+    return settings, targets, inverse
+
+
+def _source_format(stream, rotations) -> str | None:
+    """The input's format: --in-format's, else the one its first bytes show
+    (the first FILE's, or stdin's, peeked without consuming them)."""
+    import os
+    import sys
+
+    from ..io import formats
+
+    if stream.in_format:
+        return stream.in_format
+    try:
+        files = [r for r in rotations if r != "-" and os.path.isfile(r)]
+        if files:
+            with open(files[0], "rb") as f:
+                head = f.read(4096)
+        elif hasattr(sys.stdin.buffer, "peek"):  # a pipe or a file: what the first read brings, kept for the reader
+            head = sys.stdin.buffer.peek(4096)[:4096]
+        else:
+            at = sys.stdin.buffer.tell()
+            head = sys.stdin.buffer.read(4096)
+            sys.stdin.buffer.seek(at)
+    except (OSError, AttributeError, ValueError):
+        return None
+    found = formats.detect(head)
+    return found.name if found else None

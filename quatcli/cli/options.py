@@ -286,9 +286,11 @@ def shared_options(func=None, *, writes_rotations: bool = True):
                        "has axes too.")
     @canonical_option
     @click.option("--orthonormalize", is_flag=True, help="Project input matrices to the nearest rotation (SVD).")
-    @click.option("--format", "fmt", type=click.Choice(FORMATS + ("tum", "kitti", "euroc")), metavar="FORMAT",
+    @click.option("--format", "fmt", type=click.Choice(FORMATS + ("tum", "kitti", "euroc", "nerf")), metavar="FORMAT",
                   help=f"Output format: {', '.join(FORMATS)}, or tum, kitti, euroc (a trajectory by position, as "
-                       "evo reads it) [default: table on a terminal, csv otherwise, TUM for TUM in].")
+                       "evo reads it), nerf (a transforms.json of camera-to-world poses; COLMAP's are inverted and re-expressed "
+                       "as nerfstudio's colmap_to_json does) [default: table on a terminal, csv otherwise, TUM for "
+                       "TUM in].")
     @click.option("--precision", type=Precision(), default=9, show_default=True,
                   help="Decimals (trailing zeros stripped), or exact for the shortest round-trip form.")
     @click.option("--header", is_flag=True, help="Write a header line for csv/tsv output.")

@@ -352,8 +352,9 @@ def check_finite(blocks: Sequence[Block]) -> None:
 def emit(blocks: Sequence[Block], settings: Settings, label=argument_label) -> None:
     """Write a result of arguments; a row whose result overflowed is an
     error naming it, ``label(row)``."""
-    if settings.fmt in ("tum", "kitti", "euroc"):
-        raise click.UsageError(f"--format {settings.fmt} writes a trajectory: rows with their times and positions, "
+    if settings.fmt in ("tum", "kitti", "euroc", "nerf"):
+        what = "document of camera poses" if settings.fmt == "nerf" else "trajectory"
+        raise click.UsageError(f"--format {settings.fmt} writes a {what}: rows with their times and positions, "
                                "on stdin or in files")
     try:
         check_finite(blocks)

@@ -83,7 +83,11 @@ class Writer:
         owner = getattr(header_lines, "__self__", None)
         # Only in the input's own form: --format jsonl on a JSON array asks for lines.
         self.shaped = owner.json_writer(names, self.out, precision) \
-            if hasattr(owner, "json_writer") and self.fmt == owner.output_format else None
+            if hasattr(owner, "json_writer") and self.fmt in (owner.output_format, "nerf") else None
+        if self.fmt == "nerf" and self.shaped is None:  # rows in, a transforms.json out (io.formats.nerf)
+            from .formats.nerf import nerf_writer
+
+            self.shaped = nerf_writer(names, self.out, precision)
         if self.fmt == "json" and self.shaped is None:
             self.out.write(b"[")
         self._flush()
