@@ -24,7 +24,7 @@ def images_txt(images):
     for img in images:
         lines.append(" ".join(repr(float(v)) for v in (*img["qvec"], *img["tvec"])).join(
             [f"{img['id']} ", f" {img['camera_id']} {img['name']}"]))
-        lines.append(" ".join(f"{x!r} {y!r} {p}" for (x, y), p in zip(img["xys"], img["point3D_ids"])))
+        lines.append(" ".join(f"{float(x)!r} {float(y)!r} {int(p)}" for (x, y), p in zip(img["xys"], img["point3D_ids"])))
     return "\n".join(lines) + "\n"
 
 

@@ -68,40 +68,14 @@ def _nerf(settings, stream, targets, inverse, rotations):
 
     from ..core.frames import FrameChange
     from ..io.formats.nerf import COLMAP_AXES
+    from .input_format import source_format
 
     if click.get_current_context().get_parameter_source("targets") == click.core.ParameterSource.DEFAULT:
         targets = ("pose",)
     elif tuple(targets) != ("pose",):
         raise click.UsageError(f"--format nerf writes each frame's transform_matrix: --to pose, not --to "
                                f"{','.join(targets)}")
-    if not inverse and settings.conv.frame is None and _source_format(stream, rotations) in ("colmap", "colmap-bin"):
+    if not inverse and settings.conv.frame is None and source_format(stream, rotations) in ("colmap", "colmap-bin"):
         settings = replace(settings, conv=replace(settings.conv, frame=FrameChange(*COLMAP_AXES)))
         inverse = True
     return settings, targets, inverse
-
-
-def _source_format(stream, rotations) -> str | None:
-    """The input's format: --in-format's, else the one its first bytes show
-    (the first FILE's, or stdin's, peeked without consuming them)."""
-    import os
-    import sys
-
-    from ..io import formats
-
-    if stream.in_format:
-        return stream.in_format
-    try:
-        files = [r for r in rotations if r != "-" and os.path.isfile(r)]
-        if files:
-            with open(files[0], "rb") as f:
-                head = f.read(4096)
-        elif hasattr(sys.stdin.buffer, "peek"):  # a pipe or a file: what the first read brings, kept for the reader
-            head = sys.stdin.buffer.peek(4096)[:4096]
-        else:
-            at = sys.stdin.buffer.tell()
-            head = sys.stdin.buffer.read(4096)
-            sys.stdin.buffer.seek(at)
-    except (OSError, AttributeError, ValueError):
-        return None
-    found = formats.detect(head)
-    return found.name if found else None

@@ -93,6 +93,12 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
         _gltf(start, end, sampling, fps, method, rates, animation, targets, hemisphere, stream, settings, reporter)
         return
     if start is None or start == "-" or (end is None and wants_stream([start], stream)):
+        from .input_format import source_format
+
+        if source_format(stream, [start]) in ("colmap", "colmap-bin"):
+            _colmap(start, sampling, at_times, time_step, method, rates, long_path, extrapolate, (grid_start, grid_end),
+                    stream, settings)
+            return
         if len(sampling) != 1:
             raise click.UsageError("keyframes on stdin are sampled by exactly one of --at T,T,…, --at-file FILE, "
                                    "--step DT or "
@@ -182,6 +188,58 @@ def _gltf(start, end, sampling, fps, method, rates, animation, targets, hemisphe
     from ..engine.gltf_sampling import sample_animation
 
     sample_animation(settings, reporter, stream, targets, hemisphere, fps=fps, animation=animation)
+
+
+def _colmap(start, sampling, at_times, time_step, method, rates, long_path, extrapolate, bounds, stream, settings):
+    """COLMAP images through slerp: a valid images.txt out, the camera
+    centres interpolated (SPEC §18, engine.colmap_sampling)."""
+    import sys
+
+    from ..engine.runtime import DataError
+    from ..engine.samples import parse_at
+
+    if not stream.time_column:
+        raise click.UsageError("COLMAP images have no time: IMAGE_ID is an index. Name the column to sample by with "
+                               "--time-column IMAGE_ID (new images then get IDs after the largest key's)")
+    if sampling not in (["--step"], ["--at"]):
+        raise click.UsageError("COLMAP images are sampled by --step N or --at T,T,… of the --time-column"
+                               + (f", given {' and '.join(sampling)}" if sampling else ""))
+    ctx = click.get_current_context()
+    given = [flag for flag, name, bad in (("--rates", "rates", rates), ("--long", "long_path", long_path),
+                                          ("--start/--end", "grid_start", any(b is not None for b in bounds)),
+                                          ("--to", "targets", ctx.get_parameter_source("targets")
+                                           != click.core.ParameterSource.DEFAULT),
+                                          ("--format", "fmt", settings.fmt is not None)) if bad]
+    if given or method in TEACHING_METHODS:
+        raise click.UsageError(f"slerp on COLMAP images writes images.txt: {' and '.join(given) or '--method ' + method} "
+                               "cannot apply")
+    from ..engine.colmap_sampling import resample_images
+    from ..io.formats.colmap_bin import images_txt, looks_like_images_bin
+
+    path = start if start not in (None, "-") else None
+    try:
+        if path:
+            with open(path, "rb") as f:
+                data = f.read()
+        else:
+            data = sys.stdin.buffer.read()  # through the buffer: the format's peek holds its first bytes
+    except OSError as exc:
+        raise DataError(f"{path}: {exc.strerror}") from None
+    if looks_like_images_bin(data[:4096]):
+        try:
+            data = images_txt(data)
+        except ValueError as exc:
+            raise DataError(f"images.bin: {exc}") from None
+    try:
+        step = float(time_step) if time_step is not None else None
+    except ValueError:
+        raise click.BadParameter(f"a number of --time-column units expected, found {time_step!r}",
+                                 param_hint="--step") from None
+    if step is not None and not (np.isfinite(step) and step > 0):
+        raise click.BadParameter(f"a positive step expected, found {time_step}", param_hint="--step")
+    query = np.array([float(v) for v in parse_at(at_times)]) if at_times else None
+    resample_images(data, time_column=stream.time_column, query=query, step=step, method=method,
+                    extrapolate=extrapolate, precision=settings.precision)
 
 
 def _stamps(path: str):
