@@ -112,3 +112,22 @@ def test_at_times_and_their_edges(tmp_path):
     for args in (["--fps", "2"], ["--step", "1", "--to", "euler"], ["--step", "1", "--format", "csv"]):
         out = run("slerp", "--time-column", "IMAGE_ID", *args, str(path))
         assert out.exit_code == 2 and "Traceback" not in out.stderr, args
+
+
+def test_on_stdin_from_a_pipe_and_from_a_file(tmp_path):
+    """The format is found before the stream is read: from a pipe's first
+    bytes (kept for the reader) and from a file on stdin (read in place)."""
+    from tests.cli_helpers import process
+
+    keys = model(3, seed=53)
+    path = tmp_path / "images.txt"
+    path.write_text(images_txt(keys))
+    args = ("slerp", "--time-column", "IMAGE_ID", "--step", "1", "--precision", "exact")
+    piped = process(*args, input=path.read_bytes())
+    with open(path, "rb") as f:
+        redirected = process(*args, stdin=f)
+    for out in (piped, redirected):
+        assert out.returncode == 0, out.stderr
+        assert sorted(read_images_text(out.stdout.decode())) == [1, 4, 7, 8, 9, 10, 11]
+    refused = process("slerp", "--step", "1", input=path.read_bytes())
+    assert refused.returncode == 2 and b"--time-column" in refused.stderr

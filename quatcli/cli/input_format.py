@@ -19,7 +19,10 @@ def source_format(stream, args) -> str | None:
         if files:
             with open(files[0], "rb") as f:
                 head = f.read(4096)
-        elif hasattr(sys.stdin.buffer, "peek"):  # a pipe or a file: what the first read brings, kept for the reader
+        elif _regular(sys.stdin):  # a file on stdin, nothing read from it yet: read where it stands, moving nothing
+            fd = sys.stdin.fileno()
+            head = os.pread(fd, 4096, os.lseek(fd, 0, os.SEEK_CUR))
+        elif hasattr(sys.stdin.buffer, "peek"):  # a pipe: what the first read brings, kept in the buffer for the reader
             head = sys.stdin.buffer.peek(4096)[:4096]
         else:
             at = sys.stdin.buffer.tell()
@@ -29,3 +32,13 @@ def source_format(stream, args) -> str | None:
         return None
     found = formats.detect(head)
     return found.name if found else None
+
+
+def _regular(stream) -> bool:
+    import os
+    import stat
+
+    try:
+        return stat.S_ISREG(os.fstat(stream.fileno()).st_mode)
+    except (OSError, AttributeError, ValueError):
+        return False
