@@ -18,7 +18,7 @@ from ..io.table import FORMATS
 from ..engine.runtime import Settings, StreamOptions
 
 #: What --in-format (and distance's --against-in-format) can name: the readers of io.reader.
-IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "colmap-bin", "json", "gltf", "tf2_echo", "motive", "csv")
+IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "colmap-bin", "json", "gltf", "urdf", "tf2_echo", "motive", "csv")
 
 # Plain click reads "-0.5,0.5,0.5,0.5" as an unknown option -0; a leading
 # space makes it a positional argument, and every number parser here

@@ -45,4 +45,4 @@ def detect(head: bytes) -> Format | None:
 
 
 # images.bin first: its image count's first byte may be a "[" or "{"; tf2_echo before JSON: its log lines start with "[".
-from . import colmap_bin, tfecho, colmap, gltf, jsonrows, motive  # noqa: E402,F401  each registers itself
+from . import colmap_bin, tfecho, colmap, gltf, jsonrows, motive, urdf  # noqa: E402,F401  each registers itself
