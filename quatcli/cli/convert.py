@@ -35,10 +35,15 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
     of 12 or 16 numbers [R|t], or rows with positions) keeps its position.
 
     Order of operations (SPEC §16): read → --inverse → axes in → out →
-    --scale → --to (--explain prints the steps).
+    --scale → --to (--explain prints the steps). --to pose,scale writes a
+    matrix argument with a per-axis scale (R·diag(sx, sy, sz)) as its pose
+    and sx,sy,sz.
     """
     from ..engine.plan import build_plan
 
+    if "scale" in targets:
+        _scaled(rotations, targets, inverse, stream, settings)
+        return
     if settings.fmt == "nerf":
         settings, targets, inverse = _nerf(settings, stream, targets, inverse, rotations)
     reporter = Reporter(settings)
@@ -79,3 +84,18 @@ def _nerf(settings, stream, targets, inverse, rotations):
         settings = replace(settings, conv=replace(settings.conv, frame=FrameChange(*COLMAP_AXES)))
         inverse = True
     return settings, targets, inverse
+
+
+def _scaled(rotations, targets, inverse, stream, settings):
+    """--to pose,scale: matrix arguments as pose and sx,sy,sz (SPEC §18)."""
+    if sorted(targets) != ["pose", "scale"]:
+        raise click.UsageError(f"--to scale goes with pose alone (--to pose,scale), given --to {','.join(targets)}")
+    if inverse or settings.conv.frame is not None:
+        raise click.UsageError("--to pose,scale decomposes the matrices as given: --inverse and axis changes do not "
+                               "apply to a scaled pose")
+    if not rotations or wants_stream(rotations, stream):
+        raise click.UsageError("--to pose,scale decomposes matrix arguments (m:…); rows on stdin or in files are "
+                               "not read so yet")
+    from ..engine.scaled_poses import run_scaled
+
+    run_scaled(rotations, settings, Reporter(settings))

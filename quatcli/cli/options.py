@@ -96,6 +96,9 @@ class KindList(click.ParamType):
         out = []
         for name in names:
             kind = ALIASES.get(name, name)
+            if kind == "scale" and ctx is not None and ctx.info_name == "convert":
+                out.append(kind)  # --to pose,scale: a matrix's per-axis scale beside its pose (convert only)
+                continue
             if kind not in KINDS and kind != "pose":
                 self.fail(f"{name!r} is not a kind: expected all, or a list of {', '.join(KINDS)}, pose "
                           f"(aliases {', '.join(ALIASES)})", param, ctx)

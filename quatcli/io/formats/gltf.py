@@ -46,17 +46,14 @@ def trs_of_matrix(m: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def trs_of(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A 4×4 (rows first) as T·R·S: translation, x,y,z,w rotation, scale."""
-    from ...core.matrix import quat_from_matrix
     from ...core.quaternion import to_scalar_last
+    from ...core.trs import trs_from_matrix
 
-    A = M[:3, :3]
-    s = np.linalg.norm(A, axis=0)
-    if np.linalg.det(A) < 0:
-        s[0] = -s[0]
-    if np.any(s == 0):
-        raise GltfError("glTF: a node matrix with a zero scale has no rotation")
-    q = to_scalar_last(quat_from_matrix(A / s, check=False))
-    return M[:3, 3], q, s
+    try:
+        t, q, s = trs_from_matrix(M[None])
+    except ValueError as exc:
+        raise GltfError(f"glTF: a node matrix: {str(exc).split(': ', 1)[1]}") from None
+    return t[0], to_scalar_last(q[0]), s[0]
 
 
 def matrix_of(t, q, s) -> np.ndarray:
