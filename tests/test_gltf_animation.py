@@ -350,3 +350,13 @@ def test_box_animated_as_khronos_ships_it(tmp_path):
     for t, y in got.items():
         want = lift * t / t1 if t < t1 else lift if t <= t2 else lift * (t3 - t) / (t3 - t2)
         assert y == pytest.approx(want, abs=1e-6), t
+
+
+def test_a_gltf_is_found_without_in_format(tmp_path):
+    b = interpolation_scene()
+    (tmp_path / "scene.gltf").write_text(b.gltf())
+    (tmp_path / "scene.glb").write_bytes(b.glb())
+    for path in ("scene.gltf", "scene.glb"):
+        out = run("slerp", str(tmp_path / path), "--fps", "10", "--convention", "gltf", "--precision", "exact")
+        assert out.exit_code == 0, (path, out.stderr)
+        check_against_appendix_c(rows(out.stdout))

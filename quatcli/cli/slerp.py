@@ -1,4 +1,6 @@
 
+import os
+
 import click
 import numpy as np
 
@@ -87,6 +89,11 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
         raise click.UsageError(f"--long keeps the signs for slerp; --method {method} always takes the shortest path")
     sampling = [name for name, given in (("--at", at_times), ("--at-file", at_file), ("--step", time_step),
                                          ("--fps", fps)) if given not in (None, ())]
+    if stream.in_format is None and end is None and (start in (None, "-") or os.path.isfile(start)):
+        from .input_format import source_format
+
+        if source_format(stream, [start]) == "gltf":  # a glTF file's rows are its animation's samples
+            stream.in_format = "gltf"
     if animation is not None and stream.in_format != "gltf":
         raise click.UsageError("--animation names a glTF file's animation: give --in-format gltf")
     if stream.in_format == "gltf":
