@@ -360,3 +360,25 @@ def test_a_gltf_is_found_without_in_format(tmp_path):
         out = run("slerp", str(tmp_path / path), "--fps", "10", "--convention", "gltf", "--precision", "exact")
         assert out.exit_code == 0, (path, out.stderr)
         check_against_appendix_c(rows(out.stdout))
+
+
+@pytest.mark.parametrize("doc,command,says", [
+    ({"nodes": [{"translation": [1, 2]}]}, "convert", "translation is 3 numbers"),
+    ({"nodes": [5]}, "convert", "does not hold what it names"),
+    ({"nodes": [{}]}, "slerp", "no animations"),
+    ({"nodes": [{}], "animations": [{"samplers": [{"input": 0, "output": 1}],
+                                     "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]}]},
+     "slerp", "accessor 0"),
+    ({"nodes": [{}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": 9, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 8}], "buffers": [{"byteLength": 8, "uri": "data:,AAAAAAAAAAA="}],
+      "animations": [{"samplers": [{"input": 0, "output": 0}],
+                      "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]},
+     "slerp", "past its buffer view"),
+])
+def test_a_document_that_does_not_hold_what_it_names_is_an_error(tmp_path, doc, command, says):
+    path = tmp_path / "bad.gltf"
+    path.write_text(json.dumps({"asset": {"version": "2.0"}, **doc}))
+    args = ["slerp", "--in-format", "gltf", str(path), "--fps", "1"] if command == "slerp" else \
+        ["convert", "--in-format", "gltf", str(path)]
+    out = run(*args)
+    assert out.exit_code == 1 and says in out.stderr and "Traceback" not in out.stderr, out.stderr

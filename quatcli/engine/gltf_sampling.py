@@ -47,10 +47,16 @@ def sample_animation(settings: Settings, reporter: Reporter, stream: StreamOptio
         props = {name: np.repeat(np.stack([anim.rest[n][i] for n in nodes])[None], len(times), axis=0)
                  for i, name in enumerate(("translation", "rotation", "scale"))}
         for c in anim.channels:
-            props[c.path][:, nodes.index(c.node)] = sample_channel(c.times, c.values, c.interpolation, times,
-                                                                   rotation=c.path == "rotation")
-    except (GltfError, ValueError) as exc:
-        raise DataError(str(exc) if str(exc).startswith("gl") else f"glTF: {exc}") from None
+            try:
+                props[c.path][:, nodes.index(c.node)] = sample_channel(c.times, c.values, c.interpolation, times,
+                                                                       rotation=c.path == "rotation")
+            except ValueError as exc:
+                raise GltfError(f"glTF: animation {anim.name!r}: node {anim.node_names[c.node]}'s {c.path}: {exc}") \
+                    from None
+    except GltfError as exc:
+        raise DataError(str(exc)) from None
+    except (KeyError, IndexError, TypeError, AttributeError, ValueError) as exc:
+        raise DataError(f"glTF: the document does not hold what it names ({type(exc).__name__}: {exc})") from None
     except OSError as exc:
         raise DataError(f"{path}: {exc.strerror}") from None
     rows = len(times) * len(nodes)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 
 import numpy as np
 
@@ -70,9 +71,15 @@ def local_trs(node: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A node's local translation, x,y,z,w rotation and scale (the spec's defaults)."""
     if "matrix" in node:
         return trs_of_matrix(node["matrix"])
-    return (np.asarray(node.get("translation", [0.0, 0.0, 0.0]), dtype=np.float64),
-            np.asarray(node.get("rotation", [0.0, 0.0, 0.0, 1.0]), dtype=np.float64),
-            np.asarray(node.get("scale", [1.0, 1.0, 1.0]), dtype=np.float64))
+    out = []
+    for key, default in (("translation", [0.0, 0.0, 0.0]), ("rotation", [0.0, 0.0, 0.0, 1.0]),
+                         ("scale", [1.0, 1.0, 1.0])):
+        value = node.get(key, default)
+        if not isinstance(value, list) or len(value) != len(default) or \
+                not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            raise GltfError(f"glTF: a node's {key} is {len(default)} numbers, found {json.dumps(value)[:60]}")
+        out.append(np.asarray(value, dtype=np.float64))
+    return out[0], out[1], out[2]
 
 
 def parents(nodes: list) -> dict[int, int]:
@@ -125,6 +132,8 @@ def as_rows(stream, *, world: bool = False) -> Peeked:
         rows = node_rows(doc, world=world)
     except GltfError as exc:
         raise ValueError(str(exc)) from None
+    except (KeyError, IndexError, TypeError, AttributeError, ValueError) as exc:
+        raise ValueError(f"glTF: the document does not hold what it names ({type(exc).__name__}: {exc})") from None
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(NAMES)
