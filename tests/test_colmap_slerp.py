@@ -109,7 +109,8 @@ def test_at_times_and_their_edges(tmp_path):
     held = read_images_text(out.stdout)[8]
     np.testing.assert_allclose(centre(held["qvec"], held["tvec"]), centre(keys[2]["qvec"], keys[2]["tvec"]),
                                atol=1e-9)
-    for args in (["--fps", "2"], ["--step", "1", "--to", "euler"], ["--step", "1", "--format", "csv"]):
+    for args in (["--fps", "2"], ["--step", "1", "--to", "euler"], ["--step", "1", "--format", "csv"],
+                 ["--step", "1", "--in-axes", "RDF", "--out-axes", "FLU"]):
         out = run("slerp", "--time-column", "IMAGE_ID", *args, str(path))
         assert out.exit_code == 2 and "Traceback" not in out.stderr, args
 

@@ -382,3 +382,10 @@ def test_a_document_that_does_not_hold_what_it_names_is_an_error(tmp_path, doc, 
         ["convert", "--in-format", "gltf", str(path)]
     out = run(*args)
     assert out.exit_code == 1 and says in out.stderr and "Traceback" not in out.stderr, out.stderr
+
+
+def test_an_axes_change_is_not_silently_skipped(tmp_path):
+    (tmp_path / "scene.gltf").write_text(interpolation_scene().gltf())
+    out = run("slerp", str(tmp_path / "scene.gltf"), "--fps", "10", "--in-convention", "gltf",
+              "--out-convention", "unity")
+    assert out.exit_code == 2 and "quatcli convert" in out.stderr

@@ -192,6 +192,9 @@ def _gltf(start, end, sampling, fps, method, rates, animation, targets, hemisphe
                                "--method and --rates do not apply")
     if end is not None or not wants_stream([] if start in (None, "-") else [start], stream):
         raise click.UsageError("--in-format gltf reads one glTF or .glb FILE (or stdin)")
+    if settings.conv.frame is not None:
+        raise click.UsageError("a glTF animation is sampled in glTF's own axes: pipe the samples to quatcli convert "
+                               "to change axes or lengths")
     from ..engine.gltf_sampling import sample_animation
 
     sample_animation(settings, reporter, stream, targets, hemisphere, fps=fps, animation=animation)
@@ -216,7 +219,8 @@ def _colmap(start, sampling, at_times, time_step, method, rates, long_path, extr
                                           ("--start/--end", "grid_start", any(b is not None for b in bounds)),
                                           ("--to", "targets", ctx.get_parameter_source("targets")
                                            != click.core.ParameterSource.DEFAULT),
-                                          ("--format", "fmt", settings.fmt is not None)) if bad]
+                                          ("--format", "fmt", settings.fmt is not None),
+                                          ("an axes change", "frame", settings.conv.frame is not None)) if bad]
     if given or method in TEACHING_METHODS:
         raise click.UsageError(f"slerp on COLMAP images writes images.txt: {' and '.join(given) or '--method ' + method} "
                                "cannot apply")
