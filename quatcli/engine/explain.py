@@ -25,7 +25,9 @@ def explain(layout: Layout, label: str = "", plan=None) -> None:
                    file=sys.stderr)
     if schema is not None and schema.time is not None:
         source = schema.time_unit_from or "assumed: no name or value says"
-        click.echo(f"  time: {schema.names[schema.time]!r} in {schema.time_unit} ({source})", file=sys.stderr)
+        name = repr(schema.names[schema.time]) + (f" + {schema.names[schema.nanosec]!r}, one stamp,"
+                                                  if schema.nanosec is not None else "")
+        click.echo(f"  time: {name} in {schema.time_unit} ({source})", file=sys.stderr)
     if layout.where is not None and layout.where.conditions:
         click.echo(f"  rows kept: those where {layout.where.explain()} (--where; the others are left out, "
                    "not counted as skipped)", file=sys.stderr)

@@ -63,6 +63,9 @@ class Clock:
         self.per_second = 1.0 / TIME_UNITS[self.unit]   # ticks a second
         self.name = layout.header[layout.value_columns[0]] if layout.header else "time"
         self.integer = bool(layout.exact) and layout.exact[0] == layout.value_columns[0]
+        #: A split time: whole seconds in the time column, nanoseconds in this one (ROS 2).
+        self.nanosec = layout.nanosec if self.integer else None
+        self.names = [self.name] + ([layout.header[self.nanosec]] if self.nanosec is not None else [])
         self.origin: int | float | None = None
         self.step = parse_step(step_text, self.unit) if step_text is not None else \
             (self.per_second / fps if fps is not None else None)
@@ -72,10 +75,19 @@ class Clock:
                 f"{self.step:g} {UNIT_NAMES[self.unit]} is below one tick, and samples would share a time "
                 "(give a longer --step or a lower --fps)")
 
-    def offsets(self, floats: np.ndarray, texts: list[str] | None) -> np.ndarray:
+    def stamps(self, exact) -> list[int] | None:
+        """Integer stamps from the rows' exact text (a split time's seconds
+        and nanoseconds as one ns count), or None when the time is no integer."""
+        if not self.integer:
+            return None
+        if self.nanosec is not None:
+            return [int(row[0]) * 1_000_000_000 + int(row[1]) for row in exact]
+        return [int(row[0]) for row in exact]
+
+    def offsets(self, floats: np.ndarray, texts: list[int] | None) -> np.ndarray:
         """Key times as offsets from the origin, exact for integer stamps."""
         if self.integer:
-            exact = np.array([int(t) for t in texts], dtype=np.int64)
+            exact = np.array(texts, dtype=np.int64)
             if self.origin is None:
                 self.origin = int(exact[0])
             return (exact - np.int64(self.origin)).astype(np.float64)
@@ -90,11 +102,45 @@ class Clock:
     def block(self, offsets: np.ndarray, anchor: int | None) -> Block:
         if self.integer:
             stamps = np.int64(self.origin) + np.round(offsets).astype(np.int64)
+            if self.nanosec is not None:  # written back split: seconds, and nanoseconds in 0..999999999
+                seconds, nanoseconds = np.divmod(stamps, np.int64(1_000_000_000))
+                return Block("text", self.names, TextSlots([integer_slots(seconds), integer_slots(nanoseconds)]),
+                             anchor=anchor)
             return Block("text", [self.name], TextSlots([integer_slots(stamps)]), anchor=anchor)
         return Block("time", [self.name], offsets[:, None], anchor=anchor)
 
     def text(self, offset: float) -> str:
+        if self.nanosec is not None:
+            seconds, nanoseconds = divmod(int(self.origin + round(offset)), 1_000_000_000)
+            return f"{seconds}.{nanoseconds:09d} s"
         return str(int(self.origin + round(offset))) if self.integer else time_text(offset)
+
+    def prepare(self, layout):
+        """For a split time: each chunk's time values made one number, the
+        whole seconds' ns plus the nanoseconds (so keys 1 s apart with
+        equal seconds are never "the same time"); a nanoseconds field
+        that is no integer in 0..999999999 is the row's error. None otherwise."""
+        if self.nanosec is None:
+            return None
+        at = layout.passthrough.index(self.nanosec)
+        name = self.names[1]
+
+        def prepare(chunk) -> None:
+            if chunk.text is None or not len(chunk.lines):
+                return
+            cells = [row[0] for row in (chunk.text.select(at, at + 1) if hasattr(chunk.text, "select")
+                                        else [r[at:at + 1] for r in chunk.text])]
+            nanoseconds = np.full(len(cells), np.nan)
+            for i, cell in enumerate(cells):
+                text = cell.strip()
+                if re.fullmatch(r"\d{1,9}", text):
+                    nanoseconds[i] = int(text)
+                elif i not in chunk.errors:
+                    chunk.errors[i] = f"{name!r} must be an integer count of nanoseconds, 0 to 999999999, " \
+                                      f"found {text!r}"
+            chunk.values[:, 0] = chunk.values[:, 0] * 1e9 + nanoseconds
+
+        return prepare
 
 
 def rate_names(rates: str | None, conv) -> list[str]:
@@ -152,6 +198,10 @@ class Extras:
         self.copy_first: np.ndarray | None = None
         self.first_offset: float | None = None
         self.exact: dict[int, int] = {}
+        # Split copies (another message's sec + nanosec): copy index of the seconds → of the nanoseconds.
+        where = {self.columns[j]: k for k, j in enumerate(self.copies)}
+        self.split = {where[s]: where[n] for s, n in (schema.split_copies if schema is not None else [])
+                      if s in where and n in where}
 
     def read(self, extra: np.ndarray, offsets: np.ndarray) -> np.ndarray:
         """A chunk of keys' extras as they are interpolated."""
@@ -184,6 +234,17 @@ class Extras:
                                                    for k, d in enumerate(self.forms)])
         return out
 
+    def _split(self, k: int, offsets: np.ndarray, stamps: np.ndarray) -> np.ndarray:
+        """A split copy's seconds or nanoseconds, moved as one ns stamp: the
+        nanoseconds carry into the seconds, and stay in 0..999999999."""
+        seconds = k if k in self.split else next((s for s, n in self.split.items() if n == k), None)
+        if seconds is None or seconds not in self.exact or self.split[seconds] not in self.exact:
+            return stamps
+        n = self.split[seconds]
+        whole = np.int64(self.exact[seconds]) * np.int64(1_000_000_000) + np.int64(self.exact[n]) + \
+            np.round(self._moved(offsets)[:, n]).astype(np.int64)
+        return np.divmod(whole, np.int64(1_000_000_000))[0 if k == seconds else 1]
+
     def _moved(self, offsets: np.ndarray) -> np.ndarray:
         """How far each time copy moved from its first key, in its own ticks."""
         return (offsets[:, None] - self.first_offset) * self.ratio
@@ -203,6 +264,7 @@ class Extras:
             if self.forms[k] is None:
                 stamps = np.int64(self.exact[k]) + np.round(self._moved(offsets)[:, k]).astype(np.int64) \
                     if k in self.exact else np.round(values[:, 0]).astype(np.int64)
+                stamps = self._split(k, offsets, stamps)
                 out.append(Block("text", [names[column]], TextSlots([integer_slots(stamps)]), anchor=column))
             else:
                 out.append(Block("time", [names[column]], values, anchor=column))
@@ -219,7 +281,9 @@ def keyframe_parts(layout, targets, conv, rates, method: str = "slerp") -> list[
     from .teaching import EXTRA_NAMES, check_teaching
 
     check_teaching(method, targets, rates, len(layout.subs))
-    parts = [(time, [names[time] if layout.header else "time"]), (None, own + EXTRA_NAMES.get(method, []))]
+    stamp = [names[time], names[layout.nanosec]] if layout.nanosec is not None else \
+        [names[time] if layout.header else "time"]
+    parts = [(time, stamp), (None, own + EXTRA_NAMES.get(method, []))]
     if rates:
         parts.append((None, rate_names(rates, conv)))
     moved = pose_position(layout, targets)

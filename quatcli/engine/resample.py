@@ -218,7 +218,7 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
     conv = settings.conv
     clock = Clock(layout, step_text=step, fps=None if step is not None else fps)
     if clock.unit != "s" and layout.schema is not None and layout.schema.time_unit_from not in (None, "--time-unit"):
-        reporter.notice(f"{accounting.prefix}the time column {clock.name!r} is in {UNIT_NAMES[clock.unit]} "
+        reporter.notice(f"{accounting.prefix}the time column {' + '.join(map(repr, clock.names))} is in {UNIT_NAMES[clock.unit]} "
                         f"(from {layout.schema.time_unit_from}); --fps is per second, --step in "
                         f"{UNIT_NAMES[clock.unit]} (or with a unit: 20ms); --time-unit says otherwise")
     extras = Extras(layout, conv, clock)
@@ -314,13 +314,13 @@ def _resample_source(reader, layout, writer, accounting, settings, reporter, tar
                 emit(grid_times(first, last), path, seg)
         next_sample = max(next_sample, stop)
 
-    for result in evaluated(reader, layout, accounting, steps, settings):
+    for result in evaluated(reader, layout, accounting, steps, settings, prepare=clock.prepare(layout)):
         if result.rows:
             by_kind = {b.kind: b.values for b in result.blocks}
             text = [sum(r, []) for r in zip(*(b.values for b in result.blocks if b.kind == "text"))] \
                 if layout.shown else [[] for _ in range(result.rows)]
             exact = by_kind.get("exact")
-            stamps = [row[0] for row in exact] if clock.integer else None
+            stamps = clock.stamps(exact)
             offsets = clock.offsets(by_kind["time"][:, 0], stamps)
             if extras.copies and extras.copy_first is None and exact is not None:
                 extras.exact_first({c: v for c, v in zip(layout.exact, exact[0])})

@@ -281,19 +281,23 @@ def _make_layout(
         also = [g for g in schema.groups if g is not chosen] if schema is not None else []
         in_groups = {c for g in also for c in g.columns}
         extras = [i for i in passthrough if i < len(first) and is_number(first[i]) and i not in in_groups
-                  and roles.get(i) != "counter"]
+                  and roles.get(i) not in ("counter", "time")]
         passthrough = [i for i in passthrough if i not in extras and i not in in_groups]
         keyframe_roles = {i: roles.get(i, "number") for i in extras}
         ticks = schema is not None and schema.time == time_col[0] and schema.time_unit != "s"
         # Integer stamps (ns since 1970) are exact as text, never as a float:
         # the time and its integer copies are read as text too (last of the
         # passthrough, not written there), and written back as integers.
-        exact = (time_col if ticks and _integer(first[time_col[0]]) else []) + \
+        # A split time (ROS 2's sec + nanosec) is read as text whole: both columns.
+        split = [schema.nanosec] if ticks and schema.nanosec is not None else []
+        exact = (time_col + split if ticks and _integer(first[time_col[0]]) else []) + \
             [i for i in extras if keyframe_roles[i] == "time copy" and _integer(first[i])]
-        passthrough = passthrough + exact
+        passthrough = [i for i in passthrough if i not in split] + exact
     layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
     layout.extras = extras
     layout.exact = exact
+    layout.nanosec = exact[1] if role == "keyframes" and schema is not None and schema.nanosec is not None and \
+        exact[1:2] == [schema.nanosec] else None
     layout.extra_roles = [keyframe_roles.get(i, "number") for i in extras]
     layout.extra_forms = [None if _integer(first[i]) else _decimals(first[i]) for i in extras]
     layout.in_sequence_order = kind == "euler" and by_names

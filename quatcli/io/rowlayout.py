@@ -64,6 +64,9 @@ class Layout:
     #: Keyframes: columns also read as text, exact (integer stamps): the
     #: last passthrough columns, which are not written as passed through.
     exact: list[int] = field(default_factory=list)
+    #: Keyframes: the nanoseconds column of a split time (ROS 2's
+    #: ``stamp.sec`` + ``stamp.nanosec``), second of ``exact``; None without.
+    nanosec: int | None = None
     #: Keyframes: each extra's role (number, position, angle, time copy),
     #: and its form in the first row (None: an integer; else its decimals).
     extra_roles: list[str] = field(default_factory=list)

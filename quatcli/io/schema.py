@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from ..core import names as _names
 from ..core.euler import SEQUENCES
 from .lines import StreamError, is_number
+from .timenames import is_header_stamp, is_time_name, split_stamps, time_like as _time_like
 from .timeunits import _UNIT_WORDS, TIME_UNITS, check_time_unit, plausible_unit, unit_of_values, unix_year  # noqa: F401
 
 ROTATION_KINDS = ("quat", "matrix", "axis-angle", "rotvec", "euler")
@@ -42,8 +43,6 @@ _SCALAR_WORDS = frozenset(("fov", "alt", "altitude", "speed", "quality", "weight
 _ROTATION_WORDS = frozenset(("orientation", "rotation", "rot", "quat", "quaternion", "q", "attitude", "att"))
 _POSITION_WORDS = frozenset(("position", "pos", "p", "translation", "trans", "t", "location", "loc"))
 _POSITION_NAMES = (("x", "y", "z"), ("tx", "ty", "tz"), ("xposition", "yposition", "zposition"))
-_TIME_NAME = re.compile(r"^(%?time|t|timestamp|stamp|seconds_elapsed|elapsed)(?:_?(s|sec|secs|seconds|ms|msec|us|usec|"
-                        r"µs|ns|nsec))?$")
 
 
 
@@ -106,6 +105,11 @@ class Schema:
     #: Where the time unit came from: "--time-unit", "its name", "its values", "the file's shape", or None (assumed).
     time_unit_from: str | None = None
     notes: list[str] = field(default_factory=list)
+    #: The nanoseconds column of a split time (``time`` then holds its whole
+    #: seconds: ROS 2's ``header.stamp.sec`` + ``.nanosec``), or None.
+    nanosec: int | None = None
+    #: Other split stamps (seconds, nanoseconds columns): time copies.
+    split_copies: list[tuple[int, int]] = field(default_factory=list)
 
     def of(self, role: str) -> list[int]:
         return [r.index for r in self.roles if r.role == role]
@@ -319,24 +323,6 @@ def bind_positions(groups: list[Group], positions: list[tuple[str, list[int]]]) 
         free[0].position = unbound[0][1]
 
 
-def _is_time_name(name: str) -> tuple[bool, str | None]:
-    """Whether a name is a time's, and the unit it names (``TimeUS``,
-    ``t_ns``, ``time [ns]``, ``Time (Seconds)``)."""
-    base, unit = _names.split_unit(name)
-    low = base.lower()
-    for prefix, rest in [("", low)] + [(p, r) for p, r, _ in _splits(base) if p.lower().rstrip("._/ ") in
-                                        ("field.header", "header")]:
-        m = _TIME_NAME.match(rest)
-        if m:
-            word = _UNIT_WORDS.get(m.group(2) or "") or _UNIT_WORDS.get(unit or "")
-            if word is None and rest in ("seconds_elapsed", "elapsed", "time_elapsed"):
-                word = "s"  # Sensor Logger's seconds since the recording began
-            return True, word
-    if low.endswith(("timestamp", "time")) or low.startswith(("timestamp", "time_")):
-        return True, _UNIT_WORDS.get(unit or "")
-    return False, None
-
-
 def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
            time_unit: str | None = None, acted: list[int] | None = None, acted_label: str = "--columns",
            preset_unit: tuple[str, str] | None = None) -> Schema:
@@ -369,10 +355,18 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
             roles.setdefault(c, Role(c, names[c], "position", None, _names.split_unit(names[c])[1]))
     for c in acted or []:
         roles[c] = Role(c, names[c], "rotation", acted_label)
-    time_like = [(i, _is_time_name(n)) for i, n in enumerate(names) if i not in roles]
-    time_like = [(i, unit) for i, (yes, unit) in time_like if yes and i < len(first) and is_number(first[i])]
+    splits = [p for p in split_stamps(names, first) if not set(p) & set(roles)]
+    in_splits = {c for p in splits for c in p}
+    time_like = _time_like(names, first, set(roles) | in_splits)
     time = time_column
-    if time is None:
+    # A message's header stamp is its time, before a bag's record time (SPEC §18).
+    stamp = [i for i, _ in time_like if is_header_stamp(names[i])]
+    nanosec = next((n for s, n in splits if s == time), None) if time is not None else None
+    if time is None and splits:
+        time, nanosec = splits[0]
+    elif time is None and stamp:
+        time = stamp[0]
+    elif time is None:
         for word in _names.TIME_NAMES:
             hit = [i for i, _ in time_like if _names.split_unit(names[i])[0].lower().split(".")[-1] == word]
             if hit:
@@ -380,11 +374,15 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
                 break
         else:
             time = time_like[0][0] if time_like else None
-    schema = Schema(names, groups, [], time)
+    schema = Schema(names, groups, [], time, nanosec=nanosec, split_copies=[p for p in splits if p[0] != time])
     schema.notes += [f"column {names[c]!r} holds text ({texts[c].strip()!r}), so it is no rotation component"
                      for c in sorted(texts)]
-    if time is not None:
-        named_unit = dict(time_like).get(time) if time_column is None else _is_time_name(names[time])[1]
+    if nanosec is not None:  # whole seconds and nanoseconds: one exact ns stamp
+        schema.time_unit, schema.time_unit_from = "ns", f"its names: {names[time]} + {names[nanosec]}"
+        roles[time] = Role(time, names[time], "time", None, "s")
+        roles[nanosec] = Role(nanosec, names[nanosec], "time", None, "ns")
+    elif time is not None:
+        named_unit = dict(time_like).get(time) if time_column is None else is_time_name(names[time])[1]
         if time_unit is not None:
             schema.time_unit, schema.time_unit_from = time_unit, "--time-unit"
         elif named_unit:
@@ -404,6 +402,9 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
         roles[time] = Role(time, names[time], "time", None, schema.time_unit)
     for i, unit in time_like:
         roles.setdefault(i, Role(i, names[i], "time copy", None, unit or (plausible_unit(first[i]) or "")))
+    for sec, nsec in schema.split_copies:
+        roles.setdefault(sec, Role(sec, names[sec], "time copy", None, "s"))
+        roles.setdefault(nsec, Role(nsec, names[nsec], "time copy", None, "ns"))
     for i, name in enumerate(names):
         if i in roles:
             continue

@@ -48,6 +48,7 @@ def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | Non
             raise StreamError(f"--at-file {path}: cannot tell its time column among {', '.join(names)}: expected "
                               "one named t, time, timestamp, stamp (or with a unit, t_ns), or rows without a header "
                               "whose first column is the time")
+        split = schema.nanosec if schema.time is not None else None
         texts, lines = [], []
         for raw in reader.chunks():
             raw.split()
@@ -56,6 +57,12 @@ def read_stamps(path: str, *, in_format: str | None = None, time_unit: str | Non
                 if not is_number(text):
                     raise StreamError(f"--at-file {path}: line {line}: expected a time in column {column + 1} "
                                       f"({names[column]}), found {text!r}")
+                if split is not None:  # ROS 2's sec + nanosec: one exact ns stamp
+                    nanoseconds = fields[split].strip() if split < len(fields) else ""
+                    if not (nanoseconds.isdigit() and len(nanoseconds) <= 9 and text.lstrip("+-").isdigit()):
+                        raise StreamError(f"--at-file {path}: line {line}: expected integer seconds and nanoseconds "
+                                          f"in {names[column]}, {names[split]}, found {text!r}, {nanoseconds!r}")
+                    text = str(int(text) * 1_000_000_000 + int(nanoseconds))
                 texts.append(text)
                 lines.append(line)
     unit = schema.time_unit if schema.time is not None else time_unit or unit_of_values(first[column]) or "s"
