@@ -124,7 +124,7 @@ def test_rostopic_keyframes_use_the_header_stamp_as_time():
     names = out[0].split(",")
     # Every column in its place under its own name; the stamp is the time, %time a copy of it (SPEC §11).
     assert names[:8] == ["%time", "field.header.seq", "field.header.stamp", "field.header.frame_id",
-                         "field.orientation.qw", "field.orientation.qx", "field.orientation.qy", "field.orientation.qz"]
+                         "field.orientation.w", "field.orientation.x", "field.orientation.y", "field.orientation.z"]
     row = out[1].split(",")
     assert row[2] == "1700000000020000000" and row[0] == "1700000000020001234"   # exact, the copy's offset kept
     assert row[1] == "2" and row[3] == "imu_link"                                 # counter and text held
@@ -153,7 +153,7 @@ def test_of_two_groups_the_orientation_wins_and_without_one_the_first_with_a_war
     same_euler(numbers("\n".join(line.split(",")[0] + "," + ",".join(line.split(",")[1:3]) for line in out[1:])), q)
     # SPEC §11: no preferred name, so the first group is read, one warning names the others and --group.
     tie = run("convert", input="a.w,a.x,a.y,a.z,b.w,b.x,b.y,b.z\n1,0,0,0,0,0,0,1\n")
-    assert tie.exit_code == 0 and tie.stdout == "a.qw,a.qx,a.qy,a.qz,b.w,b.x,b.y,b.z\n1,0,0,0,0,0,0,1\n"
+    assert tie.exit_code == 0 and tie.stdout == "a.w,a.x,a.y,a.z,b.w,b.x,b.y,b.z\n1,0,0,0,0,0,0,1\n"
     assert tie.stderr.count("warning") == 1 and "--group" in tie.stderr and "b (quat)" in tie.stderr
 
 

@@ -59,7 +59,7 @@ def test_euroc_keyframes_resample_on_nanosecond_stamps():
     result = ok("slerp", "--at", stamps[1], "--quiet", input=text).stdout
     out = result.splitlines()
     # Still a comment header, as it came, every column in its place (SPEC §11).
-    assert out[0].startswith("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_qw,q_RS_qx,q_RS_qy,q_RS_qz")
+    assert out[0].startswith("#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []")
     assert out[1].split(",")[0] == stamps[1]                 # the ns stamp exact, an integer
     assert_same_rotation(numbers(out[1])[:, 4:8], q[1], atol=1e-8)
 

@@ -49,7 +49,7 @@ def tf_export(rng, n_odom=40, n_map=9):
     return "\n".join(lines) + "\n", frames
 
 
-def poses_out(text: str, prefix: str, names=("x", "y", "z"), quat="q{}") -> list[np.ndarray]:
+def poses_out(text: str, prefix: str, names=("x", "y", "z"), quat="{}") -> list[np.ndarray]:
     out = []
     for r in csv.DictReader(io.StringIO(text)):
         t = [float(r[f"{prefix}translation.{a}"]) for a in names]

@@ -51,7 +51,7 @@ def matrices(rows: list[dict]) -> list[np.ndarray]:
 
 def output_matrices(text: str) -> list[np.ndarray]:
     """Poses as written: the rotation's columns named qx… as quatcli writes them."""
-    values = named(text, POSE[:3] + [T + f"rotation.q{a}" for a in "xyzw"])
+    values = named(text, POSE[:3] + [T + f"rotation.{a}" for a in "xyzw"])
     out = []
     for v in values:
         m = np.eye(4)
@@ -180,7 +180,7 @@ def test_slerp_one_frame_against_scipy():
     assert times[0] == stamps[0] and times[-1] == stamps[-1] and np.all(np.diff(times) == 5_000_000)
     assert {r["field.transforms0.child_frame_id"] for r in got} == {"base_link"}
     expected = Slerp((stamps - stamps[0]) / 1e9, key_q)((times - stamps[0]) / 1e9).as_quat()
-    q = np.array([[float(r[T + f"rotation.q{a}"]) for a in "xyzw"] for r in got])
+    q = np.array([[float(r[T + f"rotation.{a}"]) for a in "xyzw"] for r in got])
     np.testing.assert_allclose(np.abs(np.sum(q * expected, axis=1)), 1.0, atol=1e-12)
 
 

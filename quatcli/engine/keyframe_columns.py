@@ -16,7 +16,6 @@ from ..io.numbers import integer_slots
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from .runtime import representation_names
 
 
 _STEP = re.compile(r"^\s*([0-9.eE+-]+)\s*(s|ms|us|µs|μs|ns)?\s*$")
@@ -277,7 +276,7 @@ def keyframe_parts(layout, targets, conv, rates, method: str = "slerp") -> list[
     prefix, each extra, each other group under its own names."""
     time = layout.value_columns[0]
     names = layout.header or [f"column{c + 1}" for c in range(layout.n_fields)]
-    own = [f"{layout.prefix}{n}{layout.suffix}" for n in representation_names(targets, conv)]
+    own = layout.output_names(targets, conv)
     from .teaching import EXTRA_NAMES, check_teaching
 
     check_teaching(method, targets, rates, len(layout.subs))

@@ -33,7 +33,7 @@ from . import runtime
 if TYPE_CHECKING:
     from .plan import Plan
 from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
-                      representation_blocks, representation_names)
+                      representation_blocks)
 
 #: What a row-wise step returns for the n good rows it was given: the output
 #: blocks, and warnings (:class:`~quatcli.io.kinds.Note`, by row index).
@@ -128,6 +128,14 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
     made, the command writes its row itself at the end."""
     accounting = RowAccounting(reporter, options.on_error)
     writer: Writer | None = None
+    first_plain: list[str] | None = None
+
+    def plain(layout: Layout) -> list[str]:
+        # The columns under quatcli's names (qw…): files whose quaternions are
+        # spelled apart (qw…, x,y,z,w) still go out under the first's header.
+        unnamed = replace(layout, quat_names=None, subs=[replace(s, quat_names=None) for s in layout.subs])
+        return output_names(unnamed, names_for(unnamed))
+
     header_only: tuple[RowReader, list[str]] | None = None
     try:
         for path in options.sources or [None]:
@@ -164,12 +172,13 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                                     flush_each=options.line_buffered, delimiter=trajectory.delimiter,
                                     header_prefix=trajectory.header_prefix or "", select=picker(trajectory, layout))
                 elif writer is None:
+                    first_plain = plain(layout)
                     writer = Writer(stream_output_format(settings, reader), settings.precision, names, with_header=settings.header or layout.header is not None,
                                     flush_each=options.line_buffered, delimiter=output_delimiter(settings, reader),
                                     header_prefix=reader.header_prefix,
                                     header_lines=getattr(reader, "header_lines", None), decimal=options.decimal,
                                     panels=options.targets == runtime.KINDS)
-                elif names != writer.names:
+                elif names != writer.names and plain(layout) != first_plain:
                     raise DataError(f"{label}its rows give the columns {','.join(names)}, but the first "
                                     f"file's gave {','.join(writer.names)}: convert them separately")
                 elif trajectory is not None:
@@ -374,7 +383,7 @@ def output_columns(layout: Layout, targets, conv: kinds.Conventions) -> list[tup
     check_pose_target(targets, layout.translation_at is not None)
     parts: list[tuple[int | None, list[str]]] = []
     for k, group in enumerate([layout, *layout.subs]):
-        names = [f"{group.prefix}{n}{group.suffix}" for n in representation_names(targets, conv)]
+        names = group.output_names(targets, conv)
         if group.translation_at is not None and "pose" not in targets:
             parts.append((translation_anchor(group), group.translation_names or kinds.TRANSLATION_NAMES))
         parts.append((group.default_anchor if k else None, names))

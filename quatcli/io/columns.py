@@ -4,6 +4,8 @@ line (``--columns``, ``--time-column``)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..core import names as _names
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
@@ -127,17 +129,23 @@ def resolve_columns(spec: str, header: list[str] | None, n_fields: int, option: 
 
 
 def named_columns(spec: str, picked: list[int], header: list[str] | None, source_kind: str | None,
-                   conv: Conventions) -> tuple[str, list[int], str | None] | None:
+                   conv: Conventions) -> tuple[str, list[int], str | None, Group] | None:
     """--columns given by names that name a rotation keep their meaning:
-    ``--columns qx,qy,qz,qw`` is x, y, z, w whatever the flags' order."""
+    ``--columns qx,qy,qz,qw`` is x, y, z, w whatever the flags' order; and
+    the group they name (its prefix names the output's columns, ``a.Z1``,
+    as --group's do), with its columns as the whole header numbers them."""
     items = [s.strip() for s in spec.split(",") if s.strip()]
     if not header or any(i.isdigit() for i in items):
         return None
-    named = rotation_from_header([header[c] for c in picked], source_kind, conv)
-    if named is None or len(named[1]) != len(picked):
+    groups = rotation_groups([header[c] for c in picked], source_kind=source_kind)
+    if not groups:
         return None
-    kind, local, seq = named
-    return kind, [picked[i] for i in local], seq
+    group = preferred(groups)[0]
+    local, seq = group_seq(group, [header[c] for c in picked], conv)
+    if len(local) != len(picked):
+        return None
+    whole = replace(group, columns=[picked[i] for i in group.columns], position=None)
+    return group.kind, [picked[i] for i in local], seq, whole
 
 
 def header_unit(header: list[str] | None, kind: str | None, columns: list[int], conv: Conventions) -> bool | None:

@@ -73,6 +73,7 @@ def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation:
     layout.value_columns = layout.value_columns + cols
     moved = set(cols)
     sub = replace(layout, kind=group.kind, seq=seq, prefix=group.prefix, suffix=group.suffix, position=group.position,
+                  quat_names=group.quat_names if group.kind == "quat" else None,
                   degrees=header_unit(layout.header, group.kind, cols, conv), rotation_at=at, rotation_width=len(cols),
                   translation_at=None, translation_names=None, also=[], subs=[], warnings=[], written=None,
                   in_sequence_order=group.kind == "euler")
@@ -184,6 +185,7 @@ def _make_layout(
     degrees = None
     by_names = False
     chosen: Group | None = None
+    named_group: Group | None = None  # the group --columns names by its names
     schema: Schema | None = None
     also: list[Group] = []
     notes: list[str] = []
@@ -201,7 +203,7 @@ def _make_layout(
             named = named_columns(columns, picked, header, source_kind, conv)
             by_names = bool(named)
             if named:
-                kind, picked, seq = named
+                kind, picked, seq, named_group = named
             else:
                 kind = kind_by_count(len(picked), source_kind)
                 seq = conv.input_seq if kind == "euler" else None
@@ -306,6 +308,11 @@ def _make_layout(
     if chosen is not None:
         layout.prefix, layout.suffix = chosen.prefix, chosen.suffix
         layout.position = chosen.position
+    elif named_group is not None and named_group.prefix[-1:] in (".", "_", "/", " ", ""):
+        # As --group names them (a.Z1); a camel-case step (DesRoll) is no prefix of new names.
+        layout.prefix, layout.suffix = named_group.prefix, named_group.suffix
+    if (chosen or named_group) is not None and kind == "quat":
+        layout.quat_names = (chosen or named_group).quat_names
     layout.also = also
     return layout
 

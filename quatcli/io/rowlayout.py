@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .kinds import columns, pose_names
 from .schema import Group, Schema
 
 
@@ -54,6 +55,9 @@ class Layout:
     #: and the position bound to it (a pose), when the header names them.
     prefix: str = ""
     suffix: str = ""
+    #: The acted-on quaternion's own column names (w, x, y, z) when they are
+    #: not ``qw…qz`` (``field.orientation.x…w``): a quaternion output keeps them.
+    quat_names: list[str] | None = None
     position: list[int] | None = None
     #: More groups acted on, each as the first (--group all): their layouts
     #: share the rows' values, each reading its own slice (``rotation_at``).
@@ -73,6 +77,21 @@ class Layout:
     extra_forms: list[int | None] = field(default_factory=list)
     #: --where (SPEC §17): the rows kept, an engine.where.RowFilter, or None.
     where: object | None = None
+
+    def output_names(self, targets, conv) -> list[str]:
+        """The names of the output's own columns for ``targets`` (SPEC §5,
+        §11, §18): the group's prefix and suffix around quatcli's names
+        (``a.Z1``), and a quaternion under the input's own names where it
+        had them, in the order the switches say (``--scalar-last``)."""
+        out = []
+        for kind in targets:
+            if kind == "quat" and self.quat_names:
+                w, x, y, z = self.quat_names
+                out += [x, y, z, w] if conv.scalar_last else [w, x, y, z]
+                continue
+            out += [f"{self.prefix}{n}{self.suffix}" for n in (pose_names(conv) if kind == "pose"
+                                                               else columns(kind, conv))]
+        return out
 
     @property
     def shown(self) -> list[int]:

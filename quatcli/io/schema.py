@@ -67,6 +67,9 @@ class Group:
     suffix: str = ""
     #: The base of indexed names (``q`` of ``q[0]…q[3]``), which names the group.
     base: str = ""
+    #: A quaternion named other than ``qw…qz`` (``field.orientation.x…w``,
+    #: ``q_w…``): its own column names, w, x, y, z, which a quaternion output keeps (SPEC §18).
+    quat_names: list[str] | None = None
 
     @property
     def label(self) -> str:
@@ -243,17 +246,18 @@ def rotation_groups(names: list[str], *, source_kind: str | None = None) -> list
         if source_kind not in (None, kind):
             continue
         if kind == "quat":
-            found: list[tuple[str, str, list[int], str]] = []
-            for spelling in _names.QUAT_NAMES:
-                found += [(p, x, c, "named") for p, x, c in _by_prefix(names, spelling, taken)]
+            found: list[tuple[str, str, list[int], str, bool]] = []
+            for k, spelling in enumerate(_names.QUAT_NAMES):
+                found += [(p, x, c, "named", k > 0) for p, x, c in _by_prefix(names, spelling, taken)]
             if not found:
-                found = [(p.rstrip("["), "", c, "indexed") for p, c in _names.indexed(names, 0).items()]
+                found = [(p.rstrip("["), "", c, "indexed", False) for p, c in _names.indexed(names, 0).items()]
             if not found:
-                found = [(p.rstrip("["), "", c, "mavlink") for p, c in _names.indexed(names, 1).items()]
-            for prefix, suffix, cols, spelling in sorted(found, key=lambda g: min(g[2])):
+                found = [(p.rstrip("["), "", c, "mavlink", False) for p, c in _names.indexed(names, 1).items()]
+            for prefix, suffix, cols, spelling, own in sorted(found, key=lambda g: min(g[2])):
                 # q[0]…q[3]: the base names the group; it is no prefix of the output's names.
                 base = prefix if spelling != "named" else ""
-                add(Group("" if base else prefix, "quat", cols, spelling=spelling, suffix=suffix, base=base))
+                add(Group("" if base else prefix, "quat", cols, spelling=spelling, suffix=suffix, base=base,
+                          quat_names=[names[c] for c in cols] if own else None))
         elif kind == "euler":
             for group in _euler_groups(names, taken, letters_xyz=source_kind == "euler"):
                 add(group)

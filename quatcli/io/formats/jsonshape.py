@@ -140,6 +140,11 @@ def _pack(node: dict, shape: Shape, prefix: str):
         values = {k: node[mine[k]] for k in theirs}
         node = {**{k: v for k, v in node.items() if k not in mine.values() or k == "qw"}}
         node = {kk: vv for k, v in node.items() for kk, vv in (values.items() if k == "qw" else [(k, v)])}
+    elif theirs is not None and all(n in node for n in theirs):
+        # Its own keys written in the switches' order (a CSV's rule): back in the input's.
+        first = next(k for k in node if k in theirs)
+        node = {kk: vv for k, v in node.items() if k not in theirs or k == first
+                for kk, vv in ([(t, node[t]) for t in theirs] if k == first else [(k, v)])}
     node = _own(node, shape.own.get(prefix, []), shape, prefix)
     for k, v in list(node.items()):
         if isinstance(v, dict):
