@@ -10,7 +10,7 @@ from ..core import names as _names
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
 from .schema import Group, preferred, rotation_groups
-from .schema import _splits as name_splits
+from .prefixes import splits as name_splits
 
 
 #: Which columns of each kind hold angles, whose unit a header may name.

@@ -10,7 +10,8 @@ from dataclasses import replace
 from ..core import names as _names
 from .columns import (decimals_of as _decimals, find_time_column, group_seq, header_unit, is_integer as _integer,
                       kind_by_count, named_columns, partial_quaternions, preset_time_unit, resolve_columns)
-from .schema import Group, Schema, decide, position_groups, preferred
+from .positions import position_groups
+from .schema import Group, Schema, decide, preferred
 from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
 from .rowlayout import Layout

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from ..core import names as _names
 from ..core.euler import SEQUENCES
 from .lines import StreamError, is_number
+from .positions import bind_positions, check_spelled_apart, position_groups
+from .prefixes import bare, body, by_prefix, last_word, splits
 from .timenames import is_header_stamp, is_time_name, split_stamps, time_like as _time_like
 from .timeunits import _UNIT_WORDS, TIME_UNITS, check_time_unit, plausible_unit, unit_of_values, unix_year  # noqa: F401
 
@@ -41,8 +43,6 @@ _COUNTER_WORDS = frozenset(("seq", "frame", "index", "id", "count", "frame_numbe
 _SCALAR_WORDS = frozenset(("fov", "alt", "altitude", "speed", "quality", "weight"))
 #: Words that say a prefix is a rotation's or a position's, not a body's.
 _ROTATION_WORDS = frozenset(("orientation", "rotation", "rot", "quat", "quaternion", "q", "attitude", "att"))
-_POSITION_WORDS = frozenset(("position", "pos", "p", "translation", "trans", "t", "location", "loc"))
-_POSITION_NAMES = (("x", "y", "z"), ("tx", "ty", "tz"), ("xposition", "yposition", "zposition"))
 
 
 
@@ -74,13 +74,13 @@ class Group:
     @property
     def label(self) -> str:
         """The group's name for --group and messages: its prefix, bare."""
-        return self.base or _bare(self.prefix) + self.suffix
+        return self.base or bare(self.prefix) + self.suffix
 
     @property
     def body(self) -> str:
         """The prefix without its rotation word (``RB1 Rotation`` is RB1's):
         --group takes either."""
-        return _body(self.prefix, _ROTATION_WORDS)
+        return body(self.prefix, _ROTATION_WORDS)
 
 
 @dataclass
@@ -125,7 +125,7 @@ class Schema:
                 and _names.key(r.name) not in _SCALAR_WORDS]
 
     def group_named(self, label: str) -> list[Group]:
-        wanted = _bare(label).lower()
+        wanted = bare(label).lower()
         return [g for g in self.groups if g.label.lower() == wanted]
 
     def explain(self) -> list[str]:
@@ -142,50 +142,6 @@ class Schema:
         return lines
 
 
-def _bare(prefix: str) -> str:
-    return prefix.strip().rstrip("._/ ").strip()
-
-
-_DUPLICATE = re.compile(r"^(.*\D)\.(\d+)$")
-
-
-def _splits(name: str) -> list[tuple[str, str, str]]:
-    """(prefix, rest, suffix) for every way a name splits into a prefix
-    ending in ``.``, ``_``, ``/`` or a space (or at a camel-case step,
-    ``DesRoll``) and the rest, the whole name first; rest in lower case,
-    unit dropped. ``suffix`` is pandas' mark of a repeated name (``qw.1``),
-    which quatcli writes too when an output column would repeat a name."""
-    base = _names.split_unit(name)[0]
-    suffix = ""
-    m = _DUPLICATE.match(base)
-    if m:
-        base, suffix = m.group(1), "." + m.group(2)
-    low = base.lower()
-    out = [("", low, suffix)]
-    for j, ch in enumerate(base):
-        if ch in "._/ " and j + 1 < len(base):
-            out.append((base[:j + 1], low[j + 1:].strip(), suffix))
-        elif j and ch.isupper() and base[j - 1].islower():
-            out.append((base[:j], low[j:], suffix))
-    return out
-
-
-def _by_prefix(names: list[str], wanted: tuple[str, ...], taken: set[int]) -> list[tuple[str, str, list[int]]]:
-    """Every complete group ``prefix + wanted[i]`` (in ``wanted``'s order),
-    as (prefix, suffix, columns) by prefix (compared without case), in the
-    order of their first column."""
-    found: dict[str, tuple[str, dict[str, int]]] = {}
-    for i, name in enumerate(names):
-        if i in taken:
-            continue
-        for prefix, rest, suffix in _splits(name):
-            if rest in wanted:
-                entry = found.setdefault((prefix.lower(), suffix), (prefix, suffix, {}))
-                entry[2].setdefault(rest, i)
-    groups = [(p, x, [m[w] for w in wanted]) for p, x, m in found.values() if len(m) == len(wanted)]
-    return sorted(groups, key=lambda g: min(g[2]))
-
-
 def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> list[Group]:
     """Euler groups: numbered names (``Z1,Y2,X3``, the header telling the
     sequence), BVH's ``Zrotation Xrotation Yrotation`` (the file's order is
@@ -196,14 +152,14 @@ def _euler_groups(names: list[str], taken: set[int], *, letters_xyz: bool) -> li
     for i, name in enumerate(names):
         if i in taken:
             continue
-        for prefix, rest, suffix in _splits(name):
+        for prefix, rest, suffix in splits(name):
             key = (prefix.lower(), suffix)
             m = _NUMBERED.match(rest)
             original = _names.split_unit(name)[0][len(prefix):]
             if m:
                 by.setdefault((key, "numbered"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(
                     int(m.group(2)), (i, original[0]))
-            elif rest in _BY_LETTER or ((letters_xyz or _last_word(prefix) in _EULER_WORDS) and rest in ("x", "y", "z")):
+            elif rest in _BY_LETTER or ((letters_xyz or last_word(prefix) in _EULER_WORDS) and rest in ("x", "y", "z")):
                 letter = _BY_LETTER.get(rest, rest.upper())
                 by.setdefault((key, "letters"), {"prefix": prefix, "suffix": suffix, "cols": {}})["cols"].setdefault(letter, i)
             elif rest in _YAW_PITCH_ROLL:
@@ -248,7 +204,7 @@ def rotation_groups(names: list[str], *, source_kind: str | None = None) -> list
         if kind == "quat":
             found: list[tuple[str, str, list[int], str, bool]] = []
             for k, spelling in enumerate(_names.QUAT_NAMES):
-                found += [(p, x, c, "named", k > 0) for p, x, c in _by_prefix(names, spelling, taken)]
+                found += [(p, x, c, "named", k > 0) for p, x, c in by_prefix(names, spelling, taken)]
             if not found:
                 found = [(p.rstrip("["), "", c, "indexed", False) for p, c in _names.indexed(names, 0).items()]
             if not found:
@@ -262,7 +218,7 @@ def rotation_groups(names: list[str], *, source_kind: str | None = None) -> list
             for group in _euler_groups(names, taken, letters_xyz=source_kind == "euler"):
                 add(group)
         else:
-            for prefix, suffix, cols in _by_prefix(names, _COMPONENTS[kind], taken):
+            for prefix, suffix, cols in by_prefix(names, _COMPONENTS[kind], taken):
                 add(Group(prefix, kind, cols, suffix=suffix))
     return groups
 
@@ -270,61 +226,10 @@ def rotation_groups(names: list[str], *, source_kind: str | None = None) -> list
 def preferred(groups: list[Group]) -> tuple[Group, list[Group]]:
     """The group a command acts on when nothing says which, and the others:
     the only one named orientation, rotation, quat or q (SPEC §4), else the first."""
-    named = [g for g in groups if _last_word(g.base or g.prefix) in _names.PREFERRED]
-    bare = [g for g in groups if not g.prefix and not g.base]
-    chosen = named[0] if len(named) == 1 else bare[0] if bare and not named else groups[0]
+    named = [g for g in groups if last_word(g.base or g.prefix) in _names.PREFERRED]
+    unprefixed = [g for g in groups if not g.prefix and not g.base]
+    chosen = named[0] if len(named) == 1 else unprefixed[0] if unprefixed and not named else groups[0]
     return chosen, [g for g in groups if g is not chosen]
-
-
-def _words(prefix: str) -> list[str]:
-    return [w for w in re.split(r"[._/\s\[]+", prefix.lower()) if w]
-
-
-def _last_word(prefix: str) -> str:
-    words = _words(prefix)
-    return words[-1] if words else ""
-
-
-def _body(prefix: str, role_words: frozenset[str]) -> str:
-    words = _words(prefix)
-    if words and words[-1] in role_words:
-        words = words[:-1]
-    elif words and words[0] in role_words:
-        words = words[1:]
-    return ".".join(words)
-
-
-def position_groups(names: list[str], taken: set[int]) -> list[tuple[str, list[int]]]:
-    """x, y, z groups that are positions: ``tx,ty,tz``, bare ``x,y,z``, BVH's
-    ``Xposition``, or under a prefix that says position (``p_RS_R_``,
-    ``position.``, ``pos_``, ``RB1 Position``); a velocity's or a bias's
-    x, y, z are numbers."""
-    out = []
-    for wanted in _POSITION_NAMES:
-        for prefix, _, cols in _by_prefix(names, wanted, taken):
-            words = _words(prefix)
-            if wanted != ("x", "y", "z") or not words or words[0] in _POSITION_WORDS or \
-                    words[-1] in _POSITION_WORDS:
-                out.append((prefix, cols))
-                taken |= set(cols)
-    return sorted(out, key=lambda g: min(g[1]))
-
-
-def bind_positions(groups: list[Group], positions: list[tuple[str, list[int]]]) -> None:
-    """Each position joins the rotation group of the same body (the prefix
-    without its rotation or position word: ``field.pose.position`` and
-    ``field.pose.orientation``; BVH's ``Hips.Xposition`` and
-    ``Hips.Zrotation``); one rotation and one position always pair (EuRoC's
-    ``p_RS_R_`` and ``q_RS_``)."""
-    unbound = list(positions)
-    for group in groups:
-        match = [p for p in unbound if _body(p[0], _POSITION_WORDS) == group.body]
-        if len(match) == 1:
-            group.position = match[0][1]
-            unbound.remove(match[0])
-    free = [g for g in groups if g.position is None]
-    if len(free) == 1 and len(unbound) == 1 and len(groups) == 1:
-        free[0].position = unbound[0][1]
 
 
 def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
@@ -346,7 +251,8 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
     dropped = [g for g in groups if set(g.columns) & set(texts)]
     groups = [g for g in groups if g not in dropped]
     taken = {c for g in groups for c in g.columns} | set(acted or [])
-    positions = position_groups(names, set(taken))
+    check_spelled_apart(groups, names)
+    positions = position_groups(names, set(taken), frozenset(g.body for g in groups))
     bind_positions(groups, positions)
     roles: dict[int, Role] = {}
     for g in groups:
@@ -359,15 +265,15 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
             roles.setdefault(c, Role(c, names[c], "position", None, _names.split_unit(names[c])[1]))
     for c in acted or []:
         roles[c] = Role(c, names[c], "rotation", acted_label)
-    splits = [p for p in split_stamps(names, first) if not set(p) & set(roles)]
-    in_splits = {c for p in splits for c in p}
+    split_pairs = [p for p in split_stamps(names, first) if not set(p) & set(roles)]
+    in_splits = {c for p in split_pairs for c in p}
     time_like = _time_like(names, first, set(roles) | in_splits)
     time = time_column
     # A message's header stamp is its time, before a bag's record time (SPEC §18).
     stamp = [i for i, _ in time_like if is_header_stamp(names[i])]
-    nanosec = next((n for s, n in splits if s == time), None) if time is not None else None
-    if time is None and splits:
-        time, nanosec = splits[0]
+    nanosec = next((n for s, n in split_pairs if s == time), None) if time is not None else None
+    if time is None and split_pairs:
+        time, nanosec = split_pairs[0]
     elif time is None and stamp:
         time = stamp[0]
     elif time is None:
@@ -378,7 +284,7 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
                 break
         else:
             time = time_like[0][0] if time_like else None
-    schema = Schema(names, groups, [], time, nanosec=nanosec, split_copies=[p for p in splits if p[0] != time])
+    schema = Schema(names, groups, [], time, nanosec=nanosec, split_copies=[p for p in split_pairs if p[0] != time])
     schema.notes += [f"column {names[c]!r} holds text ({texts[c].strip()!r}), so it is no rotation component"
                      for c in sorted(texts)]
     if nanosec is not None:  # whole seconds and nanoseconds: one exact ns stamp
@@ -413,7 +319,7 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
         if i in roles:
             continue
         value = first[i] if i < len(first) else ""
-        rest = _splits(name)[-1][1] if name else ""
+        rest = splits(name)[-1][1] if name else ""
         key = _names.key(name)
         if not is_number(value):
             roles[i] = Role(i, name, "text")
