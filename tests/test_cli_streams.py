@@ -73,7 +73,13 @@ def test_own_output_reads_back():
 
 
 def test_header_only_order_of_output_follows_switches():
+    # The header only says how to read; the order follows --scalar-last (SPEC §4), and a
+    # quaternion named x, y, z, w keeps its own names (SPEC §18).
     out = ok("convert", "--scalar-last", input="x,y,z,w\n0,0,0,1\n").stdout
+    assert out == "x,y,z,w\n0,0,0,1\n"
+    out = ok("convert", input="x,y,z,w\n0,0,0,1\n").stdout
+    assert out == "w,x,y,z\n1,0,0,0\n"
+    out = ok("convert", "--scalar-last", input="qw,qx,qy,qz\n1,0,0,0\n").stdout
     assert out == "qx,qy,qz,qw\n0,0,0,1\n"
 
 
