@@ -11,7 +11,7 @@ import csv
 import io
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+from scipy.spatial.transform import Rotation, Slerp
 
 from tests.cli_helpers import process, run
 
@@ -137,3 +137,21 @@ def test_a_prefixed_header_stamp_is_the_time_and_every_stamp_stays_an_exact_inte
     assert stamps == [TF_KEYS[0] + k * 50_000_000 for k in range(len(rows))]
     assert [int(r["%time"]) for r in rows] == [s + 77 for s in stamps]
     assert stamps[-1] <= TF_KEYS[-1] < stamps[-1] + 50_000_000
+
+
+def test_the_rotation_between_split_stamps_is_scipys_slerp_at_the_exact_fraction():
+    rows = records(run("slerp", "--fps", "10", input=bag_csv()).stdout)
+    times = np.array([stamp(r) - BASE for r in rows], dtype=np.float64)  # exact: offsets below 2**53
+    got = np.array([[float(r[f"pose.orientation.{a}"]) for a in "xyzw"] for r in rows])
+    expected = Slerp(np.array([t - BASE for t in KEYS], dtype=np.float64), Rotation.from_quat(QUATS))(times)
+    assert (expected.inv() * Rotation.from_quat(got)).magnitude().max() < 1e-8
+
+
+def test_with_another_time_column_the_split_stamps_are_copies_that_stay_split():
+    result = run("slerp", "--fps", "10", "--time-column", "timestamp", input=bag_csv(extra_stamp=True))
+    assert result.exit_code == 0, result.output
+    rows = records(result.stdout)
+    assert [int(r["timestamp"]) for r in rows] == [KEYS[0] + RECORD + k * 100_000_000 for k in range(11)]
+    for row in rows:
+        assert stamp(row) == int(row["timestamp"]) - RECORD
+        assert stamp(row, "child.header.stamp.") == stamp(row) + NS // 2
