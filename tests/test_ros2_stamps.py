@@ -155,3 +155,15 @@ def test_with_another_time_column_the_split_stamps_are_copies_that_stay_split():
     for row in rows:
         assert stamp(row) == int(row["timestamp"]) - RECORD
         assert stamp(row, "child.header.stamp.") == stamp(row) + NS // 2
+
+
+def test_commands_that_match_one_time_column_take_the_record_time(tmp_path):
+    """distance --match-time pairs rows on one column's exact text: on a bag
+    that is the record time (the split stamp a copy), never whole seconds
+    read as nanoseconds, which would pair rows 200 ms apart."""
+    (tmp_path / "bag.csv").write_text(bag_csv())
+    result = run("distance", "--against", str(tmp_path / "bag.csv"), "--match-time", "1ms", input=bag_csv())
+    assert result.exit_code == 0, result.output
+    assert [float(r["angle"]) for r in records(result.stdout)] == [0.0] * len(KEYS)
+    explained = run("convert", "--explain", input=bag_csv()).stderr
+    assert "time: 'timestamp' in ns" in explained

@@ -218,7 +218,7 @@ def _make_layout(
                               "(a header naming x, y, z, or --columns)")
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
-        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv) if header else None
+        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv, role) if header else None
         groups = schema.groups if schema is not None else []
         if groups:
             chosen, also, notes = _choose(groups, group, header, role)
@@ -257,7 +257,7 @@ def _make_layout(
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
     if role != "points" and chosen is None:
         if header:
-            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv)
+            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv, role)
         else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
             schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
                             time_unit=time_unit, preset_unit=preset_time_unit(conv), acted=picked, acted_label="(by position)" if not columns else "--columns")
@@ -318,12 +318,15 @@ def _make_layout(
     return layout
 
 
-def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv) -> Schema:
+def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv, role) -> Schema:
     given = resolve_columns(time_column, header, n, "--time-column") if time_column is not None else None
     if given is not None and len(given) != 1:
         raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
     return decide(header, first, source_kind=source_kind, time_column=given[0] if given else None,
-                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv))
+                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv),
+                  # Keyframes read a split stamp whole; the commands that match rows by
+                  # one time column's text take the record time, the split stamp a copy.
+                  split_time=role == "keyframes")
 
 
 def _describe(group: Group, names: list[str]) -> str:

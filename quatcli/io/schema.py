@@ -234,14 +234,16 @@ def preferred(groups: list[Group]) -> tuple[Group, list[Group]]:
 
 def decide(names: list[str], first: list[str], *, source_kind: str | None = None, time_column: int | None = None,
            time_unit: str | None = None, acted: list[int] | None = None, acted_label: str = "--columns",
-           preset_unit: tuple[str, str] | None = None) -> Schema:
+           preset_unit: tuple[str, str] | None = None, split_time: bool = True) -> Schema:
     """The schema of a stream whose header is ``names`` and whose first data
     row is ``first``. ``time_column`` (from --time-column) and ``time_unit``
     (--time-unit) win over names and values, and ``preset_unit`` (a preset's
     time unit, and its name) over values; ``acted`` are columns named by
     --columns, which are then the one rotation group. Integer stamps whose
     unit only their size would say are read so only where they fall between
-    2000 and 2100 as Unix times; otherwise bad usage asking for --time-unit."""
+    2000 and 2100 as Unix times; otherwise bad usage asking for --time-unit.
+    ``split_time``: a split stamp (``stamp.sec`` + ``.nanosec``) may be the
+    time; without it (a reader of one time column) split stamps are copies."""
     groups = rotation_groups(names, source_kind=source_kind)
     if acted is not None:
         groups = [g for g in groups if not set(g.columns) & set(acted)]
@@ -271,8 +273,8 @@ def decide(names: list[str], first: list[str], *, source_kind: str | None = None
     time = time_column
     # A message's header stamp is its time, before a bag's record time (SPEC §18).
     stamp = [i for i, _ in time_like if is_header_stamp(names[i])]
-    nanosec = next((n for s, n in split_pairs if s == time), None) if time is not None else None
-    if time is None and split_pairs:
+    nanosec = next((n for s, n in split_pairs if s == time), None) if time is not None and split_time else None
+    if time is None and split_pairs and split_time:
         time, nanosec = split_pairs[0]
     elif time is None and stamp:
         time = stamp[0]
