@@ -10,7 +10,8 @@ from dataclasses import replace
 from ..core import names as _names
 from .columns import (decimals_of as _decimals, find_time_column, group_seq, header_unit, is_integer as _integer,
                       kind_by_count, named_columns, partial_quaternions, preset_time_unit, resolve_columns)
-from .schema import Group, Schema, decide, position_groups, preferred
+from .positions import position_groups
+from .schema import Group, Schema, decide, preferred
 from .kinds import Conventions, count, vectors_left_alone
 from .lines import StreamError, is_number
 from .rowlayout import Layout
@@ -73,6 +74,7 @@ def _add_sub(layout: Layout, group: Group, conv: Conventions, wants_translation:
     layout.value_columns = layout.value_columns + cols
     moved = set(cols)
     sub = replace(layout, kind=group.kind, seq=seq, prefix=group.prefix, suffix=group.suffix, position=group.position,
+                  quat_names=group.quat_names if group.kind == "quat" else None,
                   degrees=header_unit(layout.header, group.kind, cols, conv), rotation_at=at, rotation_width=len(cols),
                   translation_at=None, translation_names=None, also=[], subs=[], warnings=[], written=None,
                   in_sequence_order=group.kind == "euler")
@@ -184,6 +186,7 @@ def _make_layout(
     degrees = None
     by_names = False
     chosen: Group | None = None
+    named_group: Group | None = None  # the group --columns names by its names
     schema: Schema | None = None
     also: list[Group] = []
     notes: list[str] = []
@@ -201,7 +204,7 @@ def _make_layout(
             named = named_columns(columns, picked, header, source_kind, conv)
             by_names = bool(named)
             if named:
-                kind, picked, seq = named
+                kind, picked, seq, named_group = named
             else:
                 kind = kind_by_count(len(picked), source_kind)
                 seq = conv.input_seq if kind == "euler" else None
@@ -215,7 +218,7 @@ def _make_layout(
                               "(a header naming x, y, z, or --columns)")
         picked, kind, seq = found or [0, 1, 2], None, None
     else:
-        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv) if header else None
+        schema = _schema(header, first, n, source_kind, time_column, time_unit, None, conv, role) if header else None
         groups = schema.groups if schema is not None else []
         if groups:
             chosen, also, notes = _choose(groups, group, header, role)
@@ -254,7 +257,7 @@ def _make_layout(
             picked, seq = rest, (conv.input_seq if kind == "euler" else None)
     if role != "points" and chosen is None:
         if header:
-            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv)
+            schema = _schema(header, first, n, source_kind, time_column, time_unit, picked, conv, role)
         else:  # no names: the roles of positions (the rotation by count, a time by --time-column)
             schema = decide([f"column{i + 1}" for i in range(n)], first, time_column=time_col[0] if time_col else None,
                             time_unit=time_unit, preset_unit=preset_time_unit(conv), acted=picked, acted_label="(by position)" if not columns else "--columns")
@@ -281,19 +284,23 @@ def _make_layout(
         also = [g for g in schema.groups if g is not chosen] if schema is not None else []
         in_groups = {c for g in also for c in g.columns}
         extras = [i for i in passthrough if i < len(first) and is_number(first[i]) and i not in in_groups
-                  and roles.get(i) != "counter"]
+                  and roles.get(i) not in ("counter", "time")]
         passthrough = [i for i in passthrough if i not in extras and i not in in_groups]
         keyframe_roles = {i: roles.get(i, "number") for i in extras}
         ticks = schema is not None and schema.time == time_col[0] and schema.time_unit != "s"
         # Integer stamps (ns since 1970) are exact as text, never as a float:
         # the time and its integer copies are read as text too (last of the
         # passthrough, not written there), and written back as integers.
-        exact = (time_col if ticks and _integer(first[time_col[0]]) else []) + \
+        # A split time (ROS 2's sec + nanosec) is read as text whole: both columns.
+        split = [schema.nanosec] if ticks and schema.nanosec is not None else []
+        exact = (time_col + split if ticks and _integer(first[time_col[0]]) else []) + \
             [i for i in extras if keyframe_roles[i] == "time copy" and _integer(first[i])]
-        passthrough = passthrough + exact
+        passthrough = [i for i in passthrough if i not in split] + exact
     layout = Layout(delimiter, n, header, kind, seq, value_columns + extras, bool(time_col), passthrough, degrees)
     layout.extras = extras
     layout.exact = exact
+    layout.nanosec = exact[1] if role == "keyframes" and schema is not None and schema.nanosec is not None and \
+        exact[1:2] == [schema.nanosec] else None
     layout.extra_roles = [keyframe_roles.get(i, "number") for i in extras]
     layout.extra_forms = [None if _integer(first[i]) else _decimals(first[i]) for i in extras]
     layout.in_sequence_order = kind == "euler" and by_names
@@ -302,16 +309,24 @@ def _make_layout(
     if chosen is not None:
         layout.prefix, layout.suffix = chosen.prefix, chosen.suffix
         layout.position = chosen.position
+    elif named_group is not None and named_group.prefix[-1:] in (".", "_", "/", " ", ""):
+        # As --group names them (a.Z1); a camel-case step (DesRoll) is no prefix of new names.
+        layout.prefix, layout.suffix = named_group.prefix, named_group.suffix
+    if (chosen or named_group) is not None and kind == "quat":
+        layout.quat_names = (chosen or named_group).quat_names
     layout.also = also
     return layout
 
 
-def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv) -> Schema:
+def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv, role) -> Schema:
     given = resolve_columns(time_column, header, n, "--time-column") if time_column is not None else None
     if given is not None and len(given) != 1:
         raise StreamError(f"--time-column takes one column, given {time_column!r}", usage=True)
     return decide(header, first, source_kind=source_kind, time_column=given[0] if given else None,
-                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv))
+                  time_unit=time_unit, acted=acted, preset_unit=preset_time_unit(conv),
+                  # Keyframes read a split stamp whole; the commands that match rows by
+                  # one time column's text take the record time, the split stamp a copy.
+                  split_time=role == "keyframes")
 
 
 def _describe(group: Group, names: list[str]) -> str:
