@@ -50,6 +50,8 @@ def align(files, against, match_time, match_key, against_columns, against_from, 
     from ..engine.streaming import rows_of
 
     reporter = Reporter(settings)
+    if (stream.group or "").lower() == "all":  # one fit of one trajectory
+        raise click.UsageError("align fits one set of rows: --group all names every group; give --group NAME")
     if against is not None:
         _against(files, against, match_time, against_columns, against_from, against_in_format, time_offset,
                  correct_scale, apply, targets, stream, settings, reporter, match_key)

@@ -148,6 +148,9 @@ def distance(rotations, against, match_time, match_key, against_columns, against
     elif literals and not wants_stream(literals, stream):
         raise click.UsageError("with --against FILE, the rows come from stdin or files, not rotation arguments")
     if against is not None and pairing.whole:
+        if (stream.group or "").lower() == "all":  # pairing and alignment follow one trajectory
+            raise click.UsageError("--group all measures each group against REF or FILE's same row; --match-time, "
+                                   "--match-key, --delta, --align and --pose-relation take one: give --group NAME")
         _evaluate_rows(settings, reporter, stream, targets, summary, against, pairing, reading)
     else:
         _distance_rows(settings, reporter, stream, targets, summary, reference, against, reading)
@@ -166,17 +169,32 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
     """Rows streamed: each against REF, or against the same row of FILE."""
     from ..engine.streaming import evaluated, open_sources, quats_of
 
+    from ..engine.streaming import group_name
+
     conv = settings.conv
     ref = Reference(against, settings, reporter, timed=False, time_column=None, reading=reading) if against else None
     own = [_angle_name(settings), *representation_names(targets, conv)]
-    all_angles, all_lines = [], []
+    all_angles, all_lines, columns = [], [], [own[0]]
 
     def step(layout, values):
-        q, notes = quats_of(layout, values, conv)
-        base = np.broadcast_to(reference, q.shape) if ref is None else values[:, -4:]
-        angles = _angles(base, q, settings)
-        rel, more = representation_blocks(turn_between(base, q), targets, conv)
-        return [Block("angle", [own[0]], angles[:, None]), *rel], notes + more
+        # --group all: each group against the same REF (or FILE's row), its own columns
+        # under its prefix where its rotation stood (SPEC §11).
+        blocks, notes = [], []
+        for k, group in enumerate([layout, *layout.subs]):
+            q, more = quats_of(group, values, conv)
+            base = np.broadcast_to(reference, q.shape) if ref is None else values[:, -4:]
+            rel, most = representation_blocks(turn_between(base, q), targets, conv)
+            for block in (part := [Block("angle", [own[0]], _angles(base, q, settings)[:, None]), *rel]):
+                block.group, block.anchor = group_name(group) if layout.subs else "", group.default_anchor if k else None
+            blocks += part
+            notes += more + most
+        return blocks, notes
+
+    def names_for(layout):
+        groups = [layout, *layout.subs]
+        columns[:] = [f"{g.prefix}{own[0]}{g.suffix}" for g in groups] if layout.subs else [own[0]]
+        return [(g.default_anchor if k else None, [f"{g.prefix}{n}{g.suffix}" for n in own] if layout.subs else own)
+                for k, g in enumerate(groups)]
 
     def pair(chunk):
         if ref is not None:
@@ -184,13 +202,15 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
             chunk.values = np.hstack((chunk.values, ref.take(len(chunk.lines))))
 
     accounting = None
-    with closing(open_sources(settings, reporter, stream, "rotation", lambda layout: own,
+    with closing(open_sources(settings, reporter, stream, "rotation", names_for,
                               writes_rows=not summary)) as sources:
         for reader, layout, writer, accounting in sources:
+            names_for(layout)
             for result in evaluated(reader, layout, accounting, step, settings, prepare=pair):
                 if summary:
                     if result.rows:
-                        all_angles.append(next(b for b in result.blocks if b.kind == "angle").values[:, 0])
+                        all_angles.append(np.column_stack([b.values[:, 0] for b in result.blocks
+                                                           if b.kind == "angle"]))
                         all_lines.append(result.lines)
                 elif result.rows:
                     writer.write(result.blocks)
@@ -200,9 +220,9 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         if extra:
             raise DataError(f"--against {ref.path} has {extra:,} more row{'s' if extra != 1 else ''} than the input")
     if summary:
-        angles = np.concatenate(all_angles) if all_angles else np.zeros(0)
+        angles = np.concatenate(all_angles) if all_angles else np.zeros((0, len(columns)))
         lines = np.concatenate(all_lines) if all_lines else np.zeros(0, dtype=np.int64)
-        emit(_summary_blocks(angles, lines, settings), replace(settings, header=True))
+        emit(_summary_blocks(angles, lines, settings, columns, "column"), replace(settings, header=True))
     if accounting is not None:
         accounting.finish()
 
@@ -392,8 +412,8 @@ def _write_pairs(writer, rows: Rows, found, errors, targets, conv, reporter, acc
         writer.write(out)
 
 
-def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: list[str] | None = None
-                   ) -> list[Block]:
+def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: list[str] | None = None,
+                    label: str = "relation") -> list[Block]:
     """n, mean, rms, median, p95, min, max and std of the errors (std as
     evo's: the population's), and the line of the max: one row, or with
     several relations one row a relation, ``relation`` first."""
@@ -405,11 +425,11 @@ def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: li
     if len(errors) == 0:  # no rows: no figures, and no NaN written
         text = [[name, "0"] + [""] * (len(names) - 1) + [""] for name in columns] if several else \
             [["0"] + [""] * (len(names) - 1) + [""]]
-        return [Block("text", (["relation"] if several else []) + [*names, "max_line"], text)]
+        return [Block("text", ([label] if several else []) + [*names, "max_line"], text)]
     worst = np.argmax(errors, axis=0)
     values = np.column_stack([np.full(errors.shape[1], float(len(errors))), np.mean(errors, axis=0),
                               np.sqrt(np.mean(errors ** 2, axis=0)), np.median(errors, axis=0),
                               np.percentile(errors, 95, axis=0), np.min(errors, axis=0),
                               errors[worst, np.arange(errors.shape[1])], np.std(errors, axis=0)])
     blocks = [Block("summary", names, values), Block("text", ["max_line"], [[str(int(lines[w]))] for w in worst])]
-    return [Block("text", ["relation"], [[c] for c in columns]), *blocks] if several else blocks
+    return [Block("text", [label], [[c] for c in columns]), *blocks] if several else blocks

@@ -36,6 +36,8 @@ def mean(rotations, weights, targets, stream, settings):
         stream.extra_column = weights
         stream.wants_translation = True
         groups = _read_rows(settings, reporter, stream, weights is not None)
+        if stream.explain:  # the roles said, no row read: nothing to average
+            return
         settings.header = settings.header or not stream.no_header  # rows in: the summary row is named
     else:
         if weights:
@@ -63,8 +65,9 @@ def mean(rotations, weights, targets, stream, settings):
         own, notes = representation_blocks(centre[None], targets, settings.conv)
         for note in notes:
             reporter.note(f"the mean of {group.name or 'the first group'}", note)
-        blocks += [replace(b, names=[f"{group.prefix}{n}{group.suffix}" for n in b.names])
-                   for b in [*leading, *own, stats]]
+        # A position keeps the names it was read under, which carry the prefix already (b_tx).
+        blocks += [*leading, *(replace(b, names=[f"{group.prefix}{n}{group.suffix}" for n in b.names])
+                               for b in [*own, stats])]
     emit(blocks, settings, lambda row: "the mean")
 
 

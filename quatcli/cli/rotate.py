@@ -127,6 +127,9 @@ def _rotate_each_row(settings, reporter, stream, inverse: bool, rotation_only: b
     rotation and position columns pass through unchanged)."""
     from ..engine.streaming import quats_of, run_rows, translation_of
 
+    if (stream.group or "").lower() == "all":  # one point a row: which group's turn it takes is the user's to say
+        raise click.UsageError("rotate turns each row's point x,y,z by one rotation: --group all names every "
+                               "group; give --group NAME")
     read_in = reading(settings.conv)
 
     def step(layout, values):
