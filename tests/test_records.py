@@ -246,16 +246,33 @@ def test_explain_states_each_columns_role_and_stops():
 
 # --- 6. Euler columns by their axis letters -------------------------------------------
 
-def test_bvh_channels_are_read_by_their_letters_and_in_seq_reorders_them():
+def test_bvh_channels_are_read_by_their_letters_in_their_order():
     text, angles, _ = bvh_channels(n=4)
     out = ok("convert", "--group", "LeftArm", "--to", "quat", "--precision", "exact", input=text).stdout
     want = Rotation.from_euler("ZXY", angles["LeftArm"], degrees=True).as_quat(scalar_first=True)
     assert_same_rotation(named(out, "LeftArm.qw,LeftArm.qx,LeftArm.qy,LeftArm.qz"), want, atol=1e-12)
-    # --in-seq names another order of the same axes: each column still holds its own axis's angle.
-    other = ok("convert", "--group", "LeftArm", "--in-seq", "YXZ", "--precision", "exact", input=text).stdout
-    yxz = angles["LeftArm"][:, [2, 1, 0]]
-    assert_same_rotation(named(other, "LeftArm.qw,LeftArm.qx,LeftArm.qy,LeftArm.qz"),
-                         Rotation.from_euler("YXZ", yxz, degrees=True).as_quat(scalar_first=True), atol=1e-12)
+    # --in-seq that agrees with the channels' order is no contradiction.
+    same = ok("convert", "--group", "LeftArm", "--in-seq", "ZXY", "--precision", "exact", input=text).stdout
+    assert same == out
+
+
+@pytest.mark.parametrize("seq", ["ZYX", "YXZ", "zxy", "XYZ"])
+def test_in_seq_that_contradicts_bvh_channel_order_is_bad_usage_naming_both(seq):
+    # BVH defines a joint's rotation order as its CHANNELS order (SPEC §11, issue 30 item 8).
+    for header in ("Hips.Zrotation,Hips.Xrotation,Hips.Yrotation", "Zrotation,Xrotation,Yrotation"):
+        result = run("convert", "--in-seq", seq, input=header + "\n10,20,30\n")
+        assert result.exit_code == 2, result.output
+        assert "ZXY" in result.stderr and f"--in-seq says {seq}" in result.stderr
+        assert header.split(",")[0] in result.stderr and "Traceback" not in result.output
+
+
+def test_in_seq_reorders_columns_named_by_axis_letter():
+    # x,y,z names say which angle is which, not the order (Unity's eulerAngles under --in-seq ZXY).
+    angles = np.array([[10.0, 20, 30], [-40, 5, 170]])
+    text = "eulerAngles.x,eulerAngles.y,eulerAngles.z\n" + "".join(",".join(map(r, a)) + "\n" for a in angles)
+    out = ok("convert", "--in-seq", "ZXY", "--precision", "exact", input=text).stdout
+    want = Rotation.from_euler("ZXY", angles[:, [2, 0, 1]], degrees=True).as_quat(scalar_first=True)
+    assert_same_rotation(named(out, "eulerAngles.qw,eulerAngles.qx,eulerAngles.qy,eulerAngles.qz"), want, atol=1e-12)
 
 
 def test_numbered_names_that_contradict_in_seq_are_bad_usage():

@@ -136,7 +136,11 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
             if path is None and runtime.STDIN_CLOSED:
                 raise DataError("standard input is closed (<&-): give the rows in a file, or rotations as arguments")
             with (open(path, "rb") if path is not None else nullcontext(sys.stdin.buffer)) as stream:
-                if path is None and not options.line_buffered and sys.stdin.isatty():
+                if options.explain and not options.line_buffered:
+                    # --explain reads only the head it needs: a line at a time, so a live pipe's
+                    # header and first row are enough (a block read waits for 4 KB or the end).
+                    options = replace(options, line_buffered=True)
+                elif path is None and not options.line_buffered and sys.stdin.isatty():
                     # Rows typed at a terminal: read a line at a time, so one Ctrl-D ends them
                     # (a block read would wait for a second) and each result shows as typed.
                     options = replace(options, line_buffered=True)

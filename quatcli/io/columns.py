@@ -4,12 +4,17 @@ line (``--columns``, ``--time-column``)."""
 
 from __future__ import annotations
 
+import re
+
 from ..core import names as _names
 from .kinds import Conventions, kind_for_count
 from .lines import StreamError
 from .schema import Group, preferred, rotation_groups
 from .schema import _splits as name_splits
 
+
+#: A BVH channel's name (``Hips.Zrotation``): its place in the file is its place in the sequence.
+_BVH_CHANNEL = re.compile(r"(?:^|[^a-z])[xyz]rotation\s*(?:[\[(].*)?$", re.IGNORECASE)
 
 #: Which columns of each kind hold angles, whose unit a header may name.
 _ANGLE_COLUMNS = {"euler": (0, 1, 2), "axis-angle": (3,), "rotvec": (0, 1, 2)}
@@ -52,6 +57,11 @@ def group_seq(group: Group, names: list[str], conv: Conventions) -> tuple[list[i
                               f"({', '.join(names[c] for c in cols)}) but --in-seq says {wanted}: drop --in-seq, "
                               "or fix the header", usage=True)
         return cols, wanted
+    if conv.in_seq and all(_BVH_CHANNEL.search(names[c]) for c in cols):
+        # BVH defines a joint's rotation order as its channels' order: --in-seq cannot say another (SPEC §11).
+        raise StreamError(f"the BVH channels {', '.join(names[c] for c in cols)} are the Euler sequence "
+                          f"{group.seq} by their order, but --in-seq says {wanted}: drop --in-seq, or reorder "
+                          "the columns", usage=True)
     if len(set(wanted.upper())) != 3:
         raise StreamError(f"the columns {', '.join(names[c] for c in cols)} name their axes, so they take a "
                           f"sequence of three different axes; --in-seq {wanted} repeats one", usage=True)
