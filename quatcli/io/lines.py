@@ -71,15 +71,19 @@ def detect_delimiter(line: str) -> str | None:
     return None
 
 
-def check_line_ends(line: str) -> None:
+def check_line_ends(line: str, where: str = "the first line") -> None:
     """A carriage return inside the first line (outside quotes): the file's
     lines end in CR alone (classic Mac OS, some exporters), which reads as
     one long line. Said so, not as a row of a strange width."""
     inner = line.rstrip("\r")
     if "\r" in inner:
-        raise StreamError(f"the first line holds {inner.count(chr(13))} carriage returns (CR) and no line feed after "
-                          "them: lines that end in CR alone are not read; convert them first "
-                          "(tr '\\r' '\\n' < FILE)")
+        k = inner.count("\r")
+        raise StreamError(f"{where} holds {k} carriage return{'s' if k != 1 else ''} (CR) and no line feed after "
+                          f"{'them' if k != 1 else 'it'}: {LONE_CR}")
+
+
+#: What lone-CR line ends are, and the command that converts them.
+LONE_CR = "lines that end in CR alone are not read; convert them first (tr '\\r' '\\n' < FILE)"
 
 
 def split(line: str, delimiter: str | None, *, strip: bool = True) -> list[str]:

@@ -4,6 +4,7 @@ strategies it looks up in :mod:`quatcli.io.formats`."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 
 import numpy as np
@@ -11,7 +12,8 @@ import numpy as np
 from ..core import names as _names
 from . import formats
 from .formats.colmap_bin import refuse_binary
-from .lines import BYTES_KEPT, comment_header, detect_delimiter, is_header, is_number, split
+from .lines import (BYTES_KEPT, StreamError, check_line_ends, comment_header, detect_delimiter, is_header, is_number,
+                    split)
 from .memory import keep_freed_memory
 from .rows import CHUNK_ROWS, Peeked, RawRows, first_row
 from .trajectory import READ_AS
@@ -34,9 +36,11 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
     peeked = Peeked(stream, head)
     if in_format in ("tum", "kitti", "euroc"):
         # TUM by position whatever its header; KITTI rows of 12 numbers; EuRoC by its own header, else its names.
-        return RowReader(peeked, line_buffered=line_buffered, delimiter=None if in_format != "euroc" else delimiter,
+        # TUM and KITTI are white-space separated unless --delimiter says otherwise.
+        return RowReader(peeked, line_buffered=line_buffered,
+                         delimiter=None if in_format != "euroc" and delimiter is False else delimiter,
                          no_header=no_header or in_format in ("tum", "kitti"), names=READ_AS.get(in_format),
-                         names_win=in_format == "tum")
+                         names_win=in_format == "tum", fields=FIXED_FIELDS.get(in_format))
     fmt = formats.by_name(in_format) if in_format not in (None, "csv") else \
         None if in_format == "csv" else formats.detect(head)
     binary = formats.by_name("colmap-bin")
@@ -49,6 +53,11 @@ def open_reader(stream, *, line_buffered: bool = False, no_header: bool = False,
     elif fmt is not None:
         return fmt.open(peeked, line_buffered=line_buffered, scalar_last=scalar_last, records=records)
     return RowReader(peeked, line_buffered=line_buffered, no_header=no_header, delimiter=delimiter)
+
+
+#: The rows of --in-format tum and kitti: (name, fields, what they are).
+FIXED_FIELDS = {"tum": ("tum", 8, "timestamp tx ty tz qx qy qz qw"),
+                "kitti": ("kitti", 12, "the 3×4 pose [R|t] row-major: r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz")}
 
 
 class RowReader:
@@ -67,8 +76,10 @@ class RowReader:
 
     def __init__(self, stream, *, chunk_rows: int = CHUNK_ROWS, line_buffered: bool = False,
                  no_header: bool = False, delimiter: str | None | bool = False, names: list[str] | None = None,
-                 names_win: bool = False):
+                 names_win: bool = False, fields: tuple[str, int, str] | None = None):
         self.stream = stream
+        #: --in-format tum|kitti: (format, the fields a row has, what they are), checked on the first row.
+        self.fields = fields
         #: --in-format's names for the columns: used where the file names
         #: none, or (``names_win``, TUM) whatever it names.
         self.names, self.names_win = names, names_win
@@ -150,7 +161,25 @@ class RowReader:
         return comment, data, b""
 
     def _delimiter_of(self, line: str) -> str | None:
-        return detect_delimiter(line) if self.given_delimiter is False else self.given_delimiter
+        if self.given_delimiter is False:
+            return detect_delimiter(line)  # which says lone-CR line ends, as below
+        check_line_ends(re.sub(r'"[^"]*"', "", line))
+        return self.given_delimiter
+
+    def _check_fields(self, number: int, line: str, fields: list[str]) -> None:
+        """--in-format tum|kitti: the first row has the format's fields, or
+        the error says what they are and what the row holds (no advice
+        about a header the file does not have)."""
+        if self.fields is None or len(fields) == self.fields[1]:
+            return
+        name, count, what = self.fields
+        apart = "separated by spaces or tabs" if self.delimiter is None else f"separated by {self.delimiter!r}"
+        hint = ""
+        if self.delimiter is None and len(fields) == 1 and ("," in line or ";" in line):
+            mark = "," if "," in line else ";"
+            hint = f"; its fields are separated by {mark!r}: --delimiter '{mark}' reads them"
+        raise StreamError(f"line {number}: --in-format {name} reads rows of {count} fields {apart} ({what}), "
+                          f"found {len(fields)} ({line.strip()[:80]!r}){hint}")
 
     def _decided(self, data: list[tuple[int, str]]) -> bool:
         if self.no_header or len(data) >= 2:
@@ -168,7 +197,10 @@ class RowReader:
         if not data:
             return None
         self.delimiter = self._delimiter_of(data[0][1])
+        for number, line in data[1:]:
+            check_line_ends(re.sub(r'"[^"]*"', "", line), f"line {number}")
         fields = split(data[0][1], self.delimiter)
+        self._check_fields(data[0][0], data[0][1], fields)
         following = split(data[1][1], self.delimiter) if len(data) > 1 else None
         if not self.no_header and is_header(fields, following):
             self.header = fields
@@ -195,6 +227,7 @@ class RowReader:
         for raw in self._carry_then_stream():
             found = first_row(raw)
             if found is not None:
+                check_line_ends(re.sub(r'"[^"]*"', "", found[1]), f"line {found[0]}")  # after a header that ends in LF
                 self._carry.insert(0, raw)
                 self.first_line = found[0]
                 return split(found[1], self.delimiter)

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.quaternion import FloatArray
-from .lines import BYTES_KEPT, UnclosedQuote, is_data_line, is_number, sheet_hint, split_rows
+from .lines import BYTES_KEPT, LONE_CR, UnclosedQuote, is_data_line, is_number, sheet_hint, split_rows
 from .literal import to_number
 
 #: A row that starts with this is no row: the rest is the reason, found by
@@ -126,7 +126,7 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout, *, markers: bo
                 text.append([""] * len(layout.passthrough))
             continue
         if len(fields) != layout.n_fields:
-            errors[r] = f"expected {layout.n_fields} fields, found {len(fields)} ({_excerpt(row)!r})"
+            errors[r] = f"expected {layout.n_fields} fields, found {len(fields)} ({_excerpt(row)!r}){_cr_hint(row)}"
             if text is not None:
                 text.append([""] * len(layout.passthrough))
             continue
@@ -134,7 +134,8 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout, *, markers: bo
             values[r] = [to_number(fields[c].strip()) for c in layout.value_columns]
         except ValueError:
             bad = next(fields[c].strip() for c in layout.value_columns if not is_number(fields[c].strip()))
-            errors[r] = f"expected a number, found {_excerpt(bad)!r} ({_excerpt(row)!r}){sheet_hint([bad], None)}"
+            errors[r] = f"expected a number, found {_excerpt(bad)!r} ({_excerpt(row)!r}){sheet_hint([bad], None)}" \
+                        f"{_cr_hint(row)}"
         if text is not None:
             text.append([fields[c] for c in layout.passthrough])
     return Chunk(np.array(lines), values, errors, text)
@@ -142,6 +143,11 @@ def parse_rows(rows: list[str], lines: list[int], layout: Layout, *, markers: bo
 
 def _excerpt(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit] + "…"
+
+
+def _cr_hint(row: str) -> str:
+    """Said of a row with a carriage return inside: its lines end in CR alone."""
+    return f": the line holds a carriage return (CR) with no line feed; {LONE_CR}" if "\r" in row.rstrip("\r") else ""
 
 
 def first_row(raw: RawRows) -> tuple[int, str] | None:
