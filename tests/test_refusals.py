@@ -2,6 +2,7 @@
 values do not make a reading sure, quatcli stops and says how to say it."""
 
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
 from tests.cli_helpers import named, run
@@ -56,3 +57,69 @@ def test_integer_stamps_are_read_by_their_size_only_as_unix_times_of_2000_to_210
     assert boot_ns.exit_code == 2 and "--time-unit" in boot_ns.output and "1986" in boot_ns.output
     told = run("convert", "--time-unit", "ns", "--explain", input=rows(500_000_000_000_000, 1_000_000))
     assert told.exit_code == 0 and "in ns (--time-unit)" in told.output
+
+
+def _echo_csv(*fields) -> str:
+    """A row as ``ros2 topic echo --csv`` writes it: rosidl_runtime_py's
+    message_to_csv, each field flattened in .msg order by str(), no header."""
+    return ",".join(str(f) for f in fields)
+
+
+ROS_POSES = Rotation.random(3, random_state=30)
+ROS_POSITIONS = np.array([[1.0, 2.0, 3.0], [-0.5, 0.25, 9.0], [0.0, 0.0, 0.0]])
+
+
+@pytest.mark.parametrize("message,frames", [("geometry_msgs/PoseStamped", ["map"]),
+                                            ("geometry_msgs/TransformStamped", ["odom", "base_link"]),
+                                            ("geometry_msgs/PoseStamped, empty frame_id", [""])])
+def test_headerless_ros2_echo_rows_are_refused_with_the_columns_to_give(message, frames):
+    # header.stamp.sec, header.stamp.nanosec, header.frame_id[, child_frame_id], position, orientation x,y,z,w
+    rows = "".join(_echo_csv(1700000000 + k, 500000000, *frames, *map(float, p), *map(float, q)) + "\n"
+                   for k, (p, q) in enumerate(zip(ROS_POSITIONS, ROS_POSES.as_quat())))
+    result = run("convert", input=rows)
+    assert result.exit_code == 1 and "reflection" not in result.output and "Traceback" not in result.output
+    assert "ros2 topic echo --csv" in result.stderr and result.stdout == ""
+    hint = result.stderr.split("say it: ")[1].split()
+    said = run("convert", *hint, "--to", "euler", "--inverse", "--precision", "exact", input=rows)
+    assert said.exit_code == 0, said.output
+    out = np.array([line.split(",") for line in said.stdout.splitlines()])
+    # stamps and frames pass through; the pose is inverted as (Rᵀ, −Rᵀt): numpy against scipy
+    assert list(out[:, 0]) == ["1700000000", "1700000001", "1700000002"]
+    at = 2 + len(frames)
+    np.testing.assert_allclose(out[:, at:at + 3].astype(float),
+                               -np.einsum("nji,nj->ni", ROS_POSES.as_matrix(), ROS_POSITIONS), atol=1e-12)
+    assert_same_rotation(Rotation.from_euler("ZYX", out[:, at + 3:at + 6].astype(float), degrees=True)
+                         .as_quat(scalar_first=True), ROS_POSES.inv().as_quat(scalar_first=True), atol=1e-9)
+
+
+def test_headerless_ros2_quaternion_stamped_rows_name_their_four_columns():
+    q = ROS_POSES.as_quat()[0]
+    result = run("convert", input=_echo_csv(12, 5, "imu_link", *map(float, q)) + "\n")
+    assert result.exit_code == 1 and "--columns 4,5,6,7 --scalar-last" in result.stderr
+
+
+@pytest.mark.parametrize("args", [("convert", "--explain"), ("euler", "--explain"), ("mean", "--explain"),
+                                  ("distance", "--explain", "identity")])
+def test_explain_on_a_live_pipe_reads_the_head_and_returns(args):
+    # SPEC §18: the header and first row are on the pipe, whose writer is still alive (a sensor, a
+    # `(printf …; sleep 30) |`): the roles are said without waiting for the end of the stream.
+    import subprocess
+    import sys
+
+    child = subprocess.Popen([sys.executable, "-m", "quatcli", *args], stdin=subprocess.PIPE,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        child.stdin.write(b"w,x,y,z\n1,0,0,0\n")
+        child.stdin.flush()
+        # Generous for a loaded machine; a reader that waits for EOF never returns while stdin is open.
+        code = child.wait(timeout=20)
+        said = child.stderr.read().decode()
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+        child.stdin.close()
+        child.stdout.close()
+        child.stderr.close()
+    assert code == 0, said
+    assert "w  rotation" in said and "acts on: w, x, y, z (quat)" in said

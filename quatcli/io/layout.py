@@ -247,6 +247,8 @@ def _make_layout(
             if not rest:
                 raise StreamError(f"the first row holds no numbers ({', '.join(first)}): expected a rotation "
                                   "(a header line with known names is read as one; --no-header says there is none)")
+            if header is None and source_kind is None and role == "rotation":
+                _refuse_ros_echo(first, rest)
             kind = kind_by_count(len(rest), source_kind)
             if len(rest) not in count(kind):
                 raise StreamError(f"{kind} needs {' or '.join(map(str, count(kind)))} numbers a row, "
@@ -304,6 +306,29 @@ def _make_layout(
         layout.position = chosen.position
     layout.also = also
     return layout
+
+
+def _refuse_ros_echo(first: list[str], numbers: list[int]) -> None:
+    """A headerless row that starts as ``ros2 topic echo --csv`` writes a
+    stamped message (its header's stamp sec and nanosec, then frame_id, then
+    the fields in order, no names) is refused, not read by count: the
+    stamps would be taken into the rotation (SPEC §18)."""
+    if len(first) < 4 or numbers[:2] != [0, 1] or is_number(first[2]) or \
+            not (_integer(first[0]) and _integer(first[1]) and 0 <= float(first[1]) < 1e9):
+        return
+    texts = [i for i, f in enumerate(first) if not is_number(f)]
+    tail = len(first) - 1 - texts[-1]  # the numbers after the last text field (child_frame_id's, if any)
+    at = texts[-1] + 2
+    if tail == 7:  # geometry_msgs/Pose (PoseStamped, TransformStamped): position, then quaternion x,y,z,w
+        said = f"--columns {','.join(map(str, range(at + 3, at + 7)))} --scalar-last --position-columns " \
+               f"{','.join(map(str, range(at, at + 3)))}"
+    elif tail == 4:  # geometry_msgs/QuaternionStamped
+        said = f"--columns {','.join(map(str, range(at, at + 4)))} --scalar-last"
+    else:
+        said = "--columns naming the quaternion's x,y,z,w, with --scalar-last"
+    raise StreamError(f"a headerless row that starts as ros2 topic echo --csv writes a stamped message (sec "
+                      f"{first[0]}, nanosec {first[1]}, frame_id {first[2]!r}, then its fields in order, no names): "
+                      f"which columns hold the rotation is not sure; say it: {said}")
 
 
 def _schema(header, first, n, source_kind, time_column, time_unit, acted, conv) -> Schema:
