@@ -75,3 +75,40 @@ def test_a_transposed_4x4_gets_an_error_naming_matrix_order():
     # The other way round too: a row-major matrix under a column-major preset.
     result = run("convert", "--convention", "gltf", "--to", "quat", input=rows(m.reshape(1, -1)))
     assert result.exit_code == 1 and "--matrix-order row" in result.output
+
+
+def literal(values) -> str:
+    return "m:" + ",".join(repr(float(v)) for v in values)
+
+
+@pytest.mark.parametrize("flags", [["--convention", "gltf"], ["--convention", "threejs"], ["--convention", "webxr"],
+                                   ["--matrix-order", "column"]])
+def test_a_column_major_16_number_argument_is_a_pose_as_its_tool_wrote_it(flags):
+    # Arguments as rows: glTF's node.matrix pasted on the command line (SPEC §18).
+    r = Rotation.from_euler("zyx", [[35.0, -20, 110]], degrees=True)
+    t = np.array([[0.5, -2.0, 7.25]])
+    m = homogeneous(r, t)
+    arg = literal(column_major(m)[0])
+    pose = ok("convert", *flags, "--to", "pose", arg)
+    np.testing.assert_allclose(numbers(pose.stdout)[0], column_major(m)[0], atol=1e-12)  # written back column-major
+    # rotate: p ↦ R·p + t by numpy's 4×4 algebra
+    p = np.array([1.0, 2.0, -3.0])
+    moved = ok("rotate", *flags, arg, "1,2,-3")
+    np.testing.assert_allclose(numbers(moved.stdout)[0], (m[0] @ np.append(p, 1.0))[:3], atol=1e-12)
+    # compose A B applies A first, then B (world axes): B·A, written as the 4×4 column-major
+    b = homogeneous(Rotation.from_euler("x", [[90.0]], degrees=True), [[1.0, 0, 0]])
+    both = ok("compose", *flags, "--to", "pose", arg, literal(column_major(b)[0]))
+    np.testing.assert_allclose(numbers(both.stdout)[0], column_major(b @ m)[0], atol=1e-12)
+
+
+def test_a_transposed_16_number_argument_gets_the_looks_transposed_error():
+    m = homogeneous(Rotation.from_euler("xyz", [[10, 20, 30]], degrees=True), [[-2.0, 2.0, 2.0]])
+    result = run("convert", literal(column_major(m)[0]))
+    assert result.exit_code == 1 and "argument 1" in result.output
+    assert "-2,2,2,1" in result.output and "transposed" in result.output and "--matrix-order column" in result.output
+    result = run("rotate", "--convention", "threejs", literal(m.reshape(-1)), "1,0,0")
+    assert result.exit_code == 1 and "transposed" in result.output and "--matrix-order row" in result.output
+    assert "Traceback" not in result.output
+    # --matrix-order row under the preset reads the row-major numbers right (and writes [R|t] by rows).
+    fixed = ok("convert", "--convention", "gltf", "--matrix-order", "row", "--to", "pose", literal(m.reshape(-1)))
+    np.testing.assert_allclose(numbers(fixed.stdout)[0], m[0, :3].reshape(-1), atol=1e-12)

@@ -170,11 +170,15 @@ def _pose_matrices(values: FloatArray, conv: kinds.Conventions, similarity: bool
     """Rows of 12 ([R|t]) or 16 (4×4) numbers: the rotation, translation and
     scale of each, x ↦ s·R·x + t; the 3×3 block must be s·R with s > 0."""
     if values.shape[1] == 16:
+        written = values
+        if conv.inp.column_major:  # glTF's node.matrix, three.js's elements, WebXR's (SPEC §18)
+            values = kinds.row_major(values)
         last = values[:, 12:]
         ok = np.all(last == (0.0, 0.0, 0.0, 1.0), axis=1)
         if not ok.all():
             raise InvalidRotationError.where(~ok, lambda i: "a 4×4 pose needs the last row 0,0,0,1, found "
-                                                             + ",".join(f"{v:g}" for v in last[i]))
+                                             + ",".join(f"{v:g}" for v in last[i])
+                                             + kinds._transposed_hint(written, i, conv.inp))
         values = values[:, :12]
     _finite(values, "a pose matrix")
     blocks = values[:, list(kinds.POSE_ROTATION)].reshape(-1, 3, 3)
