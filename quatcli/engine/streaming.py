@@ -21,7 +21,7 @@ from ..io.layout import Layout, make_layout
 from ..io.columns import resolve_columns
 from ..io.lines import StreamError, delimiter_option, is_number, sheet_hint
 from ..io.reader import RowReader, open_reader
-from ..io.rows import Chunk
+from ..io.rows import Chunk, Prompt
 from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS, Writer
 from .accounting import RowAccounting
@@ -136,15 +136,14 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
             if path is None and runtime.STDIN_CLOSED:
                 raise DataError("standard input is closed (<&-): give the rows in a file, or rotations as arguments")
             with (open(path, "rb") if path is not None else nullcontext(sys.stdin.buffer)) as stream:
-                if options.explain and not options.line_buffered:
-                    # --explain reads only the head it needs: a line at a time, so a live pipe's
-                    # header and first row are enough (a block read waits for 4 KB or the end).
-                    options = replace(options, line_buffered=True)
-                elif path is None and not options.line_buffered and sys.stdin.isatty():
+                if path is None and not options.line_buffered and sys.stdin.isatty():
                     # Rows typed at a terminal: read a line at a time, so one Ctrl-D ends them
                     # (a block read would wait for a second) and each result shows as typed.
                     options = replace(options, line_buffered=True)
-                reader, layout = open_stream(settings, options, role, stream, accounting.where)
+                # --explain reads only the head it needs: a live pipe's header and first row are
+                # enough (a block read waits for a whole block or the end).
+                reader, layout = open_stream(settings, options, role, Prompt(stream) if options.explain else stream,
+                                             accounting.where)
                 if layout is None:
                     if reader.header is not None and header_only is None and writer is None:
                         header_only = reader, header_only_names(reader, settings, options, role, names_for)

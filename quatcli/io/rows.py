@@ -195,6 +195,30 @@ def _raw_rows(block: list[tuple[int, str]]) -> RawRows:
     return RawRows(int(lines[0]), rows=rows, lines=lines, markers=True)
 
 
+class Prompt:
+    """A binary stream whose ``read(n)`` returns once it holds whole lines
+    (or ``n`` bytes, or the end), not when ``n`` bytes have come: a live
+    pipe's head is enough for what needs only the head (--explain)."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self._read1 = getattr(stream, "read1", stream.read)
+
+    def read(self, n: int = -1) -> bytes:
+        if n is None or n < 0:
+            return self.stream.read()
+        data = b""
+        while len(data) < n:
+            more = self._read1(n - len(data))
+            data += more
+            if not more or data.endswith(b"\n"):
+                break
+        return data
+
+    def readline(self) -> bytes:
+        return self.stream.readline()
+
+
 class Peeked:
     """A binary stream whose first bytes were read to choose a reader:
     they are handed out again first."""
