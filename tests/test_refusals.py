@@ -98,9 +98,21 @@ def test_headerless_ros2_quaternion_stamped_rows_name_their_four_columns():
     assert result.exit_code == 1 and "--columns 4,5,6,7 --scalar-last" in result.stderr
 
 
-@pytest.mark.parametrize("args", [("convert", "--explain"), ("euler", "--explain"), ("mean", "--explain"),
-                                  ("distance", "--explain", "identity")])
-def test_explain_on_a_live_pipe_reads_the_head_and_returns(args):
+COLMAP_HEAD = (b"# Image list with two lines of data per image:\n"
+               b"#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
+               b"#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
+               b"1 0.8 0.6 0 0 1 2 3 1 a.jpg\n\n")
+
+
+@pytest.mark.parametrize("args,head,said", [
+    (("convert", "--explain"), b"w,x,y,z\n1,0,0,0\n", "acts on: w, x, y, z (quat)"),
+    (("euler", "--explain"), b"w,x,y,z\n1,0,0,0\n", "acts on: w, x, y, z (quat)"),
+    (("mean", "--explain"), b"w,x,y,z\n1,0,0,0\n", "acts on: w, x, y, z (quat)"),
+    (("distance", "--explain", "identity"), b"w,x,y,z\n1,0,0,0\n", "acts on: w, x, y, z (quat)"),
+    # a format found by several head lines (COLMAP's comment header) is still found
+    (("convert", "--explain"), COLMAP_HEAD, "acts on: QW, QX, QY, QZ (quat)"),
+])
+def test_explain_on_a_live_pipe_reads_the_head_and_returns(args, head, said):
     # SPEC §18: the header and first row are on the pipe, whose writer is still alive (a sensor, a
     # `(printf …; sleep 30) |`): the roles are said without waiting for the end of the stream.
     import subprocess
@@ -109,11 +121,11 @@ def test_explain_on_a_live_pipe_reads_the_head_and_returns(args):
     child = subprocess.Popen([sys.executable, "-m", "quatcli", *args], stdin=subprocess.PIPE,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
-        child.stdin.write(b"w,x,y,z\n1,0,0,0\n")
+        child.stdin.write(head)
         child.stdin.flush()
         # Generous for a loaded machine; a reader that waits for EOF never returns while stdin is open.
         code = child.wait(timeout=20)
-        said = child.stderr.read().decode()
+        told = child.stderr.read().decode()
     finally:
         if child.poll() is None:
             child.kill()
@@ -121,5 +133,5 @@ def test_explain_on_a_live_pipe_reads_the_head_and_returns(args):
         child.stdin.close()
         child.stdout.close()
         child.stderr.close()
-    assert code == 0, said
-    assert "w  rotation" in said and "acts on: w, x, y, z (quat)" in said
+    assert code == 0, told
+    assert said in told and "rotation" in told
