@@ -30,11 +30,14 @@ def test_crlf_is_still_read():
 
 
 @pytest.mark.parametrize("row", ['"open,1,0,0,0', '" a "b,1,0,0,0'])
-def test_a_quoted_field_running_past_its_line_is_named(row):
-    text = f"label,qw,qx,qy,qz\ntip,1,0,0,0\n{row}\nend,1,0,0,0\n"
-    result = process("convert", "--on-error", "skip", input=text)
+@pytest.mark.parametrize("delimiter", [None, ",", ";"])
+def test_a_quoted_field_running_past_its_line_is_named(row, delimiter):
+    mark = delimiter or ","
+    text = f"label,qw,qx,qy,qz\ntip,1,0,0,0\n{row}\nend,1,0,0,0\n".replace(",", mark)
+    given = ["--delimiter", delimiter] if delimiter else []
+    result = process("convert", *given, "--on-error", "skip", input=text)
     assert result.returncode == 0
-    assert result.stdout == b"label,qw,qx,qy,qz\ntip,1,0,0,0\nend,1,0,0,0\n"
+    assert result.stdout == "label,qw,qx,qy,qz\ntip,1,0,0,0\nend,1,0,0,0\n".replace(",", mark).encode()
     assert b"line 3: a double quote opens a field and does not close" in result.stderr
 
 
