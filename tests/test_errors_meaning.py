@@ -61,7 +61,7 @@ def test_lone_cr_after_a_header_that_ends_in_lf_is_named_with_its_line():
     result = run("convert", input="w,x,y,z\n1,0,0,0\r0,1,0,0\r")
     assert result.exit_code == 1 and "line 2" in result.stderr and "carriage return" in result.stderr
     later = run("convert", input="w,x,y,z\n1,0,0,0\n0,1,0,0\r0,0,1,0\r")
-    assert later.exit_code == 1 and later.stdout == "qw,qx,qy,qz\n1,0,0,0\n"
+    assert later.exit_code == 1 and later.stdout == "w,x,y,z\n1,0,0,0\n"  # a header keeps its own names (SPEC §18)
     assert "line 3" in later.stderr and "carriage return" in later.stderr
 
 
