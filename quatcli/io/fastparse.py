@@ -21,7 +21,14 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
     in place, row by row (skipping comments, naming each bad row) otherwise."""
     if raw.rows is None and _fast_layout(layout):
         n = raw.count
-        parsed = _parse_blob(raw.blob, layout, n)
+        parsed = None
+        if layout.delimiter is not None:
+            from . import arrowparse  # small, and it imports pyarrow only for a big block
+
+            if arrowparse.wanted(len(raw.blob)):
+                parsed = arrowparse.parse_blob(raw.blob, layout, n)
+        if parsed is None:
+            parsed = _parse_blob(raw.blob, layout, n)
         if parsed is not None:
             return Chunk(np.arange(raw.start, raw.start + n), parsed[0], {}, parsed[1])
     raw.split()
@@ -120,13 +127,6 @@ def _unquoted(codes: NDArray[np.uint8], quotes: NDArray[np.bool_], starts: np.nd
     return True
 
 
-def _slots(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
-    width = int(np.max(ends - starts, initial=0))
-    index = starts[:, None] + np.arange(width)
-    cells = codes[np.minimum(index, len(codes) - 1)]
-    return np.where(index < ends[:, None], cells, 0).astype(np.uint8)
-
-
 def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
     """All rows of a blob at once: the value columns as floats, and the
     passthrough columns as :class:`TextSlots`, their bytes as they are
@@ -156,7 +156,7 @@ def _parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSl
         return None
     if not layout.passthrough:
         return values, None
-    return values, TextSlots([_slots(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])
+    return values, TextSlots([TextSlots.cells(codes, starts[:, c], ends[:, c]) for c in layout.passthrough])
 
 
 def _values(blob: bytes, codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray,

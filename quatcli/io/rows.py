@@ -85,6 +85,15 @@ class TextSlots:
     def __iter__(self):
         return (self[i] for i in range(len(self)))
 
+    @staticmethod
+    def cells(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
+        """One column's slots: the bytes codes[starts[i]:ends[i]] of each
+        cell, left-aligned in a row as wide as the widest, padded with 0."""
+        width = int(np.max(ends - starts, initial=0))
+        index = starts[:, None] + np.arange(width)
+        cells = codes[np.minimum(index, len(codes) - 1)]
+        return np.where(index < ends[:, None], cells, 0).astype(np.uint8)
+
     def take(self, rows) -> TextSlots:
         return TextSlots([col[rows] for col in self.columns])
 

@@ -1,0 +1,142 @@
+"""The compiled byte path (``pip install 'quatcli[fast]'``): pyarrow's CSV
+reader parses a block of rows about four times as fast as
+:mod:`quatcli.io.fastparse`'s numpy path (benchmarks/floor.py), with floats
+correctly rounded, as ``float()`` gives them.
+
+It takes only the blocks on which its reading cannot differ from the
+numpy path's, and hands every other block back (None) to that path, which
+reads it, or sends it on row by row, exactly as without the extra. A block
+goes back when it holds a double quote, a ``#`` (a comment line, or a label
+the row rules must see), NUL, a CR that does not end a line, a byte-order
+mark, a line that is not exactly the layout's fields, a value that is not a
+finite number, or a passed-through field with white space at its edges
+(SPEC §5: passed-through text is written as read; the row path keeps it).
+
+The choice, made once per process (:func:`wanted`): ``QUATCLI_READER=numpy``
+never uses it, ``QUATCLI_READER=arrow`` uses it on every block (the tests'
+switch), and by default it is used on a big block (a stream's first full
+read) when pyarrow is installed: pyarrow is imported only then, so a
+one-liner starts as fast as without it.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+
+import numpy as np
+
+from ..core.quaternion import FloatArray
+from .layout import Layout
+from .lines import StreamError
+from .rows import TextSlots
+
+#: A block this big is a long stream's (the reader reads 1 MiB at a time):
+#: worth pyarrow's import (0.13 s, 26 MiB) by default.
+BIG_BLOCK = 1 << 19
+
+_state: dict[str, object] = {}
+
+
+def wanted(size: int) -> bool:
+    """Whether a block of ``size`` bytes is read by pyarrow, per
+    QUATCLI_READER (numpy, arrow, or unset/auto) and whether it is installed."""
+    choice = os.environ.get("QUATCLI_READER", "auto").strip().lower() or "auto"
+    if choice == "numpy":
+        return False
+    if choice not in ("arrow", "auto"):
+        raise StreamError(f"QUATCLI_READER takes numpy, arrow or auto; found {choice!r}", usage=True)
+    if choice == "auto" and size < BIG_BLOCK:
+        return False
+    if "csv" not in _state:
+        try:
+            import pyarrow
+            import pyarrow.csv
+        except ImportError:
+            _state["csv"] = None
+        else:
+            _state["csv"], _state["pa"] = pyarrow.csv, pyarrow
+    if _state["csv"] is None and choice == "arrow":
+        raise StreamError("QUATCLI_READER=arrow needs pyarrow: pip install 'quatcli[fast]'", usage=True)
+    return _state["csv"] is not None
+
+
+def _plain(blob: bytes) -> bool:
+    """Whether the block holds nothing pyarrow reads otherwise than the numpy path."""
+    if b'"' in blob or b"#" in blob or b"\x00" in blob or blob.startswith(b"\xef\xbb\xbf"):
+        return False
+    returns = blob.count(b"\r")
+    return returns == 0 or returns == blob.count(b"\r\n")
+
+
+def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
+    """As :func:`quatcli.io.fastparse._parse_blob`: the value columns of a
+    block of ``n`` lines as floats, the passed-through ones as
+    :class:`TextSlots`; None when the block must go the numpy path."""
+    if layout.delimiter is None or not _plain(blob):
+        return None
+    csv, pa = _state["csv"], _state["pa"]
+    k = layout.n_fields
+    names = [f"c{i}" for i in range(k)]
+    values_in = sorted(set(layout.value_columns))
+    kept = values_in + [c for c in layout.passthrough if c not in values_in]
+    types = {names[c]: pa.float64() for c in values_in}
+    types.update({names[c]: pa.binary() for c in layout.passthrough if c not in values_in})
+    try:
+        table = csv.read_csv(
+            io.BytesIO(blob),
+            read_options=csv.ReadOptions(column_names=names, use_threads=False, block_size=len(blob) + 1),
+            parse_options=csv.ParseOptions(delimiter=layout.delimiter, quote_char=False, double_quote=False,
+                                           escape_char=False, newlines_in_values=False, ignore_empty_lines=False),
+            convert_options=csv.ConvertOptions(column_types=types, include_columns=[names[c] for c in kept],
+                                               null_values=[], true_values=[], false_values=[],
+                                               strings_can_be_null=False, quoted_strings_can_be_null=False))
+    except (pa.ArrowInvalid, pa.ArrowTypeError):
+        return None  # a line of other width, a value that is no number: the numpy path names it
+    if table.num_rows != n:
+        return None
+    values = np.empty((n, len(values_in)), dtype=np.float64)
+    for j, c in enumerate(values_in):
+        column = _whole(table.column(names[c]))
+        if column is None or column.null_count:
+            return None  # an empty value (ignore_empty_lines=False gives a blank line one)
+        values[:, j] = np.frombuffer(column.buffers()[1], dtype=np.float64)[column.offset:column.offset + n]
+    if not np.isfinite(values).all():
+        return None  # nan and inf are spelled as the numpy path reads them (a sign, a case)
+    columns = np.asarray(layout.value_columns)
+    if not np.array_equal(columns, values_in):
+        values = values[:, np.searchsorted(values_in, columns)]
+    if not layout.passthrough:
+        return values, None
+    slots = []
+    for c in layout.passthrough:
+        cells = _cells(table.column(names[c]), n) if c not in values_in else None
+        if cells is None:
+            return None
+        slots.append(cells)
+    return values, TextSlots(slots)
+
+
+def _whole(column):
+    """A column's one array: the block is read as one (block_size), and
+    joining pieces would import pyarrow.compute and pandas (0.3 s)."""
+    return column.chunk(0) if column.num_chunks == 1 else None
+
+
+def _cells(column, n: int) -> np.ndarray | None:
+    """A binary column's cells as a slot array (n, W) padded with 0, or
+    None when a cell has white space at an edge (or the column came in
+    pieces pyarrow's block size should have kept whole)."""
+    column = _whole(column)
+    if column is None:
+        return None
+    _, offsets, data = column.buffers()
+    offsets = np.frombuffer(offsets, dtype=np.int32)[column.offset:column.offset + n + 1].astype(np.int64)
+    data = np.frombuffer(data, dtype=np.uint8) if data is not None and data.size else np.zeros(1, dtype=np.uint8)
+    starts, ends = offsets[:-1], offsets[1:]
+    full = starts < ends
+    if full.any():
+        edges = np.concatenate((data[starts[full]], data[ends[full] - 1]))
+        if np.isin(edges, (32, 9, 13)).any():
+            return None
+    return TextSlots.cells(data, starts, ends)
