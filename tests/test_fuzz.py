@@ -7,6 +7,9 @@ data row is either written or reported.
 
 The normal run tries a few hundred inputs; QUATCLI_FUZZ_EXAMPLES=N raises
 the count per test (a full run: QUATCLI_FUZZ_EXAMPLES=2500, over 10,000 inputs).
+Every test runs on both byte paths, QUATCLI_READER=numpy and =arrow (the
+``fast`` extra's compiled reader, forced onto every block; skipped when
+pyarrow is not installed), so neither reader crashes or drops a row.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from __future__ import annotations
 import os
 import re
 
+import pytest
 from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -22,6 +26,15 @@ from quatcli.cli import cli
 
 EXAMPLES = int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "60"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=list(HealthCheck))
+
+
+@pytest.fixture(autouse=True, params=["numpy", "arrow"])
+def reader(request, monkeypatch):
+    """The byte path every stream of the test is read by (subprocesses inherit it)."""
+    if request.param == "arrow":
+        pytest.importorskip("pyarrow")
+    monkeypatch.setenv("QUATCLI_READER", request.param)
+    return request.param
 
 KINDS = ["q", "quat", "m", "matrix", "aa", "axis-angle", "rv", "rotvec", "e", "euler", "identity", "bogus", ""]
 SEQS = ["ZYX", "xyz", "ZXZ", "zyz", "ZZX", "abc", ""]

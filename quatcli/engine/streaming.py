@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import click
 
-from ..io import kinds
+from ..io import arrowparse, kinds
 from ..core.quaternion import FloatArray
 from ..io.decimal import with_decimal
 from ..io.layout import Layout, make_layout
@@ -47,6 +47,7 @@ def open_stream(settings: Settings, options: StreamOptions, role: str, stream=No
     try:
         stream, delimiter = with_decimal(stream or sys.stdin.buffer, options.decimal,
                                          delimiter_option(options.delimiter), no_header=options.no_header)
+        arrowparse.choice()  # QUATCLI_READER, said before any row is read
     except StreamError as exc:
         raise click.UsageError(str(exc)) from None
     try:

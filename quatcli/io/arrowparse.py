@@ -38,16 +38,19 @@ BIG_BLOCK = 1 << 19
 _state: dict[str, object] = {}
 
 
-def wanted(size: int) -> bool:
-    """Whether a block of ``size`` bytes is read by pyarrow, per
-    QUATCLI_READER (numpy, arrow, or unset/auto) and whether it is installed."""
-    choice = os.environ.get("QUATCLI_READER", "auto").strip().lower() or "auto"
-    if choice == "numpy":
-        return False
-    if choice not in ("arrow", "auto"):
-        raise StreamError(f"QUATCLI_READER takes numpy, arrow or auto; found {choice!r}", usage=True)
-    if choice == "auto" and size < BIG_BLOCK:
-        return False
+def choice() -> str:
+    """QUATCLI_READER, checked: ``numpy``, ``arrow`` or ``auto`` (unset).
+    A StreamError (bad usage) for any other value, or for ``arrow``
+    without pyarrow; the stream's opening asks, so either is said at once."""
+    value = os.environ.get("QUATCLI_READER", "auto").strip().lower() or "auto"
+    if value not in ("numpy", "arrow", "auto"):
+        raise StreamError(f"QUATCLI_READER takes numpy, arrow or auto; found {value!r}", usage=True)
+    if value == "arrow" and _load() is None:
+        raise StreamError("QUATCLI_READER=arrow needs pyarrow: pip install 'quatcli[fast]'", usage=True)
+    return value
+
+
+def _load():
     if "csv" not in _state:
         try:
             import pyarrow
@@ -56,9 +59,16 @@ def wanted(size: int) -> bool:
             _state["csv"] = None
         else:
             _state["csv"], _state["pa"] = pyarrow.csv, pyarrow
-    if _state["csv"] is None and choice == "arrow":
-        raise StreamError("QUATCLI_READER=arrow needs pyarrow: pip install 'quatcli[fast]'", usage=True)
-    return _state["csv"] is not None
+    return _state["csv"]
+
+
+def wanted(size: int) -> bool:
+    """Whether a block of ``size`` bytes is read by pyarrow, per
+    :func:`choice` and whether pyarrow is installed."""
+    value = choice()
+    if value == "numpy" or value == "auto" and size < BIG_BLOCK:
+        return False
+    return _load() is not None
 
 
 def _plain(blob: bytes) -> bool:
