@@ -12,11 +12,12 @@ mark, a line that is not exactly the layout's fields, a value that is not a
 finite number, or a passed-through field with white space at its edges
 (SPEC §5: passed-through text is written as read; the row path keeps it).
 
-The choice, made once per process (:func:`wanted`): ``QUATCLI_READER=numpy``
-never uses it, ``QUATCLI_READER=arrow`` uses it on every block (the tests'
-switch), and by default it is used on a big block (a stream's first full
-read) when pyarrow is installed: pyarrow is imported only then, so a
-one-liner starts as fast as without it.
+The choice (:func:`wanted`): ``QUATCLI_READER=numpy`` never uses it,
+``QUATCLI_READER=arrow`` uses it on every block (the tests' switch), and by
+default (``auto``) a process uses it from the fourth big block it parses
+(1 MiB reads: a long stream) on, when pyarrow is installed. pyarrow is
+imported only then (0.13 s, 24 MiB), so neither a one-liner nor a file of
+a few MiB (1e4 keyframes) starts any slower or grows any bigger.
 """
 
 from __future__ import annotations
@@ -29,13 +30,21 @@ import numpy as np
 from ..core.quaternion import FloatArray
 from .layout import Layout
 from .lines import StreamError
+from .memory import release_freed_memory
 from .rows import TextSlots
 
 #: A block this big is a long stream's (the reader reads 1 MiB at a time):
 #: worth pyarrow's import (0.13 s, 26 MiB) by default.
 BIG_BLOCK = 1 << 19
 
-_state: dict[str, object] = {}
+#: From the how-many-th big block a process reads on: a stream of a few MiB
+#: (1e4 keyframes) is not worth the import, a long one repays it.
+BIG_BLOCKS_FIRST = 4
+
+_state: dict[str, object] = {"big": 0}
+#: The bytes a passed-through field may not start or end with on this path.
+_BLANK = np.zeros(256, dtype=bool)
+_BLANK[[32, 9, 13]] = True
 
 
 def choice() -> str:
@@ -52,6 +61,9 @@ def choice() -> str:
 
 def _load():
     if "csv" not in _state:
+        # The system allocator: mimalloc's arenas would add 6 MiB to the peak for nothing a block needs.
+        os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
+        release_freed_memory()  # the numpy path's kept temporaries: not beside pyarrow's in the peak
         try:
             import pyarrow
             import pyarrow.csv
@@ -66,8 +78,12 @@ def wanted(size: int) -> bool:
     """Whether a block of ``size`` bytes is read by pyarrow, per
     :func:`choice` and whether pyarrow is installed."""
     value = choice()
-    if value == "numpy" or value == "auto" and size < BIG_BLOCK:
+    if value == "numpy":
         return False
+    if value == "auto":
+        _state["big"] += size >= BIG_BLOCK
+        if _state["big"] < BIG_BLOCKS_FIRST:
+            return False
     return _load() is not None
 
 
@@ -75,8 +91,7 @@ def _plain(blob: bytes) -> bool:
     """Whether the block holds nothing pyarrow reads otherwise than the numpy path."""
     if b'"' in blob or b"#" in blob or b"\x00" in blob or blob.startswith(b"\xef\xbb\xbf"):
         return False
-    returns = blob.count(b"\r")
-    return returns == 0 or returns == blob.count(b"\r\n")
+    return b"\r" not in blob or blob.count(b"\r") == blob.count(b"\r\n")
 
 
 def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
@@ -145,8 +160,6 @@ def _cells(column, n: int) -> np.ndarray | None:
     data = np.frombuffer(data, dtype=np.uint8) if data is not None and data.size else np.zeros(1, dtype=np.uint8)
     starts, ends = offsets[:-1], offsets[1:]
     full = starts < ends
-    if full.any():
-        edges = np.concatenate((data[starts[full]], data[ends[full] - 1]))
-        if np.isin(edges, (32, 9, 13)).any():
-            return None
+    if full.any() and (_BLANK[data[starts[full]]].any() or _BLANK[data[ends[full] - 1]].any()):
+        return None
     return TextSlots.cells(data, starts, ends)

@@ -36,3 +36,16 @@ def keep_freed_memory() -> None:
         return
     mallopt(_M_MMAP_THRESHOLD, _MMAP_THRESHOLD)
     mallopt(_M_TRIM_THRESHOLD, _TRIM_THRESHOLD)
+
+
+def release_freed_memory() -> None:
+    """Give the kernel back the freed memory kept so far (glibc's
+    ``malloc_trim``), once: when a long stream's blocks move to a reader
+    whose temporaries are others (the fast extra's), the numpy path's
+    would otherwise stay in the peak beside them."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError, ImportError):
+        pass

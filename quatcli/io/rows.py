@@ -88,11 +88,16 @@ class TextSlots:
     @staticmethod
     def cells(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
         """One column's slots: the bytes codes[starts[i]:ends[i]] of each
-        cell, left-aligned in a row as wide as the widest, padded with 0."""
+        cell, left-aligned in a row as wide as the widest, padded with 0.
+        Each row is one strided copy of the bytes (a window of the widest
+        cell's width at the cell's start), then cut to the cell's length."""
         width = int(np.max(ends - starts, initial=0))
-        index = starts[:, None] + np.arange(width)
-        cells = codes[np.minimum(index, len(codes) - 1)]
-        return np.where(index < ends[:, None], cells, 0).astype(np.uint8)
+        if width == 0:
+            return np.zeros((len(starts), 0), dtype=np.uint8)
+        if len(codes) < int(np.max(starts, initial=0)) + width:
+            codes = np.concatenate((codes, np.zeros(width, dtype=np.uint8)))
+        windows = np.lib.stride_tricks.sliding_window_view(codes, width)[starts]
+        return np.where(np.arange(width) < (ends - starts)[:, None], windows, np.uint8(0))
 
     def take(self, rows) -> TextSlots:
         return TextSlots([col[rows] for col in self.columns])

@@ -86,7 +86,7 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
     for b in blocks:
         if b.kind == "text":
             columns = getattr(b.values, "columns", None)
-            if columns is None or any(np.isin(col, (ord('"'), ord("\n"))).any() for col in columns):
+            if columns is None or any(b'"' in col.tobytes() or b"\n" in col.tobytes() for col in columns):
                 return None  # text as strings, or a quote or line break to escape
             for col in columns:
                 parts += [_quoted_where_needed(col, separators), np.full((n, 1), sep)]
@@ -108,9 +108,10 @@ def _quoted_where_needed(cells: np.ndarray, separators: list[int]) -> np.ndarray
     """Byte slots (n, W) with each cell that holds a separator put in
     double quotes, as :func:`quote` writes it (the cells hold no quote: a
     field read from inside quotes); the slots as they are when none does."""
+    raw = cells.tobytes()
+    if not any(bytes([s]) in raw for s in separators):
+        return cells  # a byte search, not a comparison per byte
     needs = np.isin(cells, separators).any(axis=1)
-    if not needs.any():
-        return cells
     out = np.zeros((len(cells), cells.shape[1] + 2), dtype=np.uint8)
     out[:, 1:-1] = cells
     rows = np.flatnonzero(needs)
