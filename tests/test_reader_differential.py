@@ -116,6 +116,26 @@ def test_a_block_pyarrow_takes_holds_the_numpy_paths_values_and_bytes(monkeypatc
         assert [bytes(c.tobytes()) for c in got[1].columns] == [bytes(c.tobytes()) for c in want[1].columns]
 
 
+@CASES
+@given(st.lists(st.tuples(NUMBER, st.lists(NUMBER, min_size=4, max_size=4)), min_size=1, max_size=30))
+def test_a_time_both_read_and_kept_as_text_is_the_numpy_paths(monkeypatch, rows):
+    """A column that is a value and passes through (distance's timed
+    pairing keeps the time's text): read as bytes, its numbers by the numpy
+    path's own parser, the same floats and the same bytes."""
+    blob = "".join(f"{t},{','.join(q)}\n" for t, q in rows).encode()
+    layout = Layout(",", 5, None, "quat", None, [1, 2, 3, 4, 0], passthrough=[0])
+    monkeypatch.setenv("QUATCLI_READER", "arrow")
+    assert arrowparse.wanted(len(blob))
+    got = arrowparse.parse_blob(blob, layout, len(rows))
+    if got is None:
+        return
+    want = fastparse._parse_blob(blob, layout, len(rows))
+    assert want is not None, blob
+    assert np.array_equal(got[0].view(np.int64), want[0].view(np.int64))
+    assert got[1].columns[0].tobytes() == want[1].columns[0].tobytes()
+    assert got[0][:, 4].tolist() == [float(t) for t, _ in rows]
+
+
 def test_plain_rows_are_taken_and_read_as_float_reads_them(monkeypatch):
     """The differential above is not vacuous: a block of plain long-digit
     rows with a passed-through label is pyarrow's, and its values are

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..core.quaternion import FloatArray
 from .layout import Layout
+from . import floats
 from .lines import StreamError
 from .memory import release_freed_memory
 from .rows import TextSlots
@@ -104,9 +105,11 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
     k = layout.n_fields
     names = [f"c{i}" for i in range(k)]
     values_in = sorted(set(layout.value_columns))
+    texts = set(layout.passthrough)
     kept = values_in + [c for c in layout.passthrough if c not in values_in]
-    types = {names[c]: pa.float64() for c in values_in}
-    types.update({names[c]: pa.binary() for c in layout.passthrough if c not in values_in})
+    # A column both read and passed through (a time whose text is kept) comes as bytes,
+    # and its numbers are read from them by the numpy path's own parser.
+    types = {names[c]: pa.binary() if c in texts else pa.float64() for c in kept}
     try:
         table = csv.read_csv(
             io.BytesIO(blob),
@@ -120,8 +123,17 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
         return None  # a line of other width, a value that is no number: the numpy path names it
     if table.num_rows != n:
         return None
+    cells = {c: _bounds(table.column(names[c]), n) for c in texts}
+    if any(b is None for b in cells.values()):
+        return None
     values = np.empty((n, len(values_in)), dtype=np.float64)
     for j, c in enumerate(values_in):
+        if c in texts:
+            parsed = floats.parse_fields(*cells[c])
+            if parsed is None:
+                return None
+            values[:, j] = parsed
+            continue
         column = _whole(table.column(names[c]))
         if column is None or column.null_count:
             return None  # an empty value (ignore_empty_lines=False gives a blank line one)
@@ -133,13 +145,7 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
         values = values[:, np.searchsorted(values_in, columns)]
     if not layout.passthrough:
         return values, None
-    slots = []
-    for c in layout.passthrough:
-        cells = _cells(table.column(names[c]), n) if c not in values_in else None
-        if cells is None:
-            return None
-        slots.append(cells)
-    return values, TextSlots(slots)
+    return values, TextSlots([TextSlots.cells(*cells[c]) for c in layout.passthrough])
 
 
 def _whole(column):
@@ -148,8 +154,8 @@ def _whole(column):
     return column.chunk(0) if column.num_chunks == 1 else None
 
 
-def _cells(column, n: int) -> np.ndarray | None:
-    """A binary column's cells as a slot array (n, W) padded with 0, or
+def _bounds(column, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """A binary column's bytes and each cell's (start, end) in them, or
     None when a cell has white space at an edge (or the column came in
     pieces pyarrow's block size should have kept whole)."""
     column = _whole(column)
@@ -162,4 +168,4 @@ def _cells(column, n: int) -> np.ndarray | None:
     full = starts < ends
     if full.any() and (_BLANK[data[starts[full]]].any() or _BLANK[data[ends[full] - 1]].any()):
         return None
-    return TextSlots.cells(data, starts, ends)
+    return data, starts, ends
