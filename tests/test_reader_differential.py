@@ -22,7 +22,13 @@ from quatcli.io import arrowparse, fastparse
 from quatcli.io.rowlayout import Layout
 from quatcli.io.rows import RawRows
 
-pytest.importorskip("pyarrow")
+
+
+@pytest.fixture(autouse=True)
+def arrow(request):
+    """The arrow side needs pyarrow (the fast extra): skipped cleanly without it."""
+    if "no_pyarrow" not in request.node.name:
+        pytest.importorskip("pyarrow")
 
 CASES = settings(max_examples=120, deadline=None, suppress_health_check=list(HealthCheck))
 
@@ -171,3 +177,23 @@ def test_an_unknown_reader_is_named(monkeypatch):
     result = CliRunner().invoke(cli, ["convert", "--to", "euler"], input=b"w,x,y,z\n1,0,0,0\n")
     assert result.exit_code == 2
     assert "QUATCLI_READER takes numpy, arrow or auto; found 'polars'" in result.stderr
+
+
+def test_forcing_the_compiled_reader_with_no_pyarrow_is_bad_usage_naming_the_extra():
+    """Where pyarrow is not installed (it is hidden here), QUATCLI_READER=arrow
+    says what to install, exit 2, no traceback; the default reads as ever."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import sys; sys.modules['pyarrow'] = None; from quatcli.cli import main; "
+            "sys.argv = ['quatcli', 'convert', '--to', 'euler']; main()")
+    rows = b"w,x,y,z\n" + b"1,0,0,0\n" * 5
+    for reader, status in (("arrow", 2), ("auto", 0)):
+        env = {**os.environ, "QUATCLI_READER": reader}
+        done = subprocess.run([sys.executable, "-c", code], input=rows, capture_output=True, env=env)
+        assert done.returncode == status, done.stderr
+        assert b"Traceback" not in done.stderr
+    assert b"QUATCLI_READER=arrow needs pyarrow: pip install 'quatcli[fast]'" in \
+        subprocess.run([sys.executable, "-c", code], input=rows, capture_output=True,
+                       env={**os.environ, "QUATCLI_READER": "arrow"}).stderr
