@@ -11,6 +11,7 @@ import numpy as np
 from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.layout import Layout
+from ..io.notes import one_by_one
 from ..io.rows import Chunk, TextSlots
 from ..io.table import Block
 from .runtime import check_finite
@@ -110,6 +111,7 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
             ok[good[exc.rows]] = False
     warned: dict[int, list[kinds.Note]] = {}
     if left_out is not None and left_out.any():
+        warnings = one_by_one(warnings)  # rows are renumbered: an aggregate's rows one by one
         kept = ~left_out
         for note in warnings:
             if left_out[note.row]:
@@ -124,10 +126,11 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
     for note in sorted(warnings, key=lambda n: n.row):
         if strict:
             for row in (note.row,) + (note.rows or ()):  # an aggregate fails every row it stands for
-                bad.setdefault(int(good[row]), note.message + " (--strict makes warnings errors)")
+                message = note.each(row).message if note.each is not None else note.message
+                bad.setdefault(int(good[row]), message + " (--strict makes warnings errors)")
                 keep[row] = False
-        else:
-            warned.setdefault(int(good[note.row]), []).append(note)
+        else:  # an aggregate's own words per row are not needed past here (nor picklable)
+            warned.setdefault(int(good[note.row]), []).append(note._replace(each=None) if note.each else note)
     # Everything up to the first bad row is written before that row is
     # reported, so a failure loses nothing good.
     first_bad = min(bad) if bad else None

@@ -10,7 +10,7 @@ import numpy as np
 from ..core.euler import euler_from_quat, gimbal_margin, is_proper, lock_combination, lock_sign
 from ..core.quaternion import FloatArray
 from .kinds import Conventions, in_written_order
-from .notes import Note, Warnings
+from .notes import Warnings, topic_notes
 
 
 def euler_with_notes(q: FloatArray, conv: Conventions, seq: str | None = None) -> tuple[FloatArray, Warnings]:
@@ -45,20 +45,24 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
     else:
         lock = "0 or π" if is_proper(seq) else "±π/2"
     signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
-    notes = []
-    for i in np.flatnonzero(near):
-        middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
+    rows = np.flatnonzero(near)
+
+    def shown(i: int) -> str:
+        return f"middle angle {seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
+
+    def message(i: int) -> str:
         survivor = lock_combination(seq, int(signs[i]))
         at = _lock_name(seq, float(angles[i, 1]), conv.degrees)
-        message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
-                   f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
+        text = (f"{what}near gimbal lock ({seq}): {shown(i)}, "
+                f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
         if degenerate is not None and degenerate[i]:
-            message += f"; at lock ({at}) only {survivor} is defined, so the third angle is set to 0"
-        else:
-            message += f"; at {at} only {survivor} would be defined"
-        notes.append(Note(int(i), message, f"rows were {what}near gimbal lock ({seq})", -float(margin[i]),
-                          f"middle angle {middle}"))
-    return notes
+            return text + f"; at lock ({at}) only {survivor} is defined, so the third angle is set to 0"
+        return text + f"; at {at} only {survivor} would be defined"
+
+    # A few rows in words, the rest of the chunk one aggregate: a stream through
+    # the lock costs a note a chunk, not a Python string a row.
+    return topic_notes(rows, -margin[rows], message, f"rows were {what}near gimbal lock ({seq})", shown,
+                       f"{what}near gimbal lock ({seq})", each=True)
 
 
 def _lock_name(seq: str, middle: float, degrees: bool) -> str:

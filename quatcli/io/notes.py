@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -22,6 +23,11 @@ class Note(NamedTuple):
     #: how many, and which (so --strict can still fail each of them).
     count: int = 1
     rows: tuple[int, ...] | None = None
+    #: An aggregate's own note for each row it stands for (``each(row)``),
+    #: made only where one row's words are needed: --strict fails a row in
+    #: its own words, and rows renumbered one by one. Never pickled: the
+    #: chunk's evaluation drops it (:func:`quatcli.engine.chunks.evaluate_chunk`).
+    each: Callable[[int], "Note"] | None = None
 
 
 #: Warnings of one topic written out one by one per chunk; the rest of the
@@ -29,20 +35,38 @@ class Note(NamedTuple):
 ONE_BY_ONE = 5
 
 
-def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, shown, aggregate: str) -> Warnings:
-    """Notes for ``rows`` of one repeating topic, without a Python object per
-    row: the first :data:`ONE_BY_ONE` each with ``message(i)``, the rest as
-    one aggregate at the worst row (``aggregate`` its message)."""
-    rows = np.asarray(rows)
+def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, shown, aggregate: str, *,
+                each: bool = False) -> Warnings:
+    """Notes for ``rows`` (ascending) of one repeating topic, without a Python
+    object per row: the first :data:`ONE_BY_ONE` each with ``message(i)``,
+    the rest as one aggregate at the worst row (``aggregate`` its message;
+    the first of equal figures, a NaN never the worst, as the reporter
+    compares them one by one). ``each``: the aggregate can give each of its
+    rows' own note (:attr:`Note.each`)."""
+    rows, figures = np.asarray(rows), np.asarray(figures, dtype=np.float64)
     notes = [Note(int(i), message(int(i)), topic, float(f), shown(int(i)))
              for i, f in zip(rows[:ONE_BY_ONE], figures[:ONE_BY_ONE])]
     rest, rest_figures = rows[ONE_BY_ONE:], figures[ONE_BY_ONE:]
     if len(rest):
-        worst = int(np.argmax(rest_figures))
+        worst = int(np.argmax(np.where(np.isnan(rest_figures), -np.inf, rest_figures)))
         i = int(rest[worst])
+
+        def one(row: int) -> Note:
+            k = int(np.searchsorted(rows, row))
+            return Note(row, message(row), topic, float(figures[k]), shown(row))
+
         notes.append(Note(i, aggregate, topic, float(rest_figures[worst]), shown(i), len(rest),
-                          tuple(int(r) for r in rest)))
+                          tuple(rest.tolist()), one if each else None))
     return notes
+
+
+def one_by_one(notes: Warnings) -> Warnings:
+    """Aggregates that can say each row in its own words (:attr:`Note.each`)
+    spelled out again, one note a row, where the aggregate stood: the list
+    its topic would have made row by row."""
+    if not any(n.each is not None for n in notes):
+        return notes
+    return [m for n in notes for m in ([n.each(r) for r in n.rows] if n.each is not None else [n])]
 
 
 Warnings = list[Note]
