@@ -11,7 +11,7 @@ import numpy as np
 from ..core.quaternion import InvalidRotationError
 from ..io import kinds
 from ..io.layout import Layout
-from ..io.notes import one_by_one
+from ..io.notes import before, one_by_one
 from ..io.rows import Chunk, TextSlots
 from ..io.table import Block
 from .runtime import check_finite
@@ -123,7 +123,14 @@ def evaluate_chunk(chunk: Chunk, layout: Layout, step, *, strict: bool, on_error
         warnings = [n._replace(row=int(index[n.row])) for n in warnings if kept[n.row]]
         good = good[kept]
     keep = np.ones(len(good), dtype=bool)
+    # Without --strict the bad rows are known here: under --on-error fail an
+    # aggregate stands only for its rows before the first of them.
+    limit = min(bad) if bad and on_error == "fail" and not strict else None
     for note in sorted(warnings, key=lambda n: n.row):
+        if limit is not None and note.each is not None and note.rows:
+            note = before(note, lambda r: good[r] < limit)
+            if note is None:
+                continue
         if strict:
             for row in (note.row,) + (note.rows or ()):  # an aggregate fails every row it stands for
                 message = note.each(row).message if note.each is not None else note.message

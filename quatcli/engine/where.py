@@ -180,5 +180,6 @@ def parse_kept(raw, layout) -> Chunk:
     """A raw block parsed, then the rows --where keeps (all of them without one)."""
     from ..io.fastparse import parse
 
-    chunk = parse(raw, layout)
+    # A reader's block that parses itself (JSON lines as columns), else the text's parse.
+    chunk = raw.parse(layout) if hasattr(raw, "parse") else parse(raw, layout)
     return chunk if layout.where is None else layout.where.apply(chunk)

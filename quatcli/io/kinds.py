@@ -288,7 +288,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
 
         warnings += topic_notes(rows, off[rows], lambda i: f"quaternion norm is {shown(i)}, not 1: normalised",
                                 "rows had a non-unit norm", shown,
-                                "quaternion norm is not 1: normalised")
+                                "quaternion norm is not 1: normalised", each=True)
         # Unit to the last ulps: kept as written, so exact output reads back identical;
         # a norm past float64 (finite components) is scaled before it is divided by.
         unit = q / np.where(np.isfinite(norms), norms, 1.0)[:, None]

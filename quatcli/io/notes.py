@@ -60,6 +60,22 @@ def topic_notes(rows: np.ndarray, figures: np.ndarray, message, topic: str, show
     return notes
 
 
+def before(note: Note, keep) -> Note | None:
+    """An aggregate of only its rows that ``keep`` (a row-mask function)
+    keeps, its worst among them (as the reporter would have found it one
+    by one); None when it keeps none. --on-error fail reports only the rows
+    before the first bad one, whatever chunk the aggregate's rows are in."""
+    rows = [r for r in note.rows if keep(r)]
+    if not rows:
+        return None
+    if len(rows) == len(note.rows):
+        return note
+    ones = [note.each(r) for r in rows]
+    figures = np.array([n.figure for n in ones])
+    worst = ones[int(np.argmax(np.where(np.isnan(figures), -np.inf, figures)))]
+    return note._replace(row=worst.row, figure=worst.figure, shown=worst.shown, count=len(rows), rows=tuple(rows))
+
+
 def one_by_one(notes: Warnings) -> Warnings:
     """Aggregates that can say each row in its own words (:attr:`Note.each`)
     spelled out again, one note a row, where the aggregate stood: the list

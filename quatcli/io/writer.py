@@ -139,6 +139,8 @@ class Writer:
         if not blocks or not len(blocks[0]):
             return b""  # a chunk whose rows were all bad: nothing for a picker to find
         blocks = self.select(blocks) if self.select else blocks
+        if self.shaped is not None and self.shaped.shape.kind == "lines":
+            return self.shaped.render(blocks)  # JSON lines in the input's shape, as write writes them
         if self.text_as_read:
             blocks = _text_as_read(blocks)
         return render_rows(blocks, self.fmt, self.precision, self.delimiter)

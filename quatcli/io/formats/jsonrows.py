@@ -13,7 +13,9 @@ starts.
 
 from __future__ import annotations
 
+import itertools
 import json
+import re
 from collections.abc import Iterator
 
 
@@ -22,6 +24,10 @@ from ..rows import ROW_ERROR, RawRows, row_blocks
 from . import Format, register
 from ..table import quote
 from .jsonshape import RECORD_KEYS, Shape, ShapeWriter, matrix_fields, matrix_shape
+
+
+#: A blank line or a comment (bytes.strip's white space, then nothing or ``#``): one search a block.
+_NOT_DATA = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*(?:#|$)")
 
 
 class JsonRowError(ValueError):
@@ -143,7 +149,9 @@ class JsonRowReader:
         #: How the input was laid out, for JSON out in the same shape (SPEC §18).
         self.shape = Shape("lines", scalar_last=scalar_last)
         self._objects = self._read()
-        self._pending: list[tuple[int, object]] = []
+        self._pending: list[tuple[int, str]] = []
+        self._held: list = []  # the first block's objects after the first
+        self._first_value = None
 
     def header_lines(self, names: list[str], delimiter: str) -> str:
         """A delimited output's header, as for any rows."""
@@ -161,10 +169,13 @@ class JsonRowReader:
         return ShapeWriter(self.shape, names, out, precision)
 
 
-    def _read(self) -> Iterator[tuple[int, object]]:
-        """(line, decoded value) of each object, in order."""
+    def _read(self) -> Iterator:
+        """(line, decoded value) of each object, in order; JSON lines a
+        block of lines at a time (:class:`_Undecoded`)."""
         decoder = json.JSONDecoder()
         first = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
+        if not self.line_buffered and 0 < len(first) < 1 << 20:  # the bytes peeked at first, then a whole block
+            first += self.stream.read((1 << 20) - len(first))
         text_start = first.lstrip(b"\xef\xbb\xbf")
         if text_start.lstrip()[:1] == b"[" or self._document(text_start, decoder):
             text = (text_start + self.stream.read()).decode("utf-8", BYTES_KEPT)
@@ -174,7 +185,10 @@ class JsonRowReader:
         buf = text_start
         while True:
             *complete, buf = buf.split(b"\n")
-            yield from self._lines(complete, line_no, decoder)
+            if self.line_buffered:
+                yield from self._lines(complete, line_no, decoder)
+            elif complete:  # decoded where it is parsed (a worker, for a long stream)
+                yield _Undecoded(line_no, complete)
             line_no += len(complete)
             more = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
             if not more:
@@ -226,18 +240,19 @@ class JsonRowReader:
         yield from self._array(text, decoder, value[key], at)
 
     @classmethod
-    def _lines(cls, raws: list[bytes], first_line: int, decoder) -> Iterator[tuple[int, object]]:
-        """(line, value) of each line of a block: decoded as one JSON array
-        when every line is one JSON value (JSON lines, the common case: no
-        Python call per line), else line by line, each bad line named."""
+    def _lines(cls, raws: list[bytes], first_line: int, decoder) -> Iterator:
+        """(line, value) of each line of a block, or the whole block as one
+        :class:`_Decoded` when every line is one JSON value (JSON lines, the
+        common case: decoded as one array, no Python call per line), else
+        line by line, each bad line named."""
         # A blank or comment line (is_data_line's rule, on bytes) is skipped line by line.
-        if len(raws) > 1 and all(raw.strip() and not raw.lstrip().startswith(b"#") for raw in raws):
+        if len(raws) > 1 and not _NOT_DATA.search(b"\n".join(raws)):
             try:
                 values = json.loads(b"[" + b",".join(raws) + b"]")
             except (json.JSONDecodeError, UnicodeDecodeError):
                 values = None
             if values is not None and len(values) == len(raws):
-                yield from enumerate(values, start=first_line)
+                yield _Decoded(first_line, values)
                 return
         for i, raw in enumerate(raws):
             yield from cls._line(raw, first_line + i, decoder)
@@ -274,40 +289,121 @@ class JsonRowReader:
             pos = end
 
     def _row(self, line: int, value) -> tuple[int, str]:
-        if isinstance(value, JsonRowError):
-            return line, f"{ROW_ERROR}{value}"
+        if self.header is not None or isinstance(value, JsonRowError):
+            return line, row_text(value, self.header, self.scalar_last)
         try:
-            fields = flatten(value, scalar_last=self.scalar_last, shape=self.shape if self.header is None else None)
+            fields = flatten(value, scalar_last=self.scalar_last, shape=self.shape)
         except JsonRowError as exc:
             return line, f"{ROW_ERROR}{exc}"
-        if self.header is None:
-            self.header = list(fields)
-            self.shape.names = set(fields)
-        if list(fields) != self.header:
-            missing = [k for k in self.header if k not in fields]
-            extra = [k for k in fields if k not in self.header]
-            if missing or extra:
-                what = (f"missing {', '.join(missing)}" if missing else "") + \
-                       ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
-                return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
+        self.header = list(fields)
+        self.shape.names = set(fields)
         return line, ",".join(quote(fields[k], ",") for k in self.header)
+
+    def _expand(self, item) -> list[tuple[int, object]]:
+        """(line, value) of an item of :meth:`_read`."""
+        if isinstance(item, _Undecoded):
+            return decoded_lines(item.raws, item.first_line)
+        if isinstance(item, _Decoded):
+            return list(enumerate(item.values, start=item.first_line))
+        return [item]
 
     def start(self) -> list[str] | None:
         from ..lines import split
 
-        for line, value in self._objects:
-            row = self._row(line, value)
-            if row[1].startswith(ROW_ERROR):
-                raise JsonRowError(f"line {line}: {row[1][1:]}")
-            self._pending.append(row)
-            self.first_line = line
-            return split(row[1], ",")
+        for item in self._objects:
+            for line, value in self._expand(item)[:1]:
+                row = self._row(line, value)
+                if row[1].startswith(ROW_ERROR):
+                    raise JsonRowError(f"line {line}: {row[1][1:]}")
+                if isinstance(item, _Undecoded):  # its block goes on whole, the first row in it
+                    self._held = [item]
+                else:
+                    self._pending.append(row)
+                self.first_line = line
+                self._first_value = value
+                return split(row[1], ",")
         return None
 
     def chunks(self) -> Iterator[RawRows]:
-        pending, self._pending = self._pending, []
-        rows = (self._row(line, value) for line, value in self._objects)
-        yield from row_blocks(pending, rows, 1 if self.line_buffered else self.BLOCK_OBJECTS)
+        """Blocks of rows. JSON lines go on a block of lines at a time,
+        undecoded (:class:`.jsonfast.JsonLines`, decoded and flattened where
+        they are parsed); other rows as text, flattened here."""
+        from .jsonfast import JsonLayout, JsonLines
+
+        size = 1 if self.line_buffered else self.BLOCK_OBJECTS
+        layout = JsonLayout.of(self._first_value, self.header, self.scalar_last) if FAST and \
+            isinstance(self._first_value, dict) else None
+        rows, self._pending = self._pending, []
+        held, self._held = self._held, []
+        for item in itertools.chain(held, self._objects):
+            if isinstance(item, _Undecoded) and FAST:
+                if rows:  # the rows before it first, in order
+                    yield from row_blocks(rows, iter(()), size)
+                    rows = []
+                for at in range(0, len(item.raws), JsonLines.MOST):
+                    raws = item.raws[at:at + JsonLines.MOST]
+                    yield JsonLines(item.first_line + at, raws, self.header, self.scalar_last, layout)
+                continue
+            rows += [self._row(line, value) for line, value in self._expand(item)]
+            if len(rows) >= size:
+                cut = len(rows) - len(rows) % size
+                yield from row_blocks(rows[:cut], iter(()), size)
+                rows = rows[cut:]
+        if rows:
+            yield from row_blocks(rows, iter(()), size)
+
+
+class _Undecoded:
+    """A block of JSON lines as read, the first on ``first_line``."""
+
+    __slots__ = ("first_line", "raws")
+
+    def __init__(self, first_line: int, raws: list[bytes]):
+        self.first_line, self.raws = first_line, raws
+
+
+class _Decoded:
+    """A block of JSON lines decoded whole: its objects, the first on ``first_line``."""
+
+    __slots__ = ("first_line", "values")
+
+    def __init__(self, first_line: int, values: list):
+        self.first_line, self.values = first_line, values
+
+
+def decoded_lines(raws: list[bytes], first_line: int) -> list[tuple[int, object]]:
+    """(line, value or JsonRowError) of each data line of a block."""
+    out = []
+    for item in JsonRowReader._lines(raws, first_line, json.JSONDecoder()):
+        if isinstance(item, _Decoded):
+            out += enumerate(item.values, start=item.first_line)
+        else:
+            out.append(item)
+    return out
+
+
+def row_text(value, header: list[str], scalar_last: bool) -> str:
+    """One object's row as delimited text in the first object's names
+    (``header``), or ROW_ERROR and why it is no row."""
+    if isinstance(value, JsonRowError):
+        return f"{ROW_ERROR}{value}"
+    try:
+        fields = flatten(value, scalar_last=scalar_last)
+    except JsonRowError as exc:
+        return f"{ROW_ERROR}{exc}"
+    if list(fields) != header:
+        missing = [k for k in header if k not in fields]
+        extra = [k for k in fields if k not in header]
+        if missing or extra:
+            what = (f"missing {', '.join(missing)}" if missing else "") + \
+                   ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
+            return f"{ROW_ERROR}expected the keys of the first object, {what}"
+    return ",".join(quote(fields[k], ",") for k in header)
+
+
+#: Blocks of JSON lines decoded and flattened where they are parsed, as columns where they can
+#: be (:mod:`.jsonfast`); False: every row flattened as it is read (the tests' reference).
+FAST = True
 
 
 def _records_key(value: dict, given: str | None) -> str | None:

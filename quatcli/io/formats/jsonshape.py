@@ -209,6 +209,7 @@ class ShapeWriter:
         self.shape, self.names, self.out, self.precision = shape, names, out, precision
         self.count = 0
         self.held: list[dict] = []
+        self.template = None  # JSON lines' row text with a slot per value, made at the first chunk
         if shape.kind == "document":
             self.before, self.after, _ = document_parts(shape)
         self.level = 1 if shape.kind in ("array", "document") else 0
@@ -229,6 +230,20 @@ class ShapeWriter:
                     columns.append([json_value(row[j]) for row in texts])
         return [nest(self.names, [c[i] for c in columns], self.shape) for i in range(len(blocks[0]))]
 
+    def render(self, blocks) -> bytes:
+        """JSON lines of a chunk's rows (the "lines" shape: each row alone,
+        so chunks render anywhere, in a worker, and concatenate)."""
+        if not blocks or not len(blocks[0]):
+            return b""
+        if self.template is None:
+            from .jsontemplate import LineTemplate
+
+            self.template = LineTemplate(self.shape, self.names)
+        fast = self.template.render(blocks, self.precision, self.shape.strings)
+        if fast is not None:
+            return fast
+        return ("\n".join(dump(o, None) for o in self._objects(blocks)) + "\n").encode()
+
     def _item(self, obj: dict) -> str:
         indent = self.shape.indent
         if indent is None:
@@ -236,13 +251,15 @@ class ShapeWriter:
         return " " * (indent * self.level) + dump(obj, indent, self.level)
 
     def write(self, blocks) -> None:
-        objects = self._objects(blocks)
-        if not objects:
+        if not blocks or not len(blocks[0]):
             return
         kind = self.shape.kind
         if kind == "lines":
-            self.out.write(("\n".join(dump(o, None) for o in objects) + "\n").encode())
-        elif kind == "object":
+            self.out.write(self.render(blocks))
+            self.count += len(blocks[0])
+            return
+        objects = self._objects(blocks)
+        if kind == "object":
             self.held.extend(objects)
         else:
             sep = "," if self.shape.indent is None else ",\n"

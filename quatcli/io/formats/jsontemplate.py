@@ -1,0 +1,108 @@
+"""JSON lines out in the input's shape (SPEC §18) a chunk at a time without
+a Python object per row: every row of a stream nests its names the same way
+(:func:`.jsonshape.nest` looks at names, never at values), so the first
+row's text with a slot for each value is every row's. The numbers are
+spelled into byte slots (:func:`quatcli.io.numbers.spelled_slots`), the
+text columns encoded a column at a time, and the rows put together as one
+byte array, as :func:`quatcli.io.table.slot_lines` does for CSV.
+
+The bytes are those of :class:`.jsonshape.ShapeWriter` writing each row's
+object; a chunk whose cells this path cannot vouch for returns None and is
+written row by row.
+"""
+
+from __future__ import annotations
+
+import re
+from json.encoder import encode_basestring_ascii
+
+import numpy as np
+
+from ..numbers import spelled_slots
+from ..table import block_precision, json_value
+from .jsonshape import Shape, dump, nest
+
+#: False: every row through its object (the tests' reference).
+FAST = True
+
+_MARK = re.compile("\x00([0-9]+)\x00")
+#: A column of cells, each a JSON number as JSON writes it (json_value keeps these as they are).
+_NUMBERS = re.compile(r"(?:-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][-+]?[0-9]+)?\n)*")
+
+
+class LineTemplate:
+    """One row's JSON text as constant bytes around a slot per name, in
+    the order the slots come (``order``), or ``usable`` False when some
+    name's value is not in the text exactly once."""
+
+    def __init__(self, shape: Shape, names: list[str]):
+        text = dump(nest(names, [f"\x00{i}\x00" for i in range(len(names))], shape), None)
+        parts = _MARK.split(text)
+        self.order = [int(i) for i in parts[1::2]]
+        self.constants = [np.frombuffer(p.encode("ascii", "backslashreplace"), dtype=np.uint8) for p in parts[0::2]]
+        self.usable = sorted(self.order) == list(range(len(names))) and text.isascii() and "\x00" not in \
+            "".join(parts[0::2])
+        self.names = names
+
+    def render(self, blocks, precision: int | None, strings: set[str]) -> bytes | None:
+        """The rows of ``blocks`` as JSON lines, or None."""
+        if not self.usable or not FAST:
+            return None
+        n = len(blocks[0])
+        cells: list[np.ndarray] = []
+        for block in blocks:
+            if block.kind in ("text", "trailer"):
+                for j, name in enumerate(block.names):
+                    column = [row[j] for row in block.values]
+                    string = block.kind == "trailer" or name in strings
+                    cells.append(_packed(list(map(encode_basestring_ascii, column)) if string else _values(column)))
+            elif len(block.names):
+                if not isinstance(block.values, np.ndarray) or block.values.shape[1:] != (len(block.names),):
+                    return None
+                width = block.values.shape[1]
+                slots = spelled_slots(block.values, block_precision(block, precision))
+                if not _all_numbers(slots):
+                    return None
+                slots = slots.reshape(n, width, -1)
+                cells += [slots[:, j, :] for j in range(width)]
+        if len(cells) != len(self.names):
+            return None
+        parts = []
+        for k, constant in enumerate(self.constants):
+            parts.append(np.broadcast_to(constant, (n, len(constant))))
+            if k < len(self.order):
+                parts.append(cells[self.order[k]])
+        parts.append(np.full((n, 1), ord("\n"), dtype=np.uint8))
+        flat = np.concatenate(parts, axis=1).reshape(-1)
+        return flat[flat != 0].tobytes()
+
+
+def _values(column: list[str]) -> list[str]:
+    """json_value of each passed-through text: numbers that are JSON
+    numbers already (a whole column at once), else cell by cell."""
+    if _NUMBERS.fullmatch("\n".join(column) + "\n"):
+        return column
+    return list(map(json_value, column))
+
+
+def _packed(literals: list[str]) -> np.ndarray:
+    """JSON literals (ASCII: strings escaped, numbers) as (n, W) byte slots."""
+    return np.array(literals, dtype="S").view(np.uint8).reshape(len(literals), -1)
+
+
+def _all_numbers(slots: np.ndarray) -> bool:
+    """Whether every slot spells a JSON number, as json_value keeps it. The
+    formatter writes digits, a sign, a point and an exponent only, a digit
+    or a sign first and a digit last (never ``nan``, ``inf`` nor ``.5``):
+    that is checked on the bytes, vectorised."""
+    if not slots.size:
+        return True
+    allowed = np.zeros(256, dtype=bool)
+    allowed[list(b"0123456789-+.e")] = allowed[0] = True
+    spelled = slots != 0  # a slot's bytes, with gaps of 0 between its parts
+    if not allowed[slots].all() or not spelled.any(axis=1).all():
+        return False
+    rows = np.arange(len(slots))
+    first = slots[rows, np.argmax(spelled, axis=1)]
+    last = slots[rows, slots.shape[1] - 1 - np.argmax(spelled[:, ::-1], axis=1)]
+    return bool(np.isin(first, list(b"-0123456789")).all() and ((last >= 48) & (last <= 57)).all())
