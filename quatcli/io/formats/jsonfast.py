@@ -49,7 +49,7 @@ class JsonLayout:
     def of(cls, first: dict, header: list[str], scalar_last: bool) -> JsonLayout | None:
         """The layout of the first object, whose flattened names are
         ``header``; None when some name does not come from one leaf alone."""
-        from .jsonrows import JsonRowError, flatten
+        from .jsonflat import JsonRowError, flatten
         from .jsonshape import Shape
 
         dicts, lists, leaves = [], [], []
@@ -131,7 +131,7 @@ class JsonLines(RawRows):
     """A block of JSON lines as read, decoded and flattened where it is
     parsed (in a worker, for a long stream): as columns when its objects
     have the first one's layout (``layout``), else row by row as
-    :func:`.jsonrows.row_text` spells them, the first object's names
+    :func:`.jsonflat.row_text` spells them, the first object's names
     (``header``) deciding what a row is."""
 
     #: The most lines of a block: a worker holds its objects decoded (about 4 MB).
@@ -143,13 +143,13 @@ class JsonLines(RawRows):
         self.text, self.header, self.scalar_last, self.layout = b"\n".join(raws), header, scalar_last, layout
 
     def _objects(self) -> list[tuple[int, object]]:
-        from .jsonrows import decoded_lines
+        from .jsonflat import decoded_lines
 
         return decoded_lines(self.text.split(b"\n"), self.start)
 
     def _text_rows(self, objects) -> RawRows:
         from ..rows import _raw_rows
-        from .jsonrows import row_text
+        from .jsonflat import row_text
 
         rows = [(line, row_text(value, self.header, self.scalar_last)) for line, value in objects]
         if not rows:  # blank and comment lines only
@@ -191,7 +191,7 @@ class JsonBlock:
             return list(map(float.__repr__, cells))
         if types == {int}:
             return list(map(int.__str__, cells))
-        from .jsonrows import _text
+        from .jsonflat import _text
 
         return list(map(_text, cells))
 

@@ -236,9 +236,9 @@ class ShapeWriter:
         if not blocks or not len(blocks[0]):
             return b""
         if self.template is None:
-            from .jsontemplate import LineTemplate
+            from .jsontemplate import LineTemplate, marks
 
-            self.template = LineTemplate(self.shape, self.names)
+            self.template = LineTemplate(dump(nest(self.names, marks(len(self.names)), self.shape), None), self.names)
         fast = self.template.render(blocks, self.precision, self.shape.strings)
         if fast is not None:
             return fast

@@ -20,7 +20,6 @@ import numpy as np
 
 from ..numbers import spelled_slots
 from ..table import block_precision, json_value
-from .jsonshape import Shape, dump, nest
 
 #: False: every row through its object (the tests' reference).
 FAST = True
@@ -30,13 +29,18 @@ _MARK = re.compile("\x00([0-9]+)\x00")
 _NUMBERS = re.compile(r"(?:-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][-+]?[0-9]+)?\n)*")
 
 
+def marks(n: int) -> list[str]:
+    """Stand-ins for ``n`` values, whose places in a row's text are the slots."""
+    return [f"\x00{i}\x00" for i in range(n)]
+
+
 class LineTemplate:
-    """One row's JSON text as constant bytes around a slot per name, in
+    """One row's JSON text (``text``, made of :func:`marks`) as constant
+    bytes around a slot per name, in
     the order the slots come (``order``), or ``usable`` False when some
     name's value is not in the text exactly once."""
 
-    def __init__(self, shape: Shape, names: list[str]):
-        text = dump(nest(names, [f"\x00{i}\x00" for i in range(len(names))], shape), None)
+    def __init__(self, text: str, names: list[str]):
         parts = _MARK.split(text)
         self.order = [int(i) for i in parts[1::2]]
         self.constants = [np.frombuffer(p.encode("ascii", "backslashreplace"), dtype=np.uint8) for p in parts[0::2]]
