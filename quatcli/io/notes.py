@@ -25,9 +25,13 @@ class Note(NamedTuple):
     rows: tuple[int, ...] | None = None
     #: An aggregate's own note for each row it stands for (``each(row)``),
     #: made only where one row's words are needed: --strict fails a row in
-    #: its own words, and rows renumbered one by one. Never pickled: the
-    #: chunk's evaluation drops it (:func:`quatcli.engine.chunks.evaluate_chunk`).
+    #: its own words, and rows renumbered one by one. Never pickled (a
+    #: worker's notes reach its parent without it).
     each: Callable[[int], "Note"] | None = None
+
+    def __reduce__(self):
+        # A worker sends notes to its parent: the per-row words stay behind.
+        return Note, (*self[:-1], None)
 
 
 #: Warnings of one topic written out one by one per chunk; the rest of the
