@@ -115,7 +115,10 @@ def block_lines(raws: list[bytes], first_line: int, decoder) -> Iterator:
     common case: decoded as one array, no Python call per line), else
     line by line, each bad line named."""
     # A blank or comment line (is_data_line's rule, on bytes) is skipped line by line.
-    if len(raws) > 1 and not _NOT_DATA.search(b"\n".join(raws)):
+    joined = b"\n".join(raws)
+    # Every line an object ("{" first: the common case, two C scans), else no blank or comment line.
+    if len(raws) > 1 and (joined[:1] == b"{" and joined.count(b"\n{") == len(raws) - 1
+                          or not _NOT_DATA.search(joined)):
         try:
             values = json.loads(b"[" + b",".join(raws) + b"]")
         except (json.JSONDecodeError, UnicodeDecodeError):
@@ -125,6 +128,7 @@ def block_lines(raws: list[bytes], first_line: int, decoder) -> Iterator:
             return
     for i, raw in enumerate(raws):
         yield from one_line(raw, first_line + i, decoder)
+
 
 def one_line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
     text = raw.decode("utf-8", BYTES_KEPT).strip()
