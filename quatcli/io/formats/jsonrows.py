@@ -13,105 +13,17 @@ starts.
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Iterator
 
 
-from ..lines import BYTES_KEPT, is_data_line
+from ..lines import BYTES_KEPT
 from ..rows import ROW_ERROR, RawRows, row_blocks
 from . import Format, register
 from ..table import quote
-from .jsonshape import RECORD_KEYS, Shape, ShapeWriter, matrix_fields, matrix_shape
-
-
-class JsonRowError(ValueError):
-    """Input that starts like JSON but is not an array or lines of objects."""
-
-
-def _flatten(obj, prefix: str, out: dict[str, str], scalar_last: bool, shape: Shape | None = None) -> None:
-    if isinstance(obj, dict) and shape is not None and sorted(obj) == ["w", "x", "y", "z"]:
-        shape.quat_keys[prefix] = list(obj)
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            _flatten_key(str(k), v, prefix, out, scalar_last, shape)
-    elif (form := matrix_shape(obj, prefix.rsplit(".", 1)[-1])) is not None and prefix:
-        # A nested array of numbers is a matrix by its shape, never rows of quaternions (SPEC §18).
-        names, values = matrix_fields(obj, form)
-        out.update({f"{prefix}.{n}": _text(v) for n, v in zip(names, values)})
-        if shape is not None:
-            shape.packed[prefix] = form
-    elif isinstance(obj, list):
-        for i, v in enumerate(obj):
-            _flatten(v, f"{prefix}[{i}]", out, scalar_last, shape)
-    else:
-        out[prefix] = _text(obj)
-        if shape is not None and isinstance(obj, str):
-            shape.strings.add(prefix)
-
-
-def _flatten_key(k: str, v, prefix: str, out: dict[str, str], scalar_last: bool, shape: Shape | None) -> None:
-    name = f"{prefix}.{k}" if prefix else k
-    own = _own_key(k, v, scalar_last)
-    if own is not None:  # quatcli's own keys, under a group's name too ({"Chest": {"quat": …}})
-        out.update({f"{prefix}.{n}" if prefix else n: text for n, text in own.items()})
-        if shape is not None:
-            shape.own.setdefault(prefix, []).append(k)
-        return
-    if isinstance(v, (dict, list)):
-        _flatten(v, name, out, scalar_last, shape)
-    else:
-        out[name] = _text(v)
-        if shape is not None and isinstance(v, str):
-            shape.strings.add(name)
-
-
-def _own_key(k: str, v, scalar_last: bool) -> dict[str, str] | None:
-    """quatcli's own JSON keys as its column names, or None."""
-    def numbers(x, n):
-        return isinstance(x, list) and len(x) == n and all(isinstance(a, (int, float)) for a in x)
-
-    if k == "quat" and numbers(v, 4):
-        names = ("qx", "qy", "qz", "qw") if scalar_last else ("qw", "qx", "qy", "qz")
-        return dict(zip(names, map(_text, v)))
-    if k == "matrix" and isinstance(v, list) and len(v) == 3 and all(numbers(r, 3) for r in v):
-        return {f"r{i + 1}{j + 1}": _text(v[i][j]) for i in range(3) for j in range(3)}
-    if k == "axis_angle" and isinstance(v, dict) and numbers(v.get("axis"), 3) and "angle" in v:
-        return {**dict(zip(("ax", "ay", "az"), map(_text, v["axis"]))), "angle": _text(v["angle"])}
-    if k == "rotvec" and numbers(v, 3):
-        return dict(zip(("rx", "ry", "rz"), map(_text, v)))
-    if k == "euler" and isinstance(v, dict) and isinstance(v.get("seq"), str) and numbers(v.get("angles"), 3):
-        seq = v["seq"]
-        if len(seq) == 3:
-            return {f"{letter}{n}": _text(a) for n, (letter, a) in enumerate(zip(seq, v["angles"]), start=1)}
-    if k == "point" and numbers(v, 3):
-        return dict(zip(("x", "y", "z"), map(_text, v)))
-    return None
-
-
-def _text(value) -> str:
-    if value is None:
-        return ""
-    if value is True or value is False:
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
-
-
-def flatten(obj, *, scalar_last: bool = False, shape: Shape | None = None) -> dict[str, str]:
-    """One JSON object as named text fields.
-
-    >>> flatten({"t": 0.5, "quat": [1, 0, 0, 0], "orientation": {"x": 0, "w": 1}, "tag": "a,b"})
-    {'t': '0.5', 'qw': '1', 'qx': '0', 'qy': '0', 'qz': '0', 'orientation.x': '0', 'orientation.w': '1', 'tag': 'a,b'}
-    """
-    if not isinstance(obj, dict):
-        raise JsonRowError(f"expected a JSON object, found {type(obj).__name__} {json.dumps(obj)[:40]}")
-    out: dict[str, str] = {}
-    try:
-        _flatten(obj, "", out, scalar_last, shape)
-    except ValueError as exc:  # a 4×4 that is no pose
-        raise JsonRowError(str(exc)) from None
-    return out
+from .jsonflat import JsonRowError, _Decoded, block_lines, decoded_lines, flatten, one_line, row_text  # noqa: F401
+from .jsonshape import RECORD_KEYS, Shape, ShapeWriter
 
 
 def starts_like_json(head: bytes) -> bool:
@@ -143,7 +55,9 @@ class JsonRowReader:
         #: How the input was laid out, for JSON out in the same shape (SPEC §18).
         self.shape = Shape("lines", scalar_last=scalar_last)
         self._objects = self._read()
-        self._pending: list[tuple[int, object]] = []
+        self._pending: list[tuple[int, str]] = []
+        self._held: list = []  # the first block's objects after the first
+        self._first_value = None
 
     def header_lines(self, names: list[str], delimiter: str) -> str:
         """A delimited output's header, as for any rows."""
@@ -161,10 +75,13 @@ class JsonRowReader:
         return ShapeWriter(self.shape, names, out, precision)
 
 
-    def _read(self) -> Iterator[tuple[int, object]]:
-        """(line, decoded value) of each object, in order."""
+    def _read(self) -> Iterator:
+        """(line, decoded value) of each object, in order; JSON lines a
+        block of lines at a time (:class:`_Undecoded`)."""
         decoder = json.JSONDecoder()
         first = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
+        if not self.line_buffered and 0 < len(first) < 1 << 20:  # the bytes peeked at first, then a whole block
+            first += self.stream.read((1 << 20) - len(first))
         text_start = first.lstrip(b"\xef\xbb\xbf")
         if text_start.lstrip()[:1] == b"[" or self._document(text_start, decoder):
             text = (text_start + self.stream.read()).decode("utf-8", BYTES_KEPT)
@@ -174,14 +91,17 @@ class JsonRowReader:
         buf = text_start
         while True:
             *complete, buf = buf.split(b"\n")
-            yield from self._lines(complete, line_no, decoder)
+            if self.line_buffered:
+                yield from block_lines(complete, line_no, decoder)
+            elif complete:  # decoded where it is parsed (a worker, for a long stream)
+                yield _Undecoded(line_no, complete)
             line_no += len(complete)
             more = self.stream.readline() if self.line_buffered else self.stream.read(1 << 20)
             if not more:
                 break
             buf += more
         if buf:
-            yield from self._line(buf, line_no, decoder)
+            yield from one_line(buf, line_no, decoder)
 
     def _document(self, head: bytes, decoder) -> bool:
         """Whether the input is one JSON document rather than JSON lines: its
@@ -225,38 +145,6 @@ class JsonRowReader:
         at = _list_start(text, key)
         yield from self._array(text, decoder, value[key], at)
 
-    @classmethod
-    def _lines(cls, raws: list[bytes], first_line: int, decoder) -> Iterator[tuple[int, object]]:
-        """(line, value) of each line of a block: decoded as one JSON array
-        when every line is one JSON value (JSON lines, the common case: no
-        Python call per line), else line by line, each bad line named."""
-        # A blank or comment line (is_data_line's rule, on bytes) is skipped line by line.
-        if len(raws) > 1 and all(raw.strip() and not raw.lstrip().startswith(b"#") for raw in raws):
-            try:
-                values = json.loads(b"[" + b",".join(raws) + b"]")
-            except (json.JSONDecodeError, UnicodeDecodeError):
-                values = None
-            if values is not None and len(values) == len(raws):
-                yield from enumerate(values, start=first_line)
-                return
-        for i, raw in enumerate(raws):
-            yield from cls._line(raw, first_line + i, decoder)
-
-    @staticmethod
-    def _line(raw: bytes, line_no: int, decoder) -> Iterator[tuple[int, object]]:
-        text = raw.decode("utf-8", BYTES_KEPT).strip()
-        if not is_data_line(text):  # blank and comment lines, as in every stream
-            return
-        try:
-            value, end = decoder.raw_decode(text)
-        except json.JSONDecodeError as exc:
-            yield line_no, JsonRowError(f"not JSON: {exc.msg} at column {exc.colno} ({text[:40]!r})")
-            return
-        if text[end:].strip():
-            yield line_no, JsonRowError(f"expected one JSON object a line, found more after column {end}")
-            return
-        yield line_no, value
-
     @staticmethod
     def _array(text: str, decoder, values: list, at: int) -> Iterator[tuple[int, object]]:
         """The elements of the list whose ``[`` is at ``at``, each with the
@@ -274,40 +162,82 @@ class JsonRowReader:
             pos = end
 
     def _row(self, line: int, value) -> tuple[int, str]:
-        if isinstance(value, JsonRowError):
-            return line, f"{ROW_ERROR}{value}"
+        if self.header is not None or isinstance(value, JsonRowError):
+            return line, row_text(value, self.header, self.scalar_last)
         try:
-            fields = flatten(value, scalar_last=self.scalar_last, shape=self.shape if self.header is None else None)
+            fields = flatten(value, scalar_last=self.scalar_last, shape=self.shape)
         except JsonRowError as exc:
             return line, f"{ROW_ERROR}{exc}"
-        if self.header is None:
-            self.header = list(fields)
-            self.shape.names = set(fields)
-        if list(fields) != self.header:
-            missing = [k for k in self.header if k not in fields]
-            extra = [k for k in fields if k not in self.header]
-            if missing or extra:
-                what = (f"missing {', '.join(missing)}" if missing else "") + \
-                       ("; " if missing and extra else "") + (f"extra {', '.join(extra)}" if extra else "")
-                return line, f"{ROW_ERROR}expected the keys of the first object, {what}"
+        self.header = list(fields)
+        self.shape.names = set(fields)
         return line, ",".join(quote(fields[k], ",") for k in self.header)
+
+    def _expand(self, item) -> list[tuple[int, object]]:
+        """(line, value) of an item of :meth:`_read`."""
+        if isinstance(item, _Undecoded):
+            return decoded_lines(item.raws, item.first_line)
+        if isinstance(item, _Decoded):
+            return list(enumerate(item.values, start=item.first_line))
+        return [item]
 
     def start(self) -> list[str] | None:
         from ..lines import split
 
-        for line, value in self._objects:
-            row = self._row(line, value)
-            if row[1].startswith(ROW_ERROR):
-                raise JsonRowError(f"line {line}: {row[1][1:]}")
-            self._pending.append(row)
-            self.first_line = line
-            return split(row[1], ",")
+        for item in self._objects:
+            for line, value in self._expand(item)[:1]:
+                row = self._row(line, value)
+                if row[1].startswith(ROW_ERROR):
+                    raise JsonRowError(f"line {line}: {row[1][1:]}")
+                if isinstance(item, _Undecoded):  # its block goes on whole, the first row in it
+                    self._held = [item]
+                else:
+                    self._pending.append(row)
+                self.first_line = line
+                self._first_value = value
+                return split(row[1], ",")
         return None
 
     def chunks(self) -> Iterator[RawRows]:
-        pending, self._pending = self._pending, []
-        rows = (self._row(line, value) for line, value in self._objects)
-        yield from row_blocks(pending, rows, 1 if self.line_buffered else self.BLOCK_OBJECTS)
+        """Blocks of rows. JSON lines go on a block of lines at a time,
+        undecoded (:class:`.jsonfast.JsonLines`, decoded and flattened where
+        they are parsed); other rows as text, flattened here."""
+        from .jsonfast import JsonLayout, JsonLines
+
+        size = 1 if self.line_buffered else self.BLOCK_OBJECTS
+        layout = JsonLayout.of(self._first_value, self.header, self.scalar_last) if FAST and \
+            isinstance(self._first_value, dict) else None
+        rows, self._pending = self._pending, []
+        held, self._held = self._held, []
+        for item in itertools.chain(held, self._objects):
+            if isinstance(item, _Undecoded) and FAST:
+                if rows:  # the rows before it first, in order
+                    yield from row_blocks(rows, iter(()), size)
+                    rows = []
+                for at in range(0, len(item.raws), JsonLines.MOST):
+                    raws = item.raws[at:at + JsonLines.MOST]
+                    yield JsonLines(item.first_line + at, raws, self.header, self.scalar_last, layout)
+                continue
+            rows += [self._row(line, value) for line, value in self._expand(item)]
+            if len(rows) >= size:
+                cut = len(rows) - len(rows) % size
+                yield from row_blocks(rows[:cut], iter(()), size)
+                rows = rows[cut:]
+        if rows:
+            yield from row_blocks(rows, iter(()), size)
+
+
+class _Undecoded:
+    """A block of JSON lines as read, the first on ``first_line``."""
+
+    __slots__ = ("first_line", "raws")
+
+    def __init__(self, first_line: int, raws: list[bytes]):
+        self.first_line, self.raws = first_line, raws
+
+
+#: Blocks of JSON lines decoded and flattened where they are parsed, as columns where they can
+#: be (:mod:`.jsonfast`); False: every row flattened as it is read (the tests' reference).
+FAST = True
 
 
 def _records_key(value: dict, given: str | None) -> str | None:
