@@ -95,7 +95,4 @@ def test_what_no_t_r_s_is_is_refused(args, status, says):
 
 def test_scale_is_convert_s_alone():
     out = run("slerp", "identity", "identity", "--t", "0.5", "--to", "pose,scale")
-    assert out.exit_code == 2
-    out = run("convert", "--to", "pose,scale", input="r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n"
-                                                    "2,0,0,0,0,1,0,0,0,0,1,0\n")
-    assert out.exit_code == 2 and "not read so yet" in out.stderr
+    assert out.exit_code == 2 and "scale" in out.stderr

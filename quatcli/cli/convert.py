@@ -36,8 +36,8 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
 
     Order of operations (SPEC §16): read → --inverse → axes in → out →
     --scale → --to (--explain prints the steps). --to pose,scale writes a
-    matrix argument with a per-axis scale (R·diag(sx, sy, sz)) as its pose
-    and sx,sy,sz.
+    pose matrix with a per-axis scale (R·diag(sx, sy, sz)), an argument or
+    a row of 12 or 16 numbers, as its pose and sx,sy,sz.
     """
     from ..engine.plan import build_plan
 
@@ -87,15 +87,19 @@ def _nerf(settings, stream, targets, inverse, rotations):
 
 
 def _scaled(rotations, targets, inverse, stream, settings):
-    """--to pose,scale: matrix arguments as pose and sx,sy,sz (SPEC §18)."""
+    """--to pose,scale: matrix arguments or rows as pose and sx,sy,sz (SPEC §18)."""
     if sorted(targets) != ["pose", "scale"]:
         raise click.UsageError(f"--to scale goes with pose alone (--to pose,scale), given --to {','.join(targets)}")
     if inverse or settings.conv.frame is not None:
         raise click.UsageError("--to pose,scale decomposes the matrices as given: --inverse and axis changes do not "
                                "apply to a scaled pose")
-    if not rotations or wants_stream(rotations, stream):
-        raise click.UsageError("--to pose,scale decomposes matrix arguments (m:…); rows on stdin or in files are "
-                               "not read so yet")
+    if wants_stream(rotations, stream):
+        from ..engine.scaled_poses import run_scaled_rows
+
+        run_scaled_rows(settings, Reporter(settings), stream)
+        return
+    if not rotations:
+        raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
     from ..engine.scaled_poses import run_scaled
 
     run_scaled(rotations, settings, Reporter(settings))

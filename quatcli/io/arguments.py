@@ -178,7 +178,7 @@ def _pose_matrices(values: FloatArray, conv: kinds.Conventions, similarity: bool
         if not ok.all():
             raise InvalidRotationError.where(~ok, lambda i: "a 4×4 pose needs the last row 0,0,0,1, found "
                                              + ",".join(f"{v:g}" for v in last[i])
-                                             + kinds._transposed_hint(written, i, conv.inp))
+                                             + kinds.transposed_hint(written, i, conv.inp))
         values = values[:, :12]
     _finite(values, "a pose matrix")
     blocks = values[:, list(kinds.POSE_ROTATION)].reshape(-1, 3, 3)

@@ -201,7 +201,7 @@ def row_major(values: FloatArray) -> FloatArray:
     return values[:, _TRANSPOSED[values.shape[1]]]
 
 
-def _transposed_hint(values: FloatArray, i: int, conv: Conventions) -> str:
+def transposed_hint(values: FloatArray, i: int, conv: Conventions) -> str:
     """What to say of a 4×4 (its numbers as written) whose last row is not
     0,0,0,1 but would be in the other layout: it looks transposed, and
     --matrix-order says how it is."""
@@ -275,7 +275,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             if not ok.all():
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 pose needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
-                                   f"{_transposed_hint(written, i, conv)}")
+                                   f"{transposed_hint(written, i, conv)}")
         return _to_quat("matrix", values[:, list(POSE_ROTATION)], replace(conv, passive=False, matrix_order="row"),
                         rows=False)
     if kind == "quat":
@@ -302,7 +302,7 @@ def _to_quat(kind: str, values: FloatArray, conv: Conventions, *, seq: str | Non
             if not ok.all():
                 raise InvalidRotationError.where(
                     ~ok, lambda i: f"a 4×4 matrix needs the last row 0,0,0,1, found {_numbers(values[i, 12:])}"
-                                   f"{_transposed_hint(written, i, conv)}")
+                                   f"{transposed_hint(written, i, conv)}")
             moved = np.flatnonzero(np.any(translation != 0, axis=-1))
             warnings += [Note(int(i), f"4×4 matrix: translation {_numbers(translation[i])} ignored",
                               "4×4 rows had their translation ignored") for i in moved]
