@@ -94,7 +94,7 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
             # In the output's own sequence the result's warning says the same.
             if (lit.kind or settings.source_kind) == "euler" and (all_seqs or seq != conv.seq):
                 for note in input_gimbal_notes(np.array([lit.numbers]), seq, conv):
-                    reporter.note(argument_label(i), note)
+                    reporter.note(argument_label(i, text), note)
     if not all_seqs:
         write_results(q, t, targets, settings, reporter)
         return

@@ -16,6 +16,7 @@ from ..io.kinds import Conventions
 from ..io.literal import ALIASES, INPUT_KINDS, KINDS, PREFIXES
 from ..io.table import FORMATS
 from ..engine.runtime import Settings, StreamOptions
+from .labels import label_values
 
 #: What --in-format (and distance's --against-in-format) can name: the readers of io.reader.
 IN_FORMATS = ("tum", "kitti", "euroc", "colmap", "colmap-bin", "json", "gltf", "urdf", "tf2_echo", "motive", "csv")
@@ -42,7 +43,9 @@ _SECTION_OF = {name: title for title, names in HELP_SECTIONS.items() for name in
 
 class QuatcliCommand(click.Command):
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
-        return super().parse_args(ctx, [" " + a if _NEGATIVE_NUMBER.match(a) else a for a in args])
+        rest = super().parse_args(ctx, [" " + a if _NEGATIVE_NUMBER.match(a) else a for a in args])
+        label_values(self.get_params(ctx), ctx.params, RotationText)
+        return rest
 
     def format_options(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         sections: dict[str, list[tuple[str, str]]] = {"Options": [], **{title: [] for title in HELP_SECTIONS}}
@@ -80,6 +83,7 @@ class RotationText(click.ParamType):
 
 
 ROTATION = RotationText()
+
 
 
 class KindList(click.ParamType):

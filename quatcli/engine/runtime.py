@@ -120,13 +120,13 @@ def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,
         is_file = not is_literal and os.path.exists(text) and not os.path.isdir(text)
         if not is_literal and not is_file and "-" != text:
             if os.path.isdir(text):
-                raise DataError(f"{argument_label(i)}: {text!r} is a directory, not {what} or a file of rows")
+                raise DataError(f"{argument_label(i, text)}: {text!r} is a directory, not {what} or a file of rows")
             try:
                 literal(text)
             except UnknownKindError as exc:
-                raise click.UsageError(f"{argument_label(i)}: {exc}") from None
+                raise click.UsageError(f"{argument_label(i, text)}: {exc}") from None
             except LiteralError as exc:
-                raise DataError(f"{argument_label(i)}: {text.strip()!r} is neither {what} ({exc}) "
+                raise DataError(f"{argument_label(i, text)}: {text.strip()!r} is neither {what} ({exc}) "
                                 "nor a file") from None
         files.append(is_file)
     if any(files) and not all(files):
@@ -236,7 +236,7 @@ def read_rotations(texts: Sequence[str], settings: Settings, reporter: Reporter)
                     f"{'4×4' if len(arg.numbers) == 16 else '3×4 [R|t]'} matrix: translation {shown}")
             notes.append((i, kinds.Note(i, f"{what} ignored", "poses had their translation ignored")))
     for i, note in sorted(notes, key=lambda pair: pair[0]):
-        reporter.note(argument_label(i), note)
+        reporter.note(argument_label(i, texts[i]), note)
     return poses.q
 
 
@@ -253,14 +253,14 @@ def read_poses(texts: Sequence[str], settings: Settings, reporter: Reporter, *,
     takes its rotation, t kept); uneven scales and reflections are errors."""
     _, poses = _read_arguments(texts, settings, conv, similarity)
     for i, note in poses.notes:
-        reporter.note(argument_label(i), note)
+        reporter.note(argument_label(i, texts[i]), note)
     return poses.q, poses.t, poses.s
 
 
 def read_points(texts: Sequence[str], *, first_label: int) -> FloatArray:
     points = []
     for i, text in enumerate(texts):
-        label = argument_label(first_label + i)
+        label = argument_label(first_label + i, text)
         try:
             numbers = parse_numbers(text)
         except LiteralError as exc:

@@ -46,14 +46,14 @@ def run_scaled(texts: Sequence[str], settings: Settings, reporter: Reporter) -> 
         raise DataError(str(exc)) from None
     for i, arg in enumerate(args):
         if arg.kind != POSE_MATRIX:
-            raise DataError(f"{argument_label(i)}: --to pose,scale decomposes a pose matrix (12 or 16 numbers), "
+            raise DataError(f"{argument_label(i, arg.text)}: --to pose,scale decomposes a pose matrix (12 or 16 numbers), "
                             f"found {arg.kind} {arg.text!r}")
     mats = []
     for i, arg in enumerate(args):
         try:
             mats.append(decomposed(np.array(arg.numbers, dtype=np.float64)[None], settings.conv))
         except InvalidRotationError as exc:
-            raise DataError(f"{argument_label(i)}: {exc.reasons[0]}") from None
+            raise DataError(f"{argument_label(i, arg.text)}: {exc.reasons[0]}") from None
     t, q, s = (np.concatenate(part) for part in zip(*mats))
     blocks, notes = representation_blocks(q, ["pose"], settings.conv, None, t)
     for note in notes:

@@ -43,8 +43,27 @@ class ArgumentError(LiteralError):
         self.usage = usage
 
 
-def argument_label(i: int) -> str:
-    return f"argument {i + 1}"
+class Labelled(str):
+    """A command-line value that knows how messages name it (``argument 2``,
+    ``--after``): the command's parser gives each its label, so a list of
+    some of a command's values (a point after its rotation, an option's
+    rotation read alone) is still named by where the user wrote it."""
+
+    label: str
+
+    def __new__(cls, text: str, label: str) -> "Labelled":
+        obj = super().__new__(cls, text)
+        obj.label = label
+        return obj
+
+    def __reduce__(self):  # pickled for worker processes with its label
+        return Labelled, (str(self), self.label)
+
+
+def argument_label(i: int, text: str | None = None) -> str:
+    """How a message names the ``i``-th value of a list (0-based): the label
+    the command line gave ``text`` where it has one, else ``argument i+1``."""
+    return getattr(text, "label", None) or f"argument {i + 1}"
 
 
 @dataclass(frozen=True)
@@ -104,7 +123,7 @@ def parse_arguments(texts: Sequence[str], source_kind: str | None) -> list[Argum
     """Each argument's kind and numbers, checked; ArgumentError names the first bad one."""
     out = []
     for i, text in enumerate(texts):
-        label = argument_label(i)
+        label = argument_label(i, text)
         try:
             lit = parse_rotation(text)
         except UnknownKindError as exc:
@@ -152,7 +171,7 @@ def convert_arguments(args: Sequence[Argument], conv: kinds.Conventions, *, simi
                 rt, rs = np.zeros((len(members), 3)), np.ones(len(members))
         except InvalidRotationError as exc:
             i = members[exc.rows[0]]
-            raise ArgumentError(f"{argument_label(i)}: {exc.reasons[0]}") from None
+            raise ArgumentError(f"{argument_label(i, args[i].text)}: {exc.reasons[0]}") from None
         q[members], t[members], s[members] = rq, rt, rs
         notes += [(members[note.row], note) for note in warnings]
     if any(arg.has_translation for arg in args):
