@@ -143,3 +143,20 @@ def test_through_a_pipe_and_back():
     assert again.returncode == 0, again.stderr
     np.testing.assert_allclose(named(again.stdout.decode(), ",".join(POSE)), named(first.stdout.decode(), ",".join(POSE)),
                                atol=1e-15)
+
+
+def test_a_nerf_document_keeps_its_4x4_with_the_scale_beside_it():
+    import json
+
+    M, R, t, s = trs(13, 3)
+    doc = {"camera_model": "OPENCV", "frames": [{"file_path": f"{i}.png", "transform_matrix": m.tolist()}
+                                                for i, m in enumerate(M)]}
+    out = run("convert", "--to", "pose,scale", "--precision", "exact", input=json.dumps(doc, indent=2))
+    assert out.exit_code == 0, out.stderr
+    got = json.loads(out.stdout)
+    assert got["camera_model"] == "OPENCV" and [f["file_path"] for f in got["frames"]] == ["0.png", "1.png", "2.png"]
+    for frame, m, r, scale in zip(got["frames"], M, R, s):
+        pose = np.array(frame["transform_matrix"])
+        np.testing.assert_allclose(pose[:3, :3], r, atol=1e-13)  # scipy's rotation, the scale taken out
+        np.testing.assert_array_equal(pose[:3, 3], m[:3, 3])
+        np.testing.assert_allclose([frame["sx"], frame["sy"], frame["sz"]], scale, rtol=1e-13)

@@ -72,15 +72,14 @@ def run_scaled_rows(settings: Settings, reporter: Reporter, options: StreamOptio
     options.wants_translation = True
     options.plan = build_plan(conv, ("pose",), inverse=False)
 
-    def scale_names(layout: Layout) -> list[str]:
-        return [f"{layout.prefix}{n}{layout.suffix}" for n in SCALE_NAMES]
-
     def names_for(layout: Layout):
         if not (layout.kind == "pose" or _named_pose(layout)) or layout.subs:
             found = f"{layout.kind} rows ({layout.rotation_width} numbers)" if not layout.subs else "several groups"
             raise DataError(f"--to pose,scale decomposes rows of one pose matrix (12 or 16 numbers), found {found}; "
                             "name the matrix's columns with --columns")
-        return [*output_columns(layout, ("pose",), conv), (None, scale_names(layout))]
+        # sx,sy,sz unprefixed, beside the pose (one group only): a JSON document's
+        # transform_matrix then stays its 4×4, with the scale next to it.
+        return [*output_columns(layout, ("pose",), conv), (None, SCALE_NAMES)]
 
     def step(layout: Layout, values: FloatArray):
         rotation = values[:, layout.rotation_at:layout.rotation_at + layout.rotation_width]
@@ -90,7 +89,7 @@ def run_scaled_rows(settings: Settings, reporter: Reporter, options: StreamOptio
             rotation = rotation.reshape(-1, 12)
         t, q, s = decomposed(rotation, conv)
         blocks, notes = group_blocks(layout, 0, q, t, ("pose",), conv)
-        return [*blocks, Block("scale", scale_names(layout), s)], notes
+        return [*blocks, Block("scale", SCALE_NAMES, s)], notes
 
     run_rows(settings, reporter, options, role="rotation", names_for=names_for, step=step, stateless=True)
 
