@@ -71,6 +71,7 @@ def run_scaled_rows(settings: Settings, reporter: Reporter, options: StreamOptio
     options.targets = ("pose",)
     options.wants_translation = True
     options.plan = build_plan(conv, ("pose",), inverse=False)
+    options.plan.writes = ("pose", "scale")  # what --explain says it writes
 
     def names_for(layout: Layout):
         if not (layout.kind == "pose" or _named_pose(layout)) or layout.subs:
