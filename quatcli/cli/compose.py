@@ -91,7 +91,7 @@ def compose(rotations, body, before_text, after_text, before_file, after_file, m
     match = file_match(files, match_how, match_time, interpolate, extrapolate, match_key)
 
     if wants_stream(rotations, stream):
-        from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
+        from ..engine.rotation_rows import run_rotation_rows  # only streams pay for the reader
 
         series = [name for name, on in (("--cumulative", cumulative), ("--delta", delta)) if on]
         if len(series) > 1:

@@ -54,9 +54,10 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
             raise click.UsageError("--world composes a glTF file's node parents: give --in-format gltf")
         stream.in_format = "gltf-world"
     if wants_stream(rotations, stream):
-        from ..engine.streaming import run_rotation_rows  # only streams pay for the reader
+        from ..engine.rotation_rows import run_rotation_rows  # only streams pay for the reader
 
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan)
+        given = click.get_current_context().get_parameter_source("targets") != click.core.ParameterSource.DEFAULT
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan, own_form=not given)
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")

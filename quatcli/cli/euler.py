@@ -49,8 +49,8 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     plan = build_plan(conv, targets, inverse=inverse)
     read_in = reading(conv)
     if wants_stream(rotations, stream):
-        from ..engine.streaming import (  # only streams pay for the reader
-            GroupPlans, group_blocks, output_columns, quats_of, run_rows, translation_of, wanted_translation)
+        from ..engine.rotation_rows import GroupPlans, group_blocks  # only streams pay for the reader
+        from ..engine.streaming import output_columns, quats_of, run_rows, translation_of, wanted_translation
 
         if all_seqs:
             raise click.UsageError("--all-seqs takes rotation arguments, not a stream")

@@ -52,3 +52,20 @@ def output_names(layout: Layout, own: list[str] | list[tuple[int | None, list[st
     for what, i, j in layout.arrange([a for a, _ in parts]):
         out += renamed[i] if what == "own" else text[i:j]
     return out
+
+
+#: How a JSON reader's nested number array (io.formats.jsonshape.matrix_shape) is written back.
+_STORED = {"4x4": "pose", "3x4": "pose", "flat4x4": "pose", "3x3": "matrix"}
+
+
+def stored_matrix(reader: RowReader, layout: Layout) -> str | None:
+    """"pose" or "matrix" when the rows' rotation comes from a JSON value
+    stored as a nested matrix (nerf's ``transform_matrix``, nerfstudio's
+    ``camera_to_world``), else None: what keeps that value a matrix when
+    no --to is given, instead of an object where the input had an array."""
+    shape = getattr(reader, "shape", None)
+    if shape is None or not layout.header or not layout.rotation_columns:
+        return None
+    name = layout.header[min(layout.rotation_columns)]
+    form = _STORED.get(shape.packed.get(name.rsplit(".", 1)[0] if "." in name else ""))
+    return None if form == "pose" and layout.translation_at is None else form  # its rotation alone was asked for

@@ -95,6 +95,9 @@ class StreamOptions:
     records: str | None = None
     #: --where COLUMN=VALUE conditions (engine.where.Condition), all of which a kept row meets.
     where: tuple = ()
+    #: Called with (reader, layout) as each source opens, before any name is chosen: a command
+    #: that writes what the input is made of decides it there (a JSON matrix stays one).
+    on_open: object | None = None
 
 
 def wants_stream(args: Sequence[str], options: StreamOptions | None = None, *,

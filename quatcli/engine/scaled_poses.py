@@ -65,7 +65,8 @@ def run_scaled_rows(settings: Settings, reporter: Reporter, options: StreamOptio
     """Rows of 12 or 16 numbers (a pose, with its other columns passed
     through) written as the pose and sx,sy,sz, in the argument path's order."""
     from .plan import build_plan
-    from .streaming import group_blocks, output_columns, run_rows
+    from .rotation_rows import group_blocks
+    from .streaming import output_columns, run_rows
 
     conv = settings.conv
     options.targets = ("pose",)

@@ -8,7 +8,6 @@ from __future__ import annotations
 import itertools
 import sys
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 from contextlib import closing, nullcontext
 from dataclasses import replace
 
@@ -28,12 +27,9 @@ from .accounting import RowAccounting
 from .output import output_delimiter, output_names, stream_output_format
 from .chunks import ChunkResult, evaluate_chunk
 from .where import bind, inverts, parse_kept
-from .trajectories import check_trajectory_targets, picker, trajectory_for
+from .trajectories import picker, trajectory_for
 from . import runtime
-if TYPE_CHECKING:
-    from .plan import Plan
-from .runtime import (DataError, Reporter, Settings, StreamOptions, check_pose_target,
-                      representation_blocks)
+from .runtime import DataError, Reporter, Settings, StreamOptions, check_pose_target
 
 #: What a row-wise step returns for the n good rows it was given: the output
 #: blocks, and warnings (:class:`~quatcli.io.kinds.Note`, by row index).
@@ -159,6 +155,8 @@ def open_sources(settings: Settings, reporter: Reporter, options: StreamOptions,
                     continue
                 for message in layout.warnings:
                     reporter.warn(f"{label}{message}")
+                if options.on_open is not None:
+                    options.on_open(reader, layout)
                 if options.explain:
                     from .explain import explain
 
@@ -295,75 +293,6 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
         if prepare is not None:
             prepare(chunk, layout)
         _process_chunk(chunk, layout, step, settings, writer, accounting)
-
-
-def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOptions, targets, hemisphere,
-                      plan: "Plan") -> None:
-    """Rows of rotations (or poses) in, each through ``plan`` (SPEC §16's
-    order of operations), out in the asked representations: the stream
-    form of convert and compose. Rows are read in the input's axes; the
-    plan's own steps change them. Each group of --group all runs its own
-    copy of the plan (a --cumulative series per group)."""
-    from .plan import reading
-    from .association import file_partners
-
-    if settings.fmt == "kitti" and tuple(targets) == ("quat",):
-        targets = plan.writes = ("pose",)  # KITTI is [R|t]
-    check_trajectory_targets(settings, targets)
-    options.targets = tuple(targets)
-    options.wants_translation = wanted_translation(targets, settings.conv, plan.moves_poses)
-    options.plan = plan
-    read_in = reading(settings.conv)
-    plans = GroupPlans(plan)
-    files = plan.files
-    prepare, partners_of = file_partners(files)
-
-    def step(layout, values):
-        blocks, warnings = [], []
-        partners, left_out = partners_of(values)
-        for k, group in enumerate([layout, *layout.subs]):
-            q, notes = quats_of(group, values, read_in)
-            translation = translation_of(group, values, read_in)
-            q, translation = plans(k)(q, translation, partners)
-            out, more = group_blocks(group, k, q, translation, targets, settings.conv, hemisphere)
-            blocks += out
-            warnings += notes + more
-        return (blocks, warnings) if left_out is None else (blocks, warnings, left_out)
-
-    run_rows(settings, reporter, options, role="rotation",
-             names_for=lambda layout: output_columns(layout, targets, settings.conv), step=step,
-             stateless=plan.stateless and hemisphere is None, prepare=prepare)
-    for file_step in files:
-        file_step.join.finish(reporter)
-
-
-
-class GroupPlans:
-    """One copy of a plan per rotation group (--group all), each with its
-    own state: a later group's copy is taken before any group has run, so
-    b's --cumulative chain never starts from a's last row."""
-
-    def __init__(self, plan: "Plan"):
-        self.first, self.pristine = plan, plan.fresh()
-        self.copies: dict[int, "Plan"] = {}
-
-    def __call__(self, k: int) -> "Plan":
-        return self.copies.setdefault(k, self.first if k == 0 else self.pristine.fresh())
-
-
-def group_blocks(group: Layout, k: int, q: FloatArray, translation: FloatArray | None, targets, conv,
-                 hemisphere=None) -> tuple[list[Block], kinds.Warnings]:
-    """The output blocks of the ``k``-th group's rows, named with its prefix
-    and, after the first group, standing where its own columns stood."""
-    out, notes = representation_blocks(q, targets, conv, hemisphere, translation,
-                                       translation_names=group.translation_names,
-                                       translation_anchor=translation_anchor(group))
-    for block in out:
-        if block.kind != "translation":
-            block.group = group_name(group)
-            if k:
-                block.anchor = group.default_anchor
-    return out, notes
 
 
 def wanted_translation(targets, conv: kinds.Conventions, moves_poses: bool = False) -> bool:
