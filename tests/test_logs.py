@@ -95,7 +95,8 @@ def colmap(n=6, seed=83):
 def test_colmap_images_keep_their_points2d_lines():
     text, q, t, points = colmap()
     out = ok("convert", input=text).stdout.splitlines()
-    assert [line for line in out if line.startswith("#")][1] == "#   IMAGE_ID, qw, qx, qy, qz, TX, TY, TZ, CAMERA_ID, NAME"
+    # COLMAP's comment lines as COLMAP writes them (read_write_model.py's write_images_text), QW… included.
+    assert [line for line in out if line.startswith("#")] == [line for line in text.splitlines() if line.startswith("#")]
     body = [line for line in out if not line.startswith("#")]
     assert len(body) == 2 * len(q)
     assert body[1::2] == points                                    # the POINTS2D lines unchanged, empty ones too

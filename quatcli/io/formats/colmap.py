@@ -96,7 +96,8 @@ class ColmapRowReader:
         """The output's header as COLMAP writes it, so the output is read as
         COLMAP again (by quatcli too): the input's comment lines in their
         order, its names line with the output's names."""
-        own = f"#   {', '.join(names)}"
+        # A quaternion written back is COLMAP's own QW, QX, QY, QZ (as read), not quatcli's names.
+        own = f"#   {', '.join(n.upper() if n in ('qw', 'qx', 'qy', 'qz') else n for n in names)}"
         if not any(_NAMES.match(c) for c in self.comments):
             return (f"# Image list with two lines of data per image:\n{own}\n"
                     f"#   POINTS2D[] as (X, Y, POINT3D_ID)\n")
