@@ -72,3 +72,24 @@ def test_a_long_json_lines_stream_through_workers_keeps_its_matrices(tmp_path):
     got = np.array([r["transform_matrix"] for r in rows], dtype=float)
     np.testing.assert_allclose(got, np.linalg.inv(T.round(12)), atol=1e-9)
     assert [r["i"] for r in rows] == list(range(len(T)))
+
+
+def test_slerp_on_a_camera_path_writes_camera_to_world_as_sixteen_numbers():
+    """nerfstudio's camera_path.json through slerp: each sample's
+    camera_to_world is the keys' slerp (scipy's Slerp) with the position
+    blended linearly, written in the document's own flat 16."""
+    from scipy.spatial.transform import Slerp
+
+    T = poses(2, seed=7)
+    doc = {"seconds": 2, "camera_path": [{"camera_to_world": T[i].reshape(-1).tolist(), "fov": 50 + 10 * i,
+                                          "time": 2 * i} for i in range(2)]}
+    out = json.loads(ok("slerp", "--fps", "2", "--time-column", "time", "--precision", "exact",
+                        input=json.dumps(doc)))
+    got = np.array([c["camera_to_world"] for c in out["camera_path"]], dtype=float).reshape(-1, 4, 4)
+    times = np.array([0, 0.5, 1, 1.5, 2])
+    assert [c["time"] for c in out["camera_path"]] == [0, 0.5, 1, 1.5, 2]
+    want_R = Slerp([0, 2], Rotation.from_matrix(T[:, :3, :3]))(times).as_matrix()
+    want_t = T[0, :3, 3] + (times / 2)[:, None] * (T[1, :3, 3] - T[0, :3, 3])
+    np.testing.assert_allclose(got[:, :3, :3], want_R, atol=1e-12)
+    np.testing.assert_allclose(got[:, :3, 3], want_t, atol=1e-12)
+    np.testing.assert_array_equal(got[:, 3], np.tile([0, 0, 0, 1], (5, 1)))

@@ -120,7 +120,9 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
         resample_stream(settings, reporter, stream, targets, hemisphere, long_path=long_path,
                         at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
                         bounds=(grid_start, grid_end), rates=rates, method=method,
-                        at_file=_stamps(at_file) if at_file else None, dedupe=dedupe)
+                        at_file=_stamps(at_file) if at_file else None, dedupe=dedupe,
+                        own_form=click.get_current_context().get_parameter_source("targets")
+                        == click.core.ParameterSource.DEFAULT)
         return
     if dedupe:
         raise click.UsageError("--dedupe keeps one of the keyframes on stdin or in a FILE that share a time")

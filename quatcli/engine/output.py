@@ -68,4 +68,25 @@ def stored_matrix(reader: RowReader, layout: Layout) -> str | None:
         return None
     name = layout.header[min(layout.rotation_columns)]
     form = _STORED.get(shape.packed.get(name.rsplit(".", 1)[0] if "." in name else ""))
-    return None if form == "pose" and layout.translation_at is None else form  # its rotation alone was asked for
+    # A pose needs the position beside it: bound to the rows (translation_at) or, for keyframes,
+    # the columns slerp interpolates (position); without it only the rotation was asked for.
+    positioned = layout.translation_at is not None or len(getattr(layout, "position", None) or []) == 3
+    return None if form == "pose" and not positioned else form
+
+
+def keep_stored_form(settings: Settings, options, targets: list[str], plan=None) -> None:
+    """With no --to (``targets`` the default ["quat"], changed in place):
+    once a source opens, a JSON document's rotation stored as a nested
+    matrix is to be written as that matrix again, as long as the output is
+    the input's own format (SPEC §18)."""
+
+    def keep(reader: RowReader, layout: Layout) -> None:
+        form = stored_matrix(reader, layout)
+        own_shape = stream_output_format(settings, reader) == getattr(reader, "output_format", None)
+        if form is not None and own_shape and targets == ["quat"]:
+            targets[:] = [form]
+            options.targets = (form,)
+            if plan is not None:
+                plan.writes = (form,)
+
+    options.on_open = keep

@@ -175,7 +175,7 @@ class Path:
 
 
 def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_path, at_text, step, fps, extrapolate,
-                    bounds=(None, None), rates=None, method="slerp", at_file=None, dedupe=None):
+                    bounds=(None, None), rates=None, method="slerp", at_file=None, dedupe=None, own_form=False):
     """Keyframes in, samples out, a chunk of keyframes at a time. --step and
     --fps stream in flat memory, however many samples fall between two keys;
     --at keeps the keyframes, which it may need all of."""
@@ -186,6 +186,11 @@ def resample_stream(settings, reporter, stream, targets, hemisphere, *, long_pat
         raise click.UsageError("--format kitti writes [R|t] rows without time: resample first, then "
                                "quatcli convert --format kitti")
     check_trajectory_targets(settings, targets)
+    targets = list(targets)  # no --to (own_form): a JSON matrix is sampled as one, chosen as the source opens
+    if own_form and not rates and method not in TEACHING_METHODS:
+        from .output import keep_stored_form
+
+        keep_stored_form(settings, stream, targets)
     stream.targets = tuple(targets)
     conv = settings.conv
     at = parse_at(at_text) if at_text else None

@@ -11,7 +11,7 @@ from ..core.quaternion import FloatArray
 from ..io import kinds
 from ..io.layout import Layout
 from ..io.table import Block
-from .output import stream_output_format
+from .output import keep_stored_form
 from .runtime import Reporter, Settings, StreamOptions, representation_blocks
 from .streaming import group_name, output_columns, quats_of, run_rows, translation_anchor, translation_of, \
     wanted_translation
@@ -30,7 +30,6 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
     copy of the plan (a --cumulative series per group). ``own_form`` (no
     --to given): a JSON document's rotation stored as a nested matrix is
     written back as one (SPEC §18: JSON out in the input's shape)."""
-    from .output import stored_matrix
     from .plan import reading
     from .association import file_partners
 
@@ -38,13 +37,7 @@ def run_rotation_rows(settings: Settings, reporter: Reporter, options: StreamOpt
         targets = plan.writes = ("pose",)  # KITTI is [R|t]
     targets = list(targets)  # the step and the names read it as each source opens
     if own_form:
-        def keep_matrix(reader, layout):
-            form = stored_matrix(reader, layout)
-            own_shape = stream_output_format(settings, reader) == getattr(reader, "output_format", None)
-            if form is not None and own_shape and targets == ["quat"]:
-                targets[:] = [form]
-                plan.writes = options.targets = (form,)
-        options.on_open = keep_matrix
+        keep_stored_form(settings, options, targets, plan)
     check_trajectory_targets(settings, targets)
     options.targets = tuple(targets)
     options.wants_translation = wanted_translation(targets, settings.conv, plan.moves_poses)
