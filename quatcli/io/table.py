@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.quaternion import FloatArray
-from .numbers import ZERO, format_lines, format_numbers, spelled_slots, time_decimals
+from .numbers import format_lines, format_numbers, nonzero_bytes, spelled_slots, time_decimals
 
 FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
 
@@ -86,10 +86,13 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
     for b in blocks:
         if b.kind == "text":
             columns = getattr(b.values, "columns", None)
-            if columns is None or any(b'"' in col.tobytes() or b"\n" in col.tobytes() for col in columns):
-                return None  # text as strings, or a quote or line break to escape
+            if columns is None:
+                return None  # text as strings
             for col in columns:
-                parts += [_quoted_where_needed(col, separators), np.full((n, 1), sep)]
+                raw = col.tobytes()  # once: each search of it is a byte scan, each copy a pass
+                if b'"' in raw or b"\n" in raw:
+                    return None  # a quote or line break to escape
+                parts += [_quoted_where_needed(col, separators, raw), np.full((n, 1), sep)]
         elif b.kind == "trailer":
             return None
         else:
@@ -100,15 +103,14 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
             parts.append(cells.reshape(n, -1))
     rows = np.concatenate(parts, axis=1)
     rows[:, -1] = ord("\n")
-    flat = rows.reshape(-1)
-    return flat[flat != ZERO].tobytes()
+    return nonzero_bytes(rows)
 
 
-def _quoted_where_needed(cells: np.ndarray, separators: list[int]) -> np.ndarray:
+def _quoted_where_needed(cells: np.ndarray, separators: list[int], raw: bytes) -> np.ndarray:
     """Byte slots (n, W) with each cell that holds a separator put in
     double quotes, as :func:`quote` writes it (the cells hold no quote: a
-    field read from inside quotes); the slots as they are when none does."""
-    raw = cells.tobytes()
+    field read from inside quotes); the slots as they are when none does.
+    ``raw`` is the slots' bytes."""
     if not any(bytes([s]) in raw for s in separators):
         return cells  # a byte search, not a comparison per byte
     needs = np.isin(cells, separators).any(axis=1)
