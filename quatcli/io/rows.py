@@ -96,8 +96,9 @@ class TextSlots:
             return np.zeros((len(starts), 0), dtype=np.uint8)
         if len(codes) < int(np.max(starts, initial=0)) + width:
             codes = np.concatenate((codes, np.zeros(width, dtype=np.uint8)))
-        windows = np.lib.stride_tricks.sliding_window_view(codes, width)[starts]
-        return np.where(np.arange(width) < (ends - starts)[:, None], windows, np.uint8(0))
+        windows = np.lib.stride_tricks.sliding_window_view(codes, width)[starts]  # a copy: ours to change
+        windows *= np.arange(width) < (ends - starts)[:, None]  # in place: no second (n, width) array
+        return windows
 
     def take(self, rows) -> TextSlots:
         return TextSlots([col[rows] for col in self.columns])
