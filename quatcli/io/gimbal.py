@@ -44,11 +44,14 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
         lock = "0° or 180°" if is_proper(seq) else "±90°"
     else:
         lock = "0 or π" if is_proper(seq) else "±π/2"
-    signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
+    rows = np.flatnonzero(near)
+    # Only the rows warned about need their lock's sign: a whole chunk's took a
+    # tenth of a stream's compute.
+    signs = lock_sign(seq, angles[rows, 1], degrees=conv.degrees)
     notes = []
-    for i in np.flatnonzero(near):
+    for i, sign in zip(rows, signs):
         middle = f"{seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
-        survivor = lock_combination(seq, int(signs[i]))
+        survivor = lock_combination(seq, int(sign))
         at = _lock_name(seq, float(angles[i, 1]), conv.degrees)
         message = (f"{what}near gimbal lock ({seq}): middle angle {middle}, "
                    f"{float(margin[i]):.3g}{unit} from {lock}; the first and third angles are nearly one axis")
