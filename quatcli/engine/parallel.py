@@ -65,11 +65,18 @@ def _send(fd: int, obj) -> None:
     for stdout's sake (cli.main), is ignored meanwhile: a dead worker's pipe
     must not end the run as a closed stdout would."""
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
-    view = memoryview(_HEADER.pack(len(payload)) + payload)
+    # The header and the payload go out in one writev, not concatenated: a
+    # chunk's megabyte is not copied once more on each side of every pipe.
+    parts = [memoryview(_HEADER.pack(len(payload))), memoryview(payload)]
     old = signal.signal(signal.SIGPIPE, signal.SIG_IGN) if _main_thread() else None
     try:
-        while view:
-            view = view[os.write(fd, view):]
+        while parts:
+            written = os.writev(fd, parts)
+            while parts and written >= len(parts[0]):
+                written -= len(parts[0])
+                parts.pop(0)
+            if parts:
+                parts[0] = parts[0][written:]
     finally:
         if old is not None:
             signal.signal(signal.SIGPIPE, old)
@@ -100,15 +107,16 @@ def _death(pid: int) -> str:
            "the output stops before its rows"
 
 
-def _read_exactly(fd: int, n: int) -> bytes | None:
-    parts, got = [], 0
+def _read_exactly(fd: int, n: int) -> bytearray | None:
+    """``n`` bytes read straight into one buffer (no parts joined after)."""
+    buffer = bytearray(n)
+    view, got = memoryview(buffer), 0
     while got < n:
-        part = os.read(fd, min(n - got, 1 << 20))
+        part = os.readv(fd, [view[got:]])
         if not part:
             return None
-        parts.append(part)
-        got += len(part)
-    return b"".join(parts)
+        got += part
+    return buffer
 
 
 def _recv(fd: int):
