@@ -40,18 +40,11 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     with np.errstate(over="ignore", invalid="ignore"):  # too large: the check below sends it elsewhere
         product = v * 10.0**precision
     scaled = np.round(product)
-    peak = float(np.abs(scaled).max(initial=0.0))  # NaN and inf fail the test below
-    if not peak < 2.0**53:
+    if not np.all(np.abs(scaled) < 2.0**53):
         return None
     # The product is off by up to half an ulp, which can move a value across
     # a rounding tie: those few cells are rounded exactly, as format() does.
-    # One bound for the whole column (the largest product's ulp) keeps every
-    # cell the per-cell bound would flag, and a few more, at a third of the
-    # passes; a column of large products takes the per-cell bound, so that
-    # it does not send most of its cells to the exact loop.
-    bound = (peak + 1.0) * 2.0**-52
-    off_tie = np.abs(np.abs(product - scaled) - 0.5)
-    near_tie = np.flatnonzero(off_tie <= (bound if bound < 2.0**-20 else np.abs(product) * 2.0**-52))
+    near_tie = np.flatnonzero(np.abs(np.abs(product - scaled) - 0.5) <= np.abs(product) * 2.0**-52)
     if near_tie.size:
         from fractions import Fraction  # rarely needed: kept off start-up
 
@@ -65,11 +58,8 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     spelled = np.empty((len(v), pairs), dtype=np.uint16)
     rest = magnitude
     for k in range(pairs - 1, -1, -1):
-        # // by a constant is vectorised (libdivide); np.divmod is not, and
-        # was a third of the spelling's time.
-        quotient = rest // 100
-        spelled[:, k] = np.take(_PAIRS, rest - quotient * 100)
-        rest = quotient
+        rest, pair = np.divmod(rest, 100)
+        spelled[:, k] = np.take(_PAIRS, pair)
     digits = spelled.view(np.uint8)[:, 2 * pairs - total:]
 
     out = np.zeros((len(v), total + 2 + spare), dtype=np.uint8)
@@ -227,14 +217,8 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str,
         start += width
     rows = np.concatenate(parts, axis=1) if len(parts) > 1 else parts[0]
     rows[:, -1] = ord("\n")  # the last delimiter of each row ends it
-    return nonzero_bytes(rows)
-
-
-def nonzero_bytes(slots: NDArray[np.uint8]) -> bytes:
-    """The non-empty bytes of slots, in order: the output they spell
-    (np.compress is a quarter faster than a boolean index on this)."""
-    flat = slots.reshape(-1)
-    return np.compress(flat != ZERO, flat).tobytes()
+    flat = rows.reshape(-1)
+    return flat[flat != ZERO].tobytes()
 
 
 def _strip_point_zero(text: str) -> str:

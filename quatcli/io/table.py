@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.quaternion import FloatArray
-from .numbers import format_lines, format_numbers, nonzero_bytes, spelled_slots, time_decimals
+from .numbers import ZERO, format_lines, format_numbers, spelled_slots, time_decimals
 
 FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
 
@@ -103,7 +103,8 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
             parts.append(cells.reshape(n, -1))
     rows = np.concatenate(parts, axis=1)
     rows[:, -1] = ord("\n")
-    return nonzero_bytes(rows)
+    flat = rows.reshape(-1)
+    return flat[flat != ZERO].tobytes()
 
 
 def _quoted_where_needed(cells: np.ndarray, separators: list[int], raw: bytes) -> np.ndarray:
