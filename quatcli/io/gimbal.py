@@ -44,8 +44,11 @@ def gimbal_notes(angles: FloatArray, seq: str, conv: Conventions, degenerate=Non
         lock = "0° or 180°" if is_proper(seq) else "±90°"
     else:
         lock = "0 or π" if is_proper(seq) else "±π/2"
-    signs = lock_sign(seq, angles[:, 1], degrees=conv.degrees)
     rows = np.flatnonzero(near)
+    # Only the rows near lock need their lock's sign: a whole chunk's took a
+    # tenth of a stream's compute.
+    signs = np.zeros(len(angles), dtype=np.int64)
+    signs[rows] = lock_sign(seq, angles[rows, 1], degrees=conv.degrees)
 
     def shown(i: int) -> str:
         return f"middle angle {seq[1]}2 = {float(angles[i, 1]):.6g}{unit}"
