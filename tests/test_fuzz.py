@@ -272,7 +272,9 @@ def record_stream(draw):
 @FUZZ
 @given(record_stream(), st.sampled_from([["convert", "--to", "euler"], ["convert", "--group", "all", "--to", "quat"],
                                          ["convert", "--inverse"], ["compose", "--delta", "--body"],
-                                         ["slerp", "--fps", "2"], ["convert", "--explain"],
+                                         # a step in the time column's unit: the stamps are 1e6 units
+                                         # apart, which --fps 2 would fill with 2e6 samples of seconds
+                                         ["slerp", "--step", "500000"], ["convert", "--explain"],
                                          ["euler", "--group", "a"]]))
 def test_records_never_crash_delete_or_repeat_a_name(stream, command):
     names, text = stream
