@@ -17,6 +17,13 @@ def run(*args: str, input: str | None = None):
     return CliRunner().invoke(cli, list(args), input=input)
 
 
+def ok(*args: str, input: str | None = None):
+    """:func:`run`, which must exit 0 (its output and errors shown if not)."""
+    result = run(*args, input=input)
+    assert result.exit_code == 0, (result.stdout, result.stderr)
+    return result
+
+
 def numbers(text: str) -> np.ndarray:
     """The numeric rows of delimited output (comma, tab or space), as a 2-D array."""
     rows = [re.split(r"[,\t ]+", line.strip()) for line in text.strip().splitlines() if line]

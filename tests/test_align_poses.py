@@ -2,7 +2,6 @@
 lays a trajectory's positions onto FILE's, paired as distance pairs them,
 against Horn's closed form and evo; --apply writes the rows moved by it."""
 
-import re
 
 import numpy as np
 import pytest

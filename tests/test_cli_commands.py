@@ -4,16 +4,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import numbers, run
+from tests.cli_helpers import numbers, ok, run
 from tests.rotations import assert_same_rotation
 
 S = np.sqrt(0.5)
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, result.output
-    return result
 
 
 # --- rotation syntax (SPEC §2) ---------------------------------------------

@@ -27,18 +27,12 @@ from scipy.spatial.transform import Rotation
 import quatcli
 from quatcli.core.frames import PRESET_NAMES, PRESETS, Axes, FrameChange, Preset, axes_matrix, change_matrix, preset
 from quatcli.core.identify import identify, readings
-from tests.cli_helpers import numbers, run
+from tests.cli_helpers import numbers, ok, run
 from tests.rotations import assert_same_rotation, random_quats
 
 
 def csv_row(a) -> str:
     return ",".join(repr(float(v)) for v in np.ravel(a))
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def values(*args, input=None):

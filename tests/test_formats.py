@@ -14,14 +14,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import named, numbers, process, run
+from tests.cli_helpers import named, numbers, ok, process, run
 from tests.rotations import assert_same_rotation, random_quats
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def euler_of(q):

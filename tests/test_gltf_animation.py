@@ -345,7 +345,7 @@ def test_box_animated_as_khronos_ships_it(tmp_path):
     assert out.exit_code == 0, out.stderr
     got = {float(r["time"]): float(r["ty"]) for r in rows(out.stdout)}
     assert max(got) == 3.625
-    t0, t1, t2, t3 = 0.0, 1.25, 2.5, float(np.float32(3.708329916000366))
+    t1, t2, t3 = 1.25, 2.5, float(np.float32(3.708329916000366))
     lift = np.float32(2.52).item()
     for t, y in got.items():
         want = lift * t / t1 if t < t1 else lift if t <= t2 else lift * (t3 - t) / (t3 - t2)

@@ -11,14 +11,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from quatcli.io.reader import open_reader
-from tests.cli_helpers import named, run
+from tests.cli_helpers import named, ok, run
 from tests.rotations import assert_same_rotation
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def poses(n, seed):

@@ -12,14 +12,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
-from tests.cli_helpers import named, numbers, run
+from tests.cli_helpers import named, numbers, ok, run
 from tests.rotations import assert_same_rotation, random_quats
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def keyframes(n, seed):

@@ -19,7 +19,7 @@ import quatcli
 from quatcli.core._spline_calculus import solve_block_tridiagonal
 from quatcli.core.keyframes import METHODS, Keyframes
 from quatcli.core.quaternion import hamilton
-from tests.cli_helpers import named, numbers, run
+from tests.cli_helpers import named, numbers, ok, run
 from tests.rotations import assert_same_rotation
 
 CONJ = np.array([1.0, -1.0, -1.0, -1.0])
@@ -257,12 +257,6 @@ def test_api_rule_for_the_new_functions():
 
 
 # The command line ---------------------------------------------------------
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def rows(text):

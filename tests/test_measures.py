@@ -12,14 +12,8 @@ from scipy import stats
 from scipy.spatial.transform import Rotation
 
 import quatcli as qc
-from tests.cli_helpers import numbers, process, run
+from tests.cli_helpers import numbers, ok, process, run
 from tests.rotations import assert_same_rotation, random_quats
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def rows(q, header="qw,qx,qy,qz", extra=None):

@@ -10,31 +10,14 @@ import json
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import run
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
+from tests.cli_helpers import ok
+from tests.oracles.formulas import nerfstudio_c2w
 
 
 def colmap_images(n, seed):
     rng = np.random.default_rng(seed)
     q = Rotation.random(n, random_state=seed).as_quat(scalar_first=True)
     return q, rng.normal(size=(n, 3))
-
-
-def nerfstudio_c2w(q, t):
-    """colmap_to_json's matrix for one image (its world-to-camera qvec, tvec)."""
-    w2c = np.eye(4)
-    w2c[:3, :3] = Rotation.from_quat(q, scalar_first=True).as_matrix()
-    w2c[:3, 3] = t
-    c2w = np.linalg.inv(w2c)
-    c2w[0:3, 1:3] *= -1
-    c2w = c2w[np.array([0, 2, 1, 3]), :]
-    c2w[2, :] *= -1
-    return c2w
 
 
 def test_transforms_json_back_to_colmap_world_to_camera():

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from tests.cli_helpers import run
 from tests.test_colmap_bin import model, write_images_binary
-from tests.test_nerf_documents import nerfstudio_c2w
+from tests.oracles.formulas import nerfstudio_c2w
 
 
 def images_txt(images):

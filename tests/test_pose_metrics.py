@@ -6,7 +6,6 @@ figures below are what evo 1.38.1 gives on those very files, printed by
 ``PYTHONPATH=. python tests/oracles/evo_pose_figures.py``; where evo is
 installed, a test makes them again."""
 
-import numpy as np
 import pytest
 
 from tests.cli_helpers import run

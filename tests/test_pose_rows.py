@@ -10,6 +10,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from tests.cli_helpers import named, numbers, run
+from tests.oracles.formulas import nerfstudio_c2w
 
 #: ``ros2 topic echo --csv`` of a geometry_msgs/PoseStamped: sec, nanosec,
 #: frame_id, position x, y, z, orientation x, y, z, w (no header).
@@ -106,20 +107,6 @@ def test_a_4x4_argument_composes_with_its_translation():
     result = run("compose", "--body", text, text, "--to", "pose", "--precision", "exact")
     assert result.exit_code == 0 and result.stderr == ""
     np.testing.assert_allclose(numbers(result.stdout).reshape(3, 4), (a @ a)[:3], atol=1e-12)
-
-
-def nerfstudio_c2w(qvec_wxyz: np.ndarray, tvec: np.ndarray) -> np.ndarray:
-    """nerfstudio's colmap_to_json (process_data/colmap_utils.py), step for
-    step: w2c = [R(qvec) | tvec], c2w = inv(w2c), camera OpenCV → OpenGL
-    (columns 1, 2 negated), world rows reordered (0, 2, 1) and row 2 negated."""
-    w2c = np.eye(4)
-    w2c[:3, :3] = Rotation.from_quat(qvec_wxyz, scalar_first=True).as_matrix()
-    w2c[:3, 3] = tvec
-    c2w = np.linalg.inv(w2c)
-    c2w[0:3, 1:3] *= -1
-    c2w = c2w[np.array([0, 2, 1, 3]), :]
-    c2w[2, :] *= -1
-    return c2w
 
 
 def test_colmap_to_nerfstudio_in_one_command_equals_nerfstudios_formula():

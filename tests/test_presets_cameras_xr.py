@@ -9,7 +9,6 @@ from scipy.spatial.transform import Rotation
 
 from quatcli.core.frames import PRESETS, preset
 from tests.cli_helpers import named, run
-from tests.rotations import assert_same_rotation
 
 
 def ok(*args, input=None):

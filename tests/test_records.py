@@ -13,14 +13,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tests.cli_helpers import named, process, run
+from tests.cli_helpers import named, ok, process, run
 from tests.rotations import assert_same_rotation
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def r(v: float) -> str:

@@ -14,16 +14,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
-from tests.cli_helpers import numbers, process, run
+from tests.cli_helpers import numbers, ok, process, run
 from tests.rotations import assert_same_rotation, random_quats
 
 S = np.sqrt(0.5)
-
-
-def ok(*args, input=None):
-    result = run(*args, input=input)
-    assert result.exit_code == 0, (result.stdout, result.stderr)
-    return result
 
 
 def quat_rows(q, header="qw,qx,qy,qz", digits=17):
