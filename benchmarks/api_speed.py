@@ -12,7 +12,6 @@ Rotation from the same w-first array, as a user holding arrays does.
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -21,15 +20,7 @@ from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import quatcli as qc  # noqa: E402
 from tests.rotations import random_quats  # noqa: E402
-
-
-def best(fn, rounds: int) -> float:
-    times = []
-    for _ in range(rounds):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+from common import best  # noqa: E402  (benchmarks run as scripts from this folder)
 
 
 def cases(n: int) -> dict:

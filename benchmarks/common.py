@@ -1,4 +1,5 @@
-"""What the benchmarks share: timing one whole process."""
+"""What the benchmarks share: timing one whole process, and the best of
+several in-process calls."""
 
 from __future__ import annotations
 
@@ -23,3 +24,14 @@ def run(argv: list[str], stdin: Path | None = None) -> tuple[float, float]:
                        stdout=subprocess.DEVNULL, stdin=src, env=env)
         wall = time.perf_counter() - start
         return wall, int(open(report.name).read().split()[-1]) / 1024
+
+
+def best(fn, rounds: int) -> float:
+    """The fastest of ``rounds`` calls of ``fn``, in seconds (in-process: the
+    minimum is the figure least moved by the rest of the machine)."""
+    times = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)

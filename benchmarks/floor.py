@@ -29,7 +29,6 @@ import io
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +38,7 @@ from quatcli.core.euler import euler_from_quat  # noqa: E402
 from quatcli.io import fastparse  # noqa: E402
 from quatcli.io.numbers import format_lines  # noqa: E402
 from quatcli.io.rowlayout import Layout  # noqa: E402
+from common import best  # noqa: E402  (benchmarks run as scripts from this folder)
 
 BLOCK = 1 << 20
 
@@ -66,15 +66,6 @@ def blocks(blob: bytes) -> list[tuple[bytes, int]]:
     return out
 
 
-def best(rounds: int, fn) -> float:
-    times = []
-    for _ in range(rounds):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def layout_of(k: int) -> Layout:
     if k == 4:
         return Layout(",", 4, ["w", "x", "y", "z"], "quat", None, [0, 1, 2, 3])
@@ -97,7 +88,7 @@ def stages(name: str, blob: bytes, k: int, rounds: int, scale: float) -> None:
     cols = layout.value_columns
     rows = []
     os.environ["QUATCLI_READER"] = "numpy"
-    rows.append(("quatcli byte path (numpy), 1 MiB blocks", best(rounds, lambda: by_blocks(parts, layout, fastparse.parse))))
+    rows.append(("quatcli byte path (numpy), 1 MiB blocks", best(lambda: by_blocks(parts, layout, fastparse.parse), rounds)))
     try:
         import pyarrow.csv as pacsv
     except ImportError:
@@ -107,34 +98,34 @@ def stages(name: str, blob: bytes, k: int, rounds: int, scale: float) -> None:
         try:
             from quatcli.io import arrowparse  # noqa: F401
             rows.append(("quatcli byte path (arrow), 1 MiB blocks",
-                         best(rounds, lambda: by_blocks(parts, layout, fastparse.parse))))
+                         best(lambda: by_blocks(parts, layout, fastparse.parse), rounds)))
         except ImportError:
             pass
     os.environ.pop("QUATCLI_READER", None)
     flat = blob.replace(b"\n", b",")
-    rows.append(("np.fromstring(sep=',')", best(rounds, lambda: np.fromstring(flat, sep=","))))
+    rows.append(("np.fromstring(sep=',')", best(lambda: np.fromstring(flat, sep=","), rounds)))
     rows.append(("np.loadtxt (C parser), value columns", best(
-        max(1, rounds // 2), lambda: np.loadtxt(io.BytesIO(blob), delimiter=",", usecols=cols, comments=None,
-                                                quotechar=None, dtype=np.float64))))
+        lambda: np.loadtxt(io.BytesIO(blob), delimiter=",", usecols=cols, comments=None, quotechar=None,
+                           dtype=np.float64), max(1, rounds // 2))))
     if pacsv is not None:
         names = [f"c{i}" for i in range(k)]
         for threads in (False, True):
             opts = pacsv.ReadOptions(column_names=names, use_threads=threads)
             rows.append((f"pyarrow read_csv whole, {'2 threads' if threads else '1 thread'}",
-                         best(rounds, lambda: pacsv.read_csv(io.BytesIO(blob), read_options=opts))))
+                         best(lambda: pacsv.read_csv(io.BytesIO(blob), read_options=opts), rounds)))
         one = pacsv.ReadOptions(column_names=names, use_threads=False)
         rows.append(("pyarrow read_csv per 1 MiB block, 1 thread", best(
-            rounds, lambda: [pacsv.read_csv(io.BytesIO(p), read_options=one) for p, _ in parts])))
+            lambda: [pacsv.read_csv(io.BytesIO(p), read_options=one) for p, _ in parts], rounds)))
         stream = pacsv.ReadOptions(column_names=names, block_size=BLOCK)
         rows.append(("pyarrow open_csv streaming", best(
-            rounds, lambda: [b for b in pacsv.open_csv(io.BytesIO(blob), read_options=stream)])))
+            lambda: [b for b in pacsv.open_csv(io.BytesIO(blob), read_options=stream)], rounds)))
     try:
         import polars as pl
     except ImportError:
         pl = None
     if pl is not None:
         rows.append(("polars read_csv (its threads)", best(
-            rounds, lambda: pl.read_csv(io.BytesIO(blob), has_header=False))))
+            lambda: pl.read_csv(io.BytesIO(blob), has_header=False), rounds)))
     print(f"\n{name}: {k} columns, {len(blob) / 2**20:.0f} MiB, s per 1e6 rows (best of {rounds})\n")
     print("| stage | s / 1e6 rows |")
     print("|---|---:|")
@@ -147,9 +138,9 @@ def compute_format(n: int, rounds: int, scale: float) -> None:
     q = rng.normal(size=(n, 4))
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     e = euler_from_quat(q, seq="ZYX")
-    print("| compute: quat→euler ZYX (core) | %.3f |" % (best(rounds, lambda: euler_from_quat(q, seq="ZYX")) * scale))
+    print("| compute: quat→euler ZYX (core) | %.3f |" % (best(lambda: euler_from_quat(q, seq="ZYX"), rounds) * scale))
     print("| format: 3 angles, 10 significant (numbers.format_lines) | %.3f |"
-          % (best(rounds, lambda: format_lines(e, 10, ",")) * scale))
+          % (best(lambda: format_lines(e, 10, ","), rounds) * scale))
 
 
 def import_time(module: str) -> float | None:
