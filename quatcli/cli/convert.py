@@ -1,7 +1,7 @@
 import click
 
 from .options import (ROTATION, QuatcliCommand, continuous_option, inverse_option, shared_options, stream_options,
-                      to_option)
+                      targets_given, to_option)
 from ..engine.runtime import Hemisphere, Reporter, wants_stream
 
 
@@ -56,8 +56,7 @@ def convert(rotations, targets, inverse, world, continuous, stream, settings):
     if wants_stream(rotations, stream):
         from ..engine.rotation_rows import run_rotation_rows  # only streams pay for the reader
 
-        given = click.get_current_context().get_parameter_source("targets") != click.core.ParameterSource.DEFAULT
-        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan, own_form=not given)
+        run_rotation_rows(settings, reporter, stream, targets, hemisphere, plan, own_form=not targets_given())
         return
     if not rotations:
         raise click.UsageError("give ROTATIONS as arguments, or pipe rows into stdin")
@@ -76,7 +75,7 @@ def _nerf(settings, stream, targets, inverse, rotations):
     from ..io.formats.nerf import COLMAP_AXES
     from .input_format import source_format
 
-    if click.get_current_context().get_parameter_source("targets") == click.core.ParameterSource.DEFAULT:
+    if not targets_given():
         targets = ("pose",)
     elif tuple(targets) != ("pose",):
         raise click.UsageError(f"--format nerf writes each frame's transform_matrix: --to pose, not --to "

@@ -243,6 +243,13 @@ def to_option(default: str):
     )
 
 
+def targets_given() -> bool:
+    """Whether the running command's --to was given, not its default: with
+    none, a command may write what the input itself is (a JSON matrix, a
+    nerf pose)."""
+    return click.get_current_context().get_parameter_source("targets") != click.core.ParameterSource.DEFAULT
+
+
 def shared_options(func=None, *, writes_rotations: bool = True):
     """The switches of SPEC §1, §5 and §6, gathered into one ``settings``
     argument so that each command's signature stays about its own job.

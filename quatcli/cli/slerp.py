@@ -8,7 +8,8 @@ from ..core.interpolate import ambiguous, nlerp as nlerp_core, opposite, slerp a
 from ..core.keyframes import METHODS
 from ..core.teaching import TEACHING_METHODS
 from ..io.table import Block
-from .options import ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, to_option
+from .options import (ROTATION, QuatcliCommand, continuous_option, shared_options, stream_options, targets_given,
+                      to_option)
 from ..engine.keyframe_columns import time_text
 from ..engine.resample import resample_stream
 from ..engine.runtime import Hemisphere, Reporter, emit, emit_rotations, read_rotations, wants_stream
@@ -121,8 +122,7 @@ def slerp(start, end, ts, steps, long_path, method, at_times, at_file, dedupe, t
                         at_text=at_times, step=time_step, fps=fps, extrapolate=extrapolate,
                         bounds=(grid_start, grid_end), rates=rates, method=method,
                         at_file=_stamps(at_file) if at_file else None, dedupe=dedupe,
-                        own_form=click.get_current_context().get_parameter_source("targets")
-                        == click.core.ParameterSource.DEFAULT)
+                        own_form=not targets_given())
         return
     if dedupe:
         raise click.UsageError("--dedupe keeps one of the keyframes on stdin or in a FILE that share a time")
@@ -216,11 +216,9 @@ def _colmap(start, sampling, at_times, time_step, method, rates, long_path, extr
     if sampling not in (["--step"], ["--at"]):
         raise click.UsageError("COLMAP images are sampled by --step N or --at T,T,… of the --time-column"
                                + (f", given {' and '.join(sampling)}" if sampling else ""))
-    ctx = click.get_current_context()
     given = [flag for flag, name, bad in (("--rates", "rates", rates), ("--long", "long_path", long_path),
                                           ("--start/--end", "grid_start", any(b is not None for b in bounds)),
-                                          ("--to", "targets", ctx.get_parameter_source("targets")
-                                           != click.core.ParameterSource.DEFAULT),
+                                          ("--to", "targets", targets_given()),
                                           ("--format", "fmt", settings.fmt is not None),
                                           ("an axes change", "frame", settings.conv.frame is not None)) if bad]
     if given or method in TEACHING_METHODS:
