@@ -17,18 +17,26 @@ from ..core.quaternion import FloatArray
 ZERO = np.uint8(0)  # a byte no output contains: marks the slots a number leaves empty
 
 
-# "00", "01", …, "99" as one uint16 each: numbers are spelled two digits per
-# division, and np.take on a flat table is far faster than 2-D fancy indexing.
-_PAIRS = np.array([[48 + i // 10, 48 + i % 10] for i in range(100)], dtype=np.uint8).view(np.uint16).reshape(-1)
+# Each two-digit remainder's tens and ones digit as ASCII: numbers are spelled
+# two digits per division, and np.take on a flat table is far faster than 2-D
+# fancy indexing.
+_TENS = np.array([48 + i // 10 for i in range(100)], dtype=np.uint8)
+_ONES = np.array([48 + i % 10 for i in range(100)], dtype=np.uint8)
 
 
 _ZERO_DIGIT = np.uint8(ord("0"))
 
 
 def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArray[np.uint8] | None:
-    """Numbers (m,) as fixed-width ASCII slots, vectorised: an (m, W + spare)
-    uint8 array whose non-zero bytes, in order, spell each number (the
-    ``spare`` columns at the end are left 0 for the caller). ``None`` when
+    """:func:`number_rows` turned: an (m, W + spare) array, a number a row."""
+    rows = number_rows(values, precision, spare=spare)
+    return None if rows is None else rows.T.copy()
+
+
+def number_rows(values: FloatArray, precision: int, *, spare: int = 0) -> NDArray[np.uint8] | None:
+    """Numbers (m,) as fixed-width ASCII slots, vectorised, transposed: a (W +
+    spare, m) uint8 array whose column i's non-zero bytes, in order, spell
+    number i (the ``spare`` rows at the end are left 0 for the caller). ``None`` when
     some value is too large for the integer path (|x|·10^precision ≥ 2^53)
     or not finite; callers then format the values one by one.
 
@@ -40,11 +48,16 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     with np.errstate(over="ignore", invalid="ignore"):  # too large: the check below sends it elsewhere
         product = v * 10.0**precision
     scaled = np.round(product)
-    if not np.all(np.abs(scaled) < 2.0**53):
+    largest = float(np.max(np.abs(scaled), initial=0.0))
+    if not largest < 2.0**53:  # also NaN
         return None
     # The product is off by up to half an ulp, which can move a value across
     # a rounding tie: those few cells are rounded exactly, as format() does.
-    near_tie = np.flatnonzero(np.abs(np.abs(product - scaled) - 0.5) <= np.abs(product) * 2.0**-52)
+    # One bound for the block picks the candidates (a cheap pass), the exact
+    # per-value bound then the cells.
+    candidates = np.flatnonzero(np.abs(product - scaled) >= 0.5 - (largest + 1.0) * 2.0**-52)
+    near_tie = candidates[np.abs(np.abs(product[candidates] - scaled[candidates]) - 0.5)
+                          <= np.abs(product[candidates]) * 2.0**-52]
     if near_tie.size:
         from fractions import Fraction  # rarely needed: kept off start-up
 
@@ -54,27 +67,35 @@ def number_bytes(values: FloatArray, precision: int, *, spare: int = 0) -> NDArr
     whole = magnitude // 10**precision
     width = max(1, len(str(int(whole.max(initial=0)))))
     total = width + precision
-    pairs = (total + 1) // 2
-    spelled = np.empty((len(v), pairs), dtype=np.uint16)
-    rest = magnitude
-    for k in range(pairs - 1, -1, -1):
-        rest, pair = np.divmod(rest, 100)
-        spelled[:, k] = np.take(_PAIRS, pair)
-    digits = spelled.view(np.uint8)[:, 2 * pairs - total:]
+    n = len(v)
+    # Built transposed, one contiguous row per digit place, and turned once at
+    # the end: numpy's passes over a column of an (n, W) array are strided,
+    # and cost three times as much.
+    digits = np.empty((total + (total & 1), n), dtype=np.uint8)
+    rest, pair = magnitude, np.empty(n, dtype=np.int64)
+    for k in range((total + 1) // 2 - 1, -1, -1):
+        # Floor division by a constant is numpy's fast integer path; divmod
+        # and % are not (five times slower): the remainder is multiplied back.
+        higher = rest // 100
+        np.subtract(rest, higher * 100, out=pair)
+        np.take(_TENS, pair, out=digits[2 * k])
+        np.take(_ONES, pair, out=digits[2 * k + 1])
+        rest = higher
+    digits = digits[total & 1:]
 
-    out = np.zeros((len(v), total + 2 + spare), dtype=np.uint8)
-    out[:, 0] = (scaled < 0) * np.uint8(ord("-"))  # rounding first: −4e-10 gives 0, not −0
+    out = np.zeros((total + 2 + spare, n), dtype=np.uint8)
+    np.multiply(scaled < 0, np.uint8(ord("-")), out=out[0])  # rounding first: −4e-10 gives 0, not −0
     # The whole part from its first significant digit (a lone 0 stays).
-    for j in range(width):
-        shown = whole >= 10 ** (width - 1 - j) if j < width - 1 else True
-        out[:, 1 + j] = digits[:, j] * shown
+    for j in range(width - 1):
+        np.multiply(digits[j], whole >= 10 ** (width - 1 - j), out=out[1 + j])
+    out[width] = digits[width - 1]
     # The fraction up to its last non-zero digit, and the point only before one.
-    later_nonzero = np.zeros(len(v), dtype=bool)
+    later_nonzero = np.zeros(n, dtype=bool)
     for j in range(total - 1, width - 1, -1):
-        later_nonzero |= digits[:, j] != _ZERO_DIGIT
-        out[:, 2 + j] = digits[:, j] * later_nonzero
+        later_nonzero |= digits[j] != _ZERO_DIGIT
+        np.multiply(digits[j], later_nonzero, out=out[2 + j])
     if precision:
-        out[:, 1 + width] = later_nonzero * np.uint8(ord("."))
+        np.multiply(later_nonzero, np.uint8(ord(".")), out=out[1 + width])
     return out
 
 
@@ -208,16 +229,26 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str,
     if n == 0:
         return b""
     groups = list(groups or [(k, precision)])
+    # Every cell's slot as rows of one (bytes, n) array, turned into lines
+    # once at the end: a column spelled by number_rows goes in as it is.
     parts, start = [], 0
     for width, decimals in groups:
-        slots = spelled_slots(values[:, start:start + width], decimals, spare=1)
+        block = values[:, start:start + width]
+        start += width
+        if decimals is not None and np.ndim(decimals) == 0:
+            columns = [number_rows(block[:, j], int(decimals), spare=1) for j in range(width)]
+            if all(c is not None for c in columns):
+                for column in columns:
+                    column[-1] = ord(delimiter)
+                parts += columns
+                continue
+        slots = spelled_slots(block, decimals, spare=1)
         cells = slots.reshape(n, width, -1)
         cells[:, :, -1] = ord(delimiter)
-        parts.append(slots.reshape(n, -1))
-        start += width
-    rows = np.concatenate(parts, axis=1) if len(parts) > 1 else parts[0]
-    rows[:, -1] = ord("\n")  # the last delimiter of each row ends it
-    flat = rows.reshape(-1)
+        parts.append(slots.reshape(n, -1).T)
+    rows = np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+    rows[-1] = ord("\n")  # the last delimiter of each row ends it
+    flat = rows.T.reshape(-1)
     return flat[flat != ZERO].tobytes()
 
 
