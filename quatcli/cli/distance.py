@@ -11,6 +11,7 @@ from ..core.pairs import turn_between
 from ..core.quaternion import unit_distance
 from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
+from ..io.writer import STATELESS_FORMATS
 from ..engine.keyframe_columns import parse_duration
 from ..core.pose_errors import POSITIONAL, RELATIONS
 from ..io.rows import TextSlots
@@ -196,22 +197,23 @@ def _distance_rows(settings, reporter, stream, targets, summary, reference, agai
         return [(g.default_anchor if k else None, [f"{g.prefix}{n}{g.suffix}" for n in own] if layout.subs else own)
                 for k, g in enumerate(groups)]
 
-    def pair(chunk):
-        if ref is not None:
-            # Row k against row k of FILE, bad rows included: the pairing is by position.
-            chunk.values = np.hstack((chunk.values, ref.take(len(chunk.lines))))
+    # Row k against row k of FILE, bad rows included: the pairing is by position.
+    pair = ref.take if ref is not None else None
 
     accounting = None
     with closing(open_sources(settings, reporter, stream, "rotation", names_for,
                               writes_rows=not summary)) as sources:
         for reader, layout, writer, accounting in sources:
             names_for(layout)
-            for result in evaluated(reader, layout, accounting, step, settings, prepare=pair):
+            render = None if summary or pair is None or writer.fmt not in STATELESS_FORMATS else writer.render
+            for result in evaluated(reader, layout, accounting, step, settings, attach=pair, render=render):
                 if summary:
                     if result.rows:
                         all_angles.append(np.column_stack([b.values[:, 0] for b in result.blocks
                                                            if b.kind == "angle"]))
                         all_lines.append(result.lines)
+                elif result.rendered is not None:
+                    writer.write_rendered(result.rendered)
                 elif result.rows:
                     writer.write(result.blocks)
                 accounting.report_bad(result)

@@ -54,6 +54,8 @@ class ChunkResult:
     warnings: list[tuple[int, kinds.Note]]
     bad: list[tuple[int, str]]
     lines: np.ndarray  # of the rows in ``blocks``
+    #: The rows as a worker rendered them (then ``blocks`` is empty), to be written as they are.
+    rendered: bytes | None = None
 
 
 def non_finite_inputs(layout: Layout, values: np.ndarray, ok: np.ndarray) -> list[tuple[int, str]]:

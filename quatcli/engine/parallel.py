@@ -24,7 +24,10 @@ from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import closing
 
+import numpy as np
+
 from ..io.memory import keep_freed_memory
+from ..io.rows import RawRows
 from .chunks import evaluate_chunk
 from .runtime import DataError
 from .where import parse_kept
@@ -226,12 +229,20 @@ def in_order(tasks: Iterable, work: Callable, workers: int) -> Iterator:
 
 
 def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: bool, on_error: str,
-                         render: Callable | None = None) -> Iterator:
+                         render: Callable | None = None, *, attached: bool = False) -> Iterator:
     """Each raw chunk of rows parsed and evaluated through ``step`` (and with
     ``render`` rendered, its blocks then dropped) by ``workers`` forked
-    processes, in chunk order: (rows seen, result, rendered bytes or None)."""
-    def work(raw):
-        chunk = parse_kept(raw, layout)
+    processes, in chunk order: (rows seen, result, rendered bytes or None).
+    ``attached``: each task is (raw chunk or parsed Chunk, values), the
+    values (one row per data row) appended to the chunk's before ``step``
+    (a FILE's partner poses, paired by position)."""
+    def work(task):
+        if attached:
+            item, extra = task
+            chunk = parse_kept(item, layout) if isinstance(item, RawRows) else item
+            chunk.values = np.hstack((chunk.values, extra))
+        else:
+            chunk = parse_kept(task, layout)
         result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
         rendered = None
         if render is not None:

@@ -238,7 +238,8 @@ def rows_of(settings: Settings, reporter: Reporter, options: StreamOptions, role
 
 
 def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step, settings: Settings, *,
-              prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None, helper: bool = False):
+              prepare: Callable[[Chunk], None] | None = None, on_error: str | None = None, helper: bool = False,
+              attach: Callable[[int], FloatArray] | None = None, render: Callable | None = None):
     """Each chunk of a source parsed, counted and evaluated through ``step``,
     with its warnings reported: for commands that use the rows themselves
     (a mean, keyframes) rather than write one row per row. The caller uses
@@ -246,8 +247,17 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
     ``prepare`` may add values to a chunk before it is evaluated. ``helper``:
     a forked process parses and evaluates the chunks while this one works
     on its own (distance parses FILE so, beside the rows); ``step`` then
-    keeps no state, and there is no ``prepare``."""
+    keeps no state, and there is no ``prepare``. ``attach(n)`` gives the
+    values appended to the next ``n`` data rows (FILE's next partners, by
+    position): the rows are then parsed and evaluated by worker processes,
+    each chunk sent with its partners, while this one reads FILE; there
+    ``render`` (a writer's) renders the rows too (the result's ``rendered``)."""
     on_error = on_error or accounting.on_error
+    if attach is not None:
+        from .paired_rows import attached
+
+        yield from attached(reader, layout, accounting, step, settings, on_error, attach, render)
+        return
     if helper and prepare is None and not getattr(reader, "line_buffered", False):
         from .parallel import evaluated_in_workers, workers_wanted
 

@@ -1,0 +1,83 @@
+"""Rows paired by position with another source's (``distance --against
+FILE``, row k with FILE's row k): each chunk of the stream is sent to a
+worker with FILE's partners for its rows, so that the stream's parse, the
+measure and FILE's own parse (a helper process) run side by side instead
+of the stream being read here, one block after another."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Iterable, Iterator
+
+import numpy as np
+
+from ..io.rows import RawRows
+from .chunks import ChunkResult, evaluate_chunk
+from .where import parse_kept
+
+
+def attached(reader, layout, accounting, step, settings, on_error: str, attach: Callable[[int], np.ndarray],
+             render: Callable | None = None) -> Iterator[ChunkResult]:
+    """:func:`evaluated` with ``attach``: in workers when the stream is long,
+    where ``render`` (a writer's) renders each chunk's rows (``rendered``)."""
+    from .parallel import evaluated_in_workers, workers_wanted
+
+    chunks = reader.chunks()
+    if layout.where is None and not getattr(reader, "line_buffered", False) and workers_wanted() > 1:
+        first, second = next(chunks, None), next(chunks, None)
+        ahead = [c for c in (first, second) if c is not None]
+        if second is not None:
+            failed: list[Exception] = []
+            tasks = _until_failure(_with_partners(itertools.chain(ahead, chunks), layout, attach), failed)
+            for seen, result, rendered in evaluated_in_workers(tasks, workers_wanted(), layout, step, settings.strict,
+                                                               on_error, render, attached=True):
+                result.rendered = rendered
+                accounting.seen += seen
+                for line, note in result.warnings:
+                    accounting.reporter.note(accounting.where(line), note)
+                yield result
+            if failed:
+                raise failed[0]
+            return
+        chunks = itertools.chain(ahead, chunks)
+    for raw in chunks:
+        chunk = parse_kept(raw, layout)
+        accounting.seen += len(chunk.lines)
+        chunk.values = np.hstack((chunk.values, attach(len(chunk.lines))))
+        result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=on_error)
+        for line, note in result.warnings:
+            accounting.reporter.note(accounting.where(line), note)
+        yield result
+
+
+def _until_failure(tasks: Iterator, failed: list[Exception]) -> Iterator:
+    """The tasks up to the first that cannot be made (FILE has no more rows,
+    a block that cannot be parsed), that error kept in ``failed``: the
+    chunks already sent are written before it is raised, as one process
+    writes every chunk before the one that fails."""
+    try:
+        yield from tasks
+    except Exception as exc:  # raised again by the caller, in its place in the stream
+        failed.append(exc)
+
+
+#: A line's first byte that may make it no data row (blank, a comment) or
+#: one whose fate the row parse decides: such a block is parsed here first.
+_NOT_PLAIN_START = np.zeros(256, dtype=bool)
+_NOT_PLAIN_START[[10, 13, 32, 9, ord("#"), 0xEF]] = True
+
+
+def _with_partners(chunks: Iterable, layout, attach: Callable[[int], np.ndarray]) -> Iterator[tuple]:
+    """(chunk, partners) tasks: a block whose every line is a data row (no
+    blank or comment line, no leading white space) goes raw, its line count
+    its row count; any other is parsed here, so that the rows it holds are
+    known before FILE's partners are taken for them."""
+    for raw in chunks:
+        if isinstance(raw, RawRows) and raw.blob is not None and raw.rows is None and raw.count:
+            codes = np.frombuffer(raw.blob, dtype=np.uint8)
+            starts = np.concatenate(([0], np.flatnonzero(codes[:-1] == 10) + 1))
+            if len(starts) == raw.count and not _NOT_PLAIN_START[codes[starts]].any():
+                yield raw, attach(raw.count)
+                continue
+        chunk = parse_kept(raw, layout)
+        yield chunk, attach(len(chunk.lines))
