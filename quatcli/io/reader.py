@@ -107,20 +107,34 @@ class RowReader:
                     return
                 yield line if line.endswith(b"\n") else line + b"\n"
         tail, blocks = b"", 0
-        while True:
-            block = self.stream.read(self.BLOCK_BYTES)
-            if not block:
-                break
-            block = tail + block
-            cut = block.rfind(b"\n") + 1
-            block, tail = block[:cut], block[cut:]
-            if block:
-                blocks += 1
-                if blocks == 2:  # a long stream
-                    keep_freed_memory()
-                yield block
+        for got, buffer in self._reads():
+            cut = buffer.rfind(b"\n", 0, got) + 1
+            if not cut:
+                tail += buffer[:got]
+                continue
+            # One copy of the block's bytes (its lines after the last block's
+            # tail), not three: a 100 MB stream's copies were a third of the
+            # parent's own time.
+            block = tail + memoryview(buffer)[:cut] if tail else bytes(memoryview(buffer)[:cut])
+            tail = bytes(memoryview(buffer)[cut:got])
+            blocks += 1
+            if blocks == 2:  # a long stream
+                keep_freed_memory()
+            yield block
         if tail:
             yield tail + b"\n"
+
+    def _reads(self) -> Iterator[tuple[int, bytes | bytearray]]:
+        """(bytes read, buffer) for each read of the stream, into one reused
+        buffer where the stream reads into one (its bytes valid until the next)."""
+        if not hasattr(self.stream, "readinto"):
+            while block := self.stream.read(self.BLOCK_BYTES):
+                yield len(block), block
+            return
+        buffer = bytearray(self.BLOCK_BYTES)
+        view = memoryview(buffer)
+        while got := self.stream.readinto(view):
+            yield got, buffer
 
     def _raw(self, block: bytes) -> RawRows:
         start = self._next_line
