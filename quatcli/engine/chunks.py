@@ -26,7 +26,9 @@ def text_blocks(layout: Layout, chunk_text: list[list[str]] | None, rows: np.nda
         return [out[i] for what, i, _ in layout.arrange([b.anchor for b in out]) if what == "own"]
     names = [layout.header[c] if layout.header else f"column{c + 1}" for c in layout.passthrough]
     if isinstance(chunk_text, TextSlots):  # the fast path's bytes: cut, never split into strings
-        picked = chunk_text.take(rows)
+        # Every row kept, in order (the common case): the slots as they are, not a copy of each column.
+        every = len(rows) == len(chunk_text) and (len(rows) == 0 or (rows[0] == 0 and rows[-1] == len(rows) - 1))
+        picked = chunk_text if every else chunk_text.take(rows)
 
         def cut(a, b):
             return picked.select(a, b)
