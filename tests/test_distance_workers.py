@@ -1,6 +1,6 @@
 """``distance --against FILE`` by row on a long stream: the stream's blocks
 go to worker processes with FILE's partners for their rows, while the
-parent reads FILE (engine/paired_rows.py). Row k of the stream is measured
+parent reads FILE (engine/row_partners.py). Row k of the stream is measured
 against row k of FILE, bad, blank and comment lines where a user's file
 has them; the output, the errors and the exit status are the ones a single
 process gives, and the angles are scipy's."""

@@ -254,7 +254,7 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
     ``render`` (a writer's) renders the rows too (the result's ``rendered``)."""
     on_error = on_error or accounting.on_error
     if attach is not None:
-        from .paired_rows import attached
+        from .row_partners import attached
 
         yield from attached(reader, layout, accounting, step, settings, on_error, attach, render)
         return
