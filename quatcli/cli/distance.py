@@ -9,14 +9,12 @@ import numpy as np
 
 from ..core.pairs import turn_between
 from ..core.quaternion import unit_distance
-from ..io.rows import CHUNK_ROWS
 from ..io.table import Block
 from ..engine.keyframe_columns import parse_duration
 from ..core.pose_errors import POSITIONAL, RELATIONS
-from ..io.rows import TextSlots
-from ..engine.association import key_column, stamps_of, world_to_camera
-from ..engine.evaluation import (Pairing, Reading, Reference, Rows, evaluate, joined, report_unmatched, row_keys,
-                                 taken)
+from ..engine.association import key_column, world_to_camera
+from ..engine.evaluation import Pairing, Reading, Reference, evaluate, report_unmatched, row_keys
+from ..engine.paired_rows import collector, relative_blocks
 from .options import (ROTATION, KindList, QuatcliCommand, against_reading_options, match_key_option, reference_options,
                       shared_options, stream_options)
 from ..engine.runtime import (DataError, Reporter, StreamOptions, emit, read_rotations, representation_blocks,
@@ -314,7 +312,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             return [(translation_anchor(layout), layout.translation_names), (min(layout.rotation_columns), own)]
         return own
 
-    results, failed, accounting, unit = [], None, None, None
+    kept, failed, accounting, unit = collector(pairing, summary), None, None, None
     with closing(open_sources(settings, reporter, stream, "rotation", names_for,
                               writes_rows=not summary)) as sources:
         writer = None
@@ -331,7 +329,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             facing[:] = [world_to_camera(reader, layout)]
             # Parsed in a helper process (the step keeps no state) while FILE is parsed in another.
             for result in evaluated(reader, layout, accounting, step, settings, helper=True):
-                results.append(result)
+                kept.add(result, unit, time_name)
                 if result.bad and accounting.on_error == "fail":
                     failed = result  # pair and write the good rows before it, then stop
                     break
@@ -340,14 +338,13 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
                 break
         if accounting is None:
             return
-        rows = _rows(results, unit or "s", time_name)
-        results.clear()  # the chunks' blocks, now joined, are let go
+        rows = kept.rows(unit or "s", time_name)
         if key_name and rows.blocks:
             rows.keys = row_keys(rows.blocks, key_name[0])
         rows.world_to_camera = bool(facing and facing[0])
         if pairing.positions and (rows.world_to_camera or ref.world_to_camera):
             reporter.notice("world-to-camera poses (COLMAP) are compared as cameras: centres C = −Rᵀt")
-        found = evaluate(rows, ref, pairing, relative=bool(targets))
+        found = evaluate(rows, ref, pairing, relative=bool(targets), paired=kept.paired(rows, ref, pairing))
         report_unmatched(found, rows, ref, pairing, reporter, accounting.where)
         if found.alignment is not None:
             reporter.notice(alignment_text(found.alignment, found.aligned_on, pairing))
@@ -356,29 +353,10 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
         if summary:
             emit(_summary_blocks(errors, rows.lines[found.rows], settings, columns), replace(settings, header=True))
         elif rows.blocks:
-            _write_pairs(writer, rows, found, errors, targets, conv, reporter, accounting)
+            kept.write(writer, rows, found, errors, relative_blocks(found, targets, conv, rows, reporter, accounting))
     if failed is not None:
         accounting.report_bad(failed)
     accounting.finish()
-
-
-def _rows(results, unit: str, time_name: list[str]) -> Rows:
-    """The rows read, joined, with what the pairing needs."""
-    blocks = joined(results)
-    by_kind = {b.kind: b.values for b in blocks}
-    lines = np.concatenate([r.lines for r in results if r.rows]) if blocks else np.zeros(0, dtype=np.int64)
-    q = by_kind.get("pair-quat", np.zeros((0, 4)))
-    seconds = by_kind["pair-time"][:, 0] if blocks else np.zeros(0)
-    stamps = None
-    if time_name:
-        block = next(b for b in blocks if b.kind == "text" and time_name[0] in b.names)
-        j = block.names.index(time_name[0])
-        cells = block.values.select(j, j + 1) if isinstance(block.values, TextSlots) else \
-            [row[j:j + 1] for row in block.values]
-        stamps = stamps_of(cells, unit, seconds)
-    elif not blocks:
-        stamps = stamps_of([], unit, seconds)
-    return Rows(blocks, q, seconds, lines, unit, by_kind.get("pair-position", np.zeros((0, 3))), stamps)
 
 
 def _in_unit(values: np.ndarray, relation: str, settings) -> np.ndarray:
@@ -393,23 +371,6 @@ def alignment_text(found, pairs_used: int, pairing: Pairing) -> str:
     q, t = found.rotation, found.translation
     return (f"alignment ({kind}, from {pairs_used:,} pair{'s' if pairs_used != 1 else ''}): s {found.scale!r}, "
             f"q (w,x,y,z) {', '.join(repr(float(v)) for v in q)}, t {', '.join(repr(float(v)) for v in t)}")
-
-
-def _write_pairs(writer, rows: Rows, found, errors, targets, conv, reporter, accounting) -> None:
-    rel, notes = representation_blocks(found.relative, targets, conv) if targets else ([], [])
-    for note in notes:
-        reporter.note(accounting.where(int(rows.lines[found.rows[note.row]])), note)
-    # Written a block of rows at a time: formatting a million rows at once
-    # held several times their text in memory.
-    for start in range(0, len(found.rows), CHUNK_ROWS):
-        part = slice(start, start + CHUNK_ROWS)
-        out = []
-        for block in taken(rows.blocks, found.rows[part]):
-            if block.kind == "errors":
-                out += [replace(block, values=errors[part]), *(replace(r, values=r.values[part]) for r in rel)]
-            elif not block.kind.startswith("pair-"):
-                out.append(block)
-        writer.write(out)
 
 
 def _summary_blocks(errors: np.ndarray, lines: np.ndarray, settings, columns: list[str] | None = None,

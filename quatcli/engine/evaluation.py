@@ -19,7 +19,8 @@ from ..io.kinds import Note
 from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
-from ..io.ticks import Decimals
+from ..io.ticks import Decimals, joined_decimals
+from .joined_rows import joined, joined_text, row_keys, taken  # noqa: F401  (imported from here too)
 from .association import associate_exact, driven_pairs, duration_seconds, key_pairs, stamps_of
 from .keyframe_columns import parse_duration, time_text
 from .runtime import DataError, StreamOptions
@@ -170,22 +171,34 @@ class Reference:
                                by_kind.get("text"))
 
     def whole(self) -> tuple[np.ndarray, FloatArray, FloatArray]:
-        """(lines, quaternions, seconds) of every row, in file order."""
+        """(lines, quaternions, seconds) of every row, in file order. The
+        stamps' text is read into exact decimals a chunk at a time and let
+        go: FILE's text is never held whole."""
         if self._whole is None:
-            parts = list(self._iter)
-            self._whole = (np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, dtype=np.int64),
-                           np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, 4)),
-                           np.concatenate([p[2] for p in parts]) if parts else np.zeros(0))
+            parts: list[list] = [[], [], [], []]  # lines, q, seconds, positions: a list each, joined one by one
+            texts = []
+            for lines, q, seconds, positions, text in self._iter:
+                for kept, values in zip(parts, (lines, q, seconds, positions)):
+                    kept.append(values)
+                if self.key is not None:
+                    texts.append(text)
+                elif self._timed:
+                    texts.append(stamps_of(text, self.unit, seconds))
+            empty = (np.zeros(0, dtype=np.int64), np.zeros((0, 4)), np.zeros(0), np.zeros((0, 3)))
+            whole = []
+            for k in range(3 + self.has_positions):
+                whole.append(np.concatenate(parts[k]) if parts[k] else empty[k])
+                parts[k].clear()  # each kind's chunks let go once joined: one more copy at a time, not four
+            self._whole = (whole[0], whole[1], whole[2])
             if self.has_positions:
-                self.positions = np.concatenate([p[3] for p in parts]) if parts else np.zeros((0, 3))
+                self.positions = whole[3]
             if self.key is not None:
                 from .association import keys_of
 
-                cells = joined_text([p[4] for p in parts])
+                cells = joined_text(texts)
                 self.keys = keys_of(cells.columns[0] if isinstance(cells, TextSlots) else cells)
             elif self._timed:
-                cells = joined_text([p[4] for p in parts])
-                self.stamps = stamps_of(cells, self.unit, self._whole[2])
+                self.stamps = joined_decimals(texts) if texts else stamps_of([], self.unit, np.zeros(0))
         return self._whole
 
     @property
@@ -213,25 +226,6 @@ class Reference:
         return len(self._buffer[1]) + sum(len(p[1]) for p in self._iter)
 
 
-def joined_text(parts: list) -> object:
-    """One text block of several chunks, one after another: as bytes
-    (TextSlots) when any part is, the others turned to bytes too (a
-    first chunk read row by row beside fast-path ones), never split into a
-    Python string a cell."""
-    if not any(isinstance(p, TextSlots) for p in parts):
-        return [row for p in parts for row in p]
-    return TextSlots.joined([p if isinstance(p, TextSlots) else _slots(p) for p in parts])
-
-
-def _slots(rows: list[list[str]]) -> TextSlots:
-    width = len(rows[0]) if rows else 0
-    columns = []
-    for j in range(width):
-        cells = np.array([r[j].encode("utf-8", "surrogateescape") for r in rows], dtype=bytes)
-        columns.append(cells.view(np.uint8).reshape(len(rows), cells.dtype.itemsize))
-    return TextSlots(columns)
-
-
 def tolerance_seconds(pairing: Pairing, unit: str) -> float:
     """--match-time in seconds: a bare number is in the rows' time unit."""
     return parse_duration(pairing.tolerance, unit, "--match-time", zero=True) * TIME_UNITS[unit]
@@ -253,42 +247,6 @@ class Rows:
     #: --match-key: each row's key (bytes); the poses world-to-camera (COLMAP).
     keys: np.ndarray | None = None
     world_to_camera: bool = False
-
-
-def row_keys(blocks: list[Block], name: str) -> np.ndarray:
-    """The key column ``name`` (as the header writes it) of joined blocks, as bytes."""
-    from .association import keys_of
-
-    block = next(b for b in blocks if b.kind == "text" and name in b.names)
-    j = block.names.index(name)
-    if isinstance(block.values, TextSlots):
-        return keys_of(block.values.columns[j])
-    return keys_of([row[j:j + 1] for row in block.values])
-
-
-def joined(results) -> list[Block]:
-    """The blocks of several chunks' results, one after another."""
-    parts = [r.blocks for r in results if r.rows]
-    out = []
-    for column in zip(*parts):
-        values = [b.values for b in column]
-        if all(isinstance(v, np.ndarray) for v in values):
-            joined_values = np.concatenate(values)
-        else:
-            joined_values = joined_text(values)
-        out.append(replace(column[0], values=joined_values))
-    return out
-
-
-def taken(blocks: list[Block], rows: np.ndarray) -> list[Block]:
-    """Rows of joined blocks, in the order given (a row may come twice)."""
-    def pick(values):
-        if isinstance(values, np.ndarray):
-            return values[rows]
-        if isinstance(values, TextSlots):
-            return values.take(rows)
-        return [values[i] for i in rows]
-    return [replace(b, values=pick(b.values)) for b in blocks]
 
 
 @dataclass
@@ -314,7 +272,7 @@ def paired_indices(rows: Rows, reference: Reference, pairing: Pairing) -> tuple[
     """(FILE's, the rows') indices of the pairs: by time as evo pairs them,
     on exact stamps, or row k with row k."""
     ref_lines, ref_q, _ = reference.whole()
-    n_rows, n_ref = len(rows.q), len(ref_q)
+    n_rows, n_ref = len(rows.lines), len(ref_q)
     if pairing.key is not None:
         ref_index, row_index = key_pairs(reference.keys, rows.keys, ref_lines, reference.path)
         if len(ref_index) == 0 and n_rows:
@@ -356,21 +314,24 @@ def aligned(pairing: Pairing, a_q, a_t, b_q, b_t) -> tuple[Similarity | None, in
     return found, n
 
 
-def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bool = True) -> Evaluation:
+def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bool = True,
+             paired: tuple | None = None) -> Evaluation:
     """Pair the rows with FILE's, as evo does, align them if asked, and
     measure each relation: between paired poses (APE), or with a delta
-    between the motions of pairs of poses (RPE)."""
+    between the motions of pairs of poses (RPE). ``paired``: (FILE's
+    indices, the rows' indices, the rows' rotations and positions of each
+    pair), found already without the rows held (``rows.q`` unused)."""
     _, ref_q, ref_seconds = reference.whole()
-    n_rows, n_ref = len(rows.q), len(ref_q)
-    ref_index, row_index = paired_indices(rows, reference, pairing)
+    n_rows, n_ref = len(rows.lines), len(ref_q)
+    ref_index, row_index = paired_indices(rows, reference, pairing) if paired is None else paired[:2]
     # Paired by position, the rotations are used as they are: no copy of either file's.
     by_row = pairing.tolerance is None and pairing.key is None
     a = ref_q if by_row else ref_q[ref_index]
-    b = rows.q if by_row else rows.q[row_index]
+    b = paired[2] if paired is not None else rows.q if by_row else rows.q[row_index]
     a_t = b_t = None
     if pairing.positions:
         a_t = reference.positions if by_row else reference.positions[ref_index]
-        b_t = rows.positions if by_row else rows.positions[row_index]
+        b_t = paired[3] if paired is not None else rows.positions if by_row else rows.positions[row_index]
         # World-to-camera poses (COLMAP) are compared as cameras: centres C = −Rᵀt (SPEC §17).
         if reference.world_to_camera:
             a, a_t = inverse_pose(a, a_t, canonical=False)

@@ -55,6 +55,18 @@ class Decimals:
         return np.array(out, dtype=np.int64)
 
 
+def joined_decimals(parts: list[Decimals]) -> Decimals:
+    """The stamps of several blocks of one column, one after another: the
+    same mantissas and exponents as :func:`decimals_of` finds in the
+    column read whole (each cell is read on its own), so that a stream's
+    stamps can be read a chunk at a time and its text let go."""
+    if not parts:
+        return Decimals(np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
+    wide = any(not isinstance(p.mantissa, np.ndarray) or p.mantissa.dtype == object for p in parts)
+    mantissa = np.concatenate([np.asarray(p.mantissa, dtype=object if wide else np.int64) for p in parts])
+    return Decimals(mantissa, np.concatenate([p.exponent for p in parts]))
+
+
 def _rounded(value: int, divisor: int) -> int:
     q, r = divmod(abs(value), divisor)
     q += 2 * r >= divisor
