@@ -26,6 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..io.memory import release_freed_memory
 from ..io.rows import CHUNK_ROWS, TextSlots
 from ..io.ticks import joined_decimals
 from .association import stamps_of
@@ -135,6 +136,7 @@ class SpooledRows:
             start += n
 
     def rows(self, unit: str, time_name: list[str]) -> Rows:
+        release_freed_memory()  # FILE's and the chunks' temporaries, kept for the next chunk while reading
         lines = np.concatenate(self.lines) if self.lines else np.zeros(0, dtype=np.int64)
         seconds = np.concatenate(self.seconds) if self.seconds else np.zeros(0)
         self.lines = self.seconds = []
@@ -149,6 +151,8 @@ class SpooledRows:
         positions), the poses gathered from the spool in the pairs' order."""
         ref_index, row_index = paired_indices(rows, reference, pairing)
         rows.stamps = reference.stamps = None  # paired: the exact stamps are no longer needed
+        # The stamps' and the pairing's temporaries handed back, not kept beside the poses gathered next.
+        release_freed_memory()
         order, ordered = _sorted(row_index)
         b_q = np.empty((len(row_index), 4))
         b_t = np.empty((len(row_index), 3)) if pairing.positions else None
