@@ -127,9 +127,16 @@ def test_ties_duplicates_and_unsorted_stamps_pair_as_before(monkeypatch, tmp_pat
 
 
 def _evo_pairs(file_ticks: np.ndarray, row_ticks: np.ndarray, within: int) -> np.ndarray:
-    """The rows written, in order, by evo's rule stated from scratch: an
-    O(N·M) table of distances (evo's own loop picks the same)."""
-    short, long = (row_ticks, file_ticks) if len(row_ticks) <= len(file_ticks) else (file_ticks, row_ticks)
+    """The rows written, in order, by evo's rule stated from scratch."""
+    return _brute_pairs(file_ticks, row_ticks, within)[1]
+
+
+def _brute_pairs(file_ticks: np.ndarray, row_ticks: np.ndarray, within: int) -> tuple[np.ndarray, np.ndarray]:
+    """(FILE's, the rows' indices) of the pairs by evo's rule, from an
+    O(N·M) table of distances: each row of the shorter side (the rows when
+    as long) with its nearest, if within ``within``, in its order."""
+    rows_short = len(row_ticks) <= len(file_ticks)
+    short, long = (row_ticks, file_ticks) if rows_short else (file_ticks, row_ticks)
     gaps = np.abs(short[:, None] - long[None, :])
     out = []
     for i, row in enumerate(gaps):
@@ -141,8 +148,31 @@ def _evo_pairs(file_ticks: np.ndarray, row_ticks: np.ndarray, within: int) -> np
         near = np.flatnonzero(row == best)
         later = near[long[near] > short[i]]
         j = later[0] if len(later) else near[-1]
-        out.append(i if short is row_ticks else j)
-    return np.array(out, dtype=np.int64)
+        out.append((j, i) if rows_short else (i, j))
+    pairs = np.array(out, dtype=np.int64).reshape(-1, 2)
+    return pairs[:, 0], pairs[:, 1]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.integers(-50, 50), max_size=25), st.lists(st.integers(-50, 50), max_size=25),
+       st.integers(0, 6), st.integers(-5, 5), st.booleans())
+def test_pairs_found_a_block_at_a_time_are_evos(file_ticks, row_ticks, within, offset, ordered):
+    """pairs.associate searches the shorter side's stamps a block at a
+    time: on random stamps (duplicates, ties, out of order or sorted, an
+    offset, either side the shorter) its pairs are those of the rule
+    stated from scratch."""
+    from quatcli.core import pairs
+
+    a, b = np.array(file_ticks, dtype=np.int64), np.array(row_ticks, dtype=np.int64)
+    if ordered:
+        a, b = np.sort(a), np.sort(b)
+    old, pairs._BLOCK = pairs._BLOCK, 3  # blocks of 3 stamps: most examples cross several
+    try:
+        got = pairs.associate(a, b, within, offset)
+    finally:
+        pairs._BLOCK = old
+    expected = _brute_pairs(a, b + offset, within) if len(a) and len(b) else (np.zeros(0), np.zeros(0))
+    assert got[0].tolist() == expected[0].tolist() and got[1].tolist() == expected[1].tolist()
 
 
 @pytest.mark.parametrize("args, rows, status", [

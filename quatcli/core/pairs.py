@@ -75,6 +75,11 @@ def associate(reference: IndexArray, estimate: IndexArray, max_diff: int,
     return long, short
 
 
+#: Stamps of the shorter side searched at a time: the search's temporaries
+#: (a few int64 a stamp) stay a few MB whatever the length.
+_BLOCK = 1 << 16
+
+
 def nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[IndexArray, IndexArray]:
     """(indices into ``short`` that have a partner, their partners in
     ``long``): the nearest stamp, the later at a tie, within ``max_diff``;
@@ -83,16 +88,20 @@ def nearest_ticks(short: IndexArray, long: IndexArray, max_diff: int) -> tuple[I
     if n == 0 or len(short) == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
     ascending = bool(np.all(long[1:] >= long[:-1]))
-    order = np.arange(n) if ascending else np.argsort(long, kind="stable")
-    ordered = long[order]
-    after = np.searchsorted(ordered, short, side="right")  # the first stamp past it
+    order = None if ascending else np.argsort(long, kind="stable")
+    ordered = long if order is None else long[order]
+    found, partners = [], []
     far = np.iinfo(np.int64).max
-    before_gap = np.where(after > 0, short - ordered[np.maximum(after - 1, 0)], far)
-    after_gap = np.where(after < n, ordered[np.minimum(after, n - 1)] - short, far)
-    later = after_gap <= before_gap
-    best = np.where(later, after, after - 1)
-    keep = np.minimum(before_gap, after_gap) <= max_diff
-    return np.flatnonzero(keep), order[best[keep]].astype(np.int64)
+    for first in range(0, len(short), _BLOCK):  # each stamp's search is its own: blocks change nothing
+        part = short[first:first + _BLOCK]
+        after = np.searchsorted(ordered, part, side="right")  # the first stamp past it
+        before_gap = np.where(after > 0, part - ordered[np.maximum(after - 1, 0)], far)
+        after_gap = np.where(after < n, ordered[np.minimum(after, n - 1)] - part, far)
+        best = np.where(after_gap <= before_gap, after, after - 1)
+        keep = np.minimum(before_gap, after_gap) <= max_diff
+        found.append(np.flatnonzero(keep) + first)
+        partners.append(best[keep] if order is None else order[best[keep]])
+    return np.concatenate(found).astype(np.int64), np.concatenate(partners).astype(np.int64)
 
 
 def frame_pairs(n: int, delta: int, *, all_pairs: bool = False) -> tuple[IndexArray, IndexArray]:
