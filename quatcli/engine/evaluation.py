@@ -222,6 +222,12 @@ class Reference:
         self._buffer = (lines[n:], q[n:])
         return q[:n]
 
+    def let_go_poses(self) -> None:
+        """FILE's rotations and positions dropped once the pairs' are taken
+        (its lines and times stay, for what is said of unpaired rows)."""
+        lines, _, seconds = self.whole()
+        self._whole, self.positions = (lines, np.zeros((0, 4)), seconds), None
+
     def left_over(self) -> int:
         return len(self._buffer[1]) + sum(len(p[1]) for p in self._iter)
 
@@ -337,6 +343,9 @@ def evaluate(rows: Rows, reference: Reference, pairing: Pairing, *, relative: bo
             a, a_t = inverse_pose(a, a_t, canonical=False)
         if rows.world_to_camera:
             b, b_t = inverse_pose(b, b_t, canonical=False)
+    if paired is not None and not by_row:
+        del ref_q
+        reference.let_go_poses()  # each pair's are taken: FILE's own are not held beside them
     alignment, aligned_on = aligned(pairing, a, a_t, b, b_t)
     if alignment is not None:
         # APE of positions alone (trans, point) never looks at the rotations: they are not turned.
