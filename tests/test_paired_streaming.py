@@ -277,3 +277,30 @@ def test_spooled_pairs_are_evos_on_its_own_files(tmp_path, swapped):
     assert tie.sum() <= 3
     np.testing.assert_array_equal(stamps[~tie], rows.timestamps[~tie])
     np.testing.assert_allclose(angles[~tie], ape.error[~tie], atol=1e-6)
+
+
+@pytest.mark.parametrize("options", [["--format", "table"], ["--format", "json"], ["--format", "jsonl"],
+                                     ["--format", "tsv", "--to", "euler"], ["--format", "plain"],
+                                     ["--format", "csv", "--header"]], ids=lambda o: " ".join(o))
+def test_every_output_format_writes_as_before(monkeypatch, tmp_path, options):
+    small_chunks(monkeypatch, rows=4, written=3)
+    rng = np.random.default_rng(11)
+    path = _write(tmp_path, "truth.csv", poses(rng, stamps_text(np.arange(0, 200, 10))))
+    rows = poses(rng, stamps_text(np.arange(2, 260, 7)), extra=True)
+    result = both(monkeypatch, "distance", "--against", path, "--match-time", "4ms", *options, input=rows)
+    assert result.exit_code == 0, result.stderr
+
+
+def test_several_input_files_and_tum_rows_pair_as_before(monkeypatch, tmp_path):
+    small_chunks(monkeypatch, rows=3, written=5)
+    rng = np.random.default_rng(12)
+    path = _write(tmp_path, "truth.csv", poses(rng, stamps_text(np.arange(0, 300, 10))))
+    first = _write(tmp_path, "a.csv", poses(rng, stamps_text(np.arange(1, 120, 10))))
+    second = _write(tmp_path, "b.csv", poses(rng, stamps_text(np.arange(121, 290, 10))))
+    result = both(monkeypatch, "distance", "--against", path, "--match-time", "2ms", first, second, input="")
+    assert result.exit_code == 0, result.stderr
+    assert len(result.stdout.splitlines()) == 1 + 12 + 17  # the header, then every row of both files paired
+    tum = "".join(f"{t / 1000:.3f} {' '.join(f'{v:.5f}' for v in rng.normal(size=7))}\n" for t in range(3, 300, 10))
+    result = both(monkeypatch, "distance", "--against", path, "--match-time", "4ms", "--in-format", "tum",
+                  "--pose-relation", "angle,trans", "--align", input=tum)
+    assert result.exit_code == 0, result.stderr
