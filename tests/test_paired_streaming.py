@@ -304,3 +304,20 @@ def test_several_input_files_and_tum_rows_pair_as_before(monkeypatch, tmp_path):
     result = both(monkeypatch, "distance", "--against", path, "--match-time", "4ms", "--in-format", "tum",
                   "--pose-relation", "angle,trans", "--align", input=tum)
     assert result.exit_code == 0, result.stderr
+
+
+def test_a_full_disk_under_the_spool_is_a_plain_error(monkeypatch, tmp_path):
+    """The rows spooled where there is no room: exit 1 naming the folder
+    and TMPDIR, no traceback (/dev/full fails every write with ENOSPC)."""
+    import os
+
+    import quatcli.engine.paired_rows
+
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full here")
+    monkeypatch.setattr(quatcli.engine.paired_rows.tempfile, "TemporaryFile", lambda: open("/dev/full", "wb+", 0))
+    rng = np.random.default_rng(5)
+    path = _write(tmp_path, "truth.csv", poses(rng, stamps_text(np.arange(0, 100, 10))))
+    result = run("distance", "--against", path, "--match-time", "4ms", input=poses(rng, stamps_text(np.arange(0, 100, 10))))
+    assert result.exit_code == 1
+    assert "temporary file" in result.stderr and "TMPDIR" in result.stderr and "Traceback" not in result.stderr

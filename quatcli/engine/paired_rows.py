@@ -32,7 +32,7 @@ from ..io.ticks import joined_decimals
 from .association import stamps_of
 from .evaluation import Rows, paired_indices
 from .joined_rows import joined, taken
-from .runtime import representation_blocks
+from .runtime import DataError, representation_blocks
 
 
 def collector(pairing, summary: bool):
@@ -121,7 +121,10 @@ class SpooledRows:
         if time_name:
             self.stamps.append(stamps_of(_time_cells(result.blocks, time_name[0]), unit, seconds))
         blocks = result.blocks if self.keep_text else [b for b in result.blocks if b.kind.startswith("pair-")]
-        pickle.dump((len(result.lines), blocks), self.file, protocol=pickle.HIGHEST_PROTOCOL)
+        try:
+            pickle.dump((len(result.lines), blocks), self.file, protocol=pickle.HIGHEST_PROTOCOL)
+        except OSError as exc:
+            raise _no_room(exc) from None
 
     def _chunks(self):
         """(first row, blocks) of each spooled chunk, in order."""
@@ -136,6 +139,10 @@ class SpooledRows:
             start += n
 
     def rows(self, unit: str, time_name: list[str]) -> Rows:
+        try:
+            self.file.flush()
+        except OSError as exc:
+            raise _no_room(exc) from None
         release_freed_memory()  # FILE's and the chunks' temporaries, kept for the next chunk while reading
         lines = np.concatenate(self.lines) if self.lines else np.zeros(0, dtype=np.int64)
         seconds = np.concatenate(self.seconds) if self.seconds else np.zeros(0)
@@ -193,6 +200,13 @@ class SpooledRows:
             base = window[0][0]
             held = joined([_Part(blocks, _length(blocks)) for _, blocks in window])
             writer.write(_out(taken(held, wanted - base), errors[part], rel, part))
+
+
+def _no_room(exc: OSError) -> DataError:
+    """A full disk under the spool, said as what it is, not as an internal error."""
+    return DataError(f"the rows are kept in a temporary file in {tempfile.gettempdir()} until they are paired, and "
+                     f"writing it failed ({exc.strerror or exc}): set TMPDIR to a folder with room for about the "
+                     "input's size")
 
 
 class _Part:
