@@ -318,6 +318,7 @@ def test_a_full_disk_under_the_spool_is_a_plain_error(monkeypatch, tmp_path):
     monkeypatch.setattr(quatcli.engine.paired_rows.tempfile, "TemporaryFile", lambda: open("/dev/full", "wb+", 0))
     rng = np.random.default_rng(5)
     path = _write(tmp_path, "truth.csv", poses(rng, stamps_text(np.arange(0, 100, 10))))
-    result = run("distance", "--against", path, "--match-time", "4ms", input=poses(rng, stamps_text(np.arange(0, 100, 10))))
+    rows = poses(rng, stamps_text(np.arange(0, 100, 10)))
+    result = run("distance", "--against", path, "--match-time", "4ms", input=rows)
     assert result.exit_code == 1
     assert "temporary file" in result.stderr and "TMPDIR" in result.stderr and "Traceback" not in result.stderr
