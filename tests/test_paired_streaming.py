@@ -322,3 +322,34 @@ def test_a_full_disk_under_the_spool_is_a_plain_error(monkeypatch, tmp_path):
     result = run("distance", "--against", path, "--match-time", "4ms", input=rows)
     assert result.exit_code == 1
     assert "temporary file" in result.stderr and "TMPDIR" in result.stderr and "Traceback" not in result.stderr
+
+
+def keyed(rng, names: list[str]) -> str:
+    """A csv of poses keyed by ``names`` (a text column), times 10 ms apart."""
+    text = poses(rng, stamps_text(np.arange(len(names)) * 10)).splitlines()
+    return "\n".join([text[0] + ",name"] + [f"{row},{name}" for row, name in zip(text[1:], names)]) + "\n"
+
+
+@pytest.mark.parametrize("options", [[], ["--summary"], ["--align", "--correct-scale"], ["--to", "quat"],
+                                     ["--pose-relation", "trans,angle", "--summary"]],
+                         ids=lambda o: " ".join(o) or "rows")
+def test_keys_of_every_width_pair_as_before(monkeypatch, tmp_path, options):
+    """--match-key: the rows' keys read a chunk at a time (each chunk's
+    text as wide as its widest key), some FILE lacks, one the rows give
+    twice, FILE's in another order."""
+    small_chunks(monkeypatch, rows=4, written=3)
+    rng = np.random.default_rng(21)
+    names = [f"img{'x' * (i % 7)}{i}" for i in range(40)]
+    path = _write(tmp_path, "truth.csv", keyed(rng, list(rng.permutation(names[:35]))))
+    rows = keyed(rng, names[3:] + [names[10]])
+    result = both(monkeypatch, "distance", "--against", path, "--match-key", "name", *options, input=rows)
+    assert result.exit_code == 0, result.stderr
+
+
+@pytest.mark.parametrize("rows_names, status", [([], 0), (["nope", "none"], 1)], ids=["no rows", "no key found"])
+def test_keys_with_no_rows_or_no_partner_end_as_before(monkeypatch, tmp_path, rows_names, status):
+    small_chunks(monkeypatch, rows=1, written=1)
+    rng = np.random.default_rng(22)
+    path = _write(tmp_path, "truth.csv", keyed(rng, ["a", "b", "c"]))
+    result = both(monkeypatch, "distance", "--against", path, "--match-key", "name", input=keyed(rng, rows_names))
+    assert result.exit_code == status, result.stderr

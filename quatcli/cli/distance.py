@@ -13,7 +13,7 @@ from ..io.table import Block
 from ..engine.keyframe_columns import parse_duration
 from ..core.pose_errors import POSITIONAL, RELATIONS
 from ..engine.association import key_column, world_to_camera
-from ..engine.evaluation import Pairing, Reading, Reference, evaluate, report_unmatched, row_keys
+from ..engine.evaluation import Pairing, Reading, Reference, evaluate, report_unmatched
 from ..engine.paired_rows import collector, relative_blocks
 from .options import (ROTATION, KindList, QuatcliCommand, against_reading_options, match_key_option, reference_options,
                       shared_options, stream_options)
@@ -329,7 +329,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
             facing[:] = [world_to_camera(reader, layout)]
             # Parsed in a helper process (the step keeps no state) while FILE is parsed in another.
             for result in evaluated(reader, layout, accounting, step, settings, helper=True):
-                kept.add(result, unit, time_name)
+                kept.add(result, unit, time_name, key_name)
                 if result.bad and accounting.on_error == "fail":
                     failed = result  # pair and write the good rows before it, then stop
                     break
@@ -338,9 +338,7 @@ def _evaluate_rows(settings, reporter, stream, targets, summary, against, pairin
                 break
         if accounting is None:
             return
-        rows = kept.rows(unit or "s", time_name)
-        if key_name and rows.blocks:
-            rows.keys = row_keys(rows.blocks, key_name[0])
+        rows = kept.rows(unit or "s", time_name, key_name)
         rows.world_to_camera = bool(facing and facing[0])
         if pairing.positions and (rows.world_to_camera or ref.world_to_camera):
             reporter.notice("world-to-camera poses (COLMAP) are compared as cameras: centres C = −Rᵀt")

@@ -1,15 +1,16 @@
 """The rows of ``distance --against`` that are paired before they are
-measured (by time as evo pairs them, or measured with a delta, a relation
-or an alignment): how they are kept between reading and writing.
+measured (by time as evo pairs them, by a key, or measured with a delta, a
+relation or an alignment): how they are kept between reading and writing.
 
 Pairing by time needs every stamp of both sides first: evo pairs the rows
 of the file with *fewer* rows (SPEC §12), which stdin tells only at its
 end, and the exact stamps are counted in the finest unit either side is
 written in. So the rows are read in one pass that keeps, of each row, its
 line, its time (a float, for messages) and its stamp as an exact decimal
-(16 bytes), and spools the rest of each chunk to a temporary file; the
-rows are paired on the stamps (:func:`~quatcli.engine.evaluation.paired_indices`,
-today's rule, unchanged); a second pass over the spool gathers the paired
+(16 bytes; with --match-key its key's bytes), and spools the rest of
+each chunk to a temporary file; the rows are paired on the stamps
+(:func:`~quatcli.engine.evaluation.paired_indices`, today's rule,
+unchanged); a second pass over the spool gathers the paired
 rows' poses (what the errors, an alignment or a delta are computed from,
 in the pairs' order, so that every figure is the one the rows read whole
 give, to the bit); a third writes the paired rows a block at a time.
@@ -31,14 +32,14 @@ from ..io.rows import CHUNK_ROWS, TextSlots
 from ..io.ticks import joined_decimals
 from .association import stamps_of
 from .evaluation import Rows, paired_indices
-from .joined_rows import joined, taken
+from .joined_rows import joined, row_keys, taken
 from .runtime import DataError, representation_blocks
 
 
 def collector(pairing, summary: bool):
-    """How the rows are kept: spooled (the default), or whole for
-    --match-key (the keys are looked up whole) and ``QUATCLI_PAIRED=whole``."""
-    if pairing.key is not None or os.environ.get("QUATCLI_PAIRED", "").strip().lower() == "whole":
+    """How the rows are kept: spooled (the default), or whole with
+    ``QUATCLI_PAIRED=whole``."""
+    if os.environ.get("QUATCLI_PAIRED", "").strip().lower() == "whole":
         return WholeRows()
     return SpooledRows(keep_text=not summary)
 
@@ -56,10 +57,10 @@ class WholeRows:
     def __init__(self):
         self.results = []
 
-    def add(self, result, unit: str, time_name: list[str]) -> None:
+    def add(self, result, unit: str, time_name: list[str], key_name: list[str]) -> None:
         self.results.append(result)
 
-    def rows(self, unit: str, time_name: list[str]) -> Rows:
+    def rows(self, unit: str, time_name: list[str], key_name: list[str]) -> Rows:
         """The rows read, joined, with what the pairing needs."""
         results, self.results = self.results, []  # the chunks' blocks, once joined, are let go
         blocks = joined(results)
@@ -72,7 +73,10 @@ class WholeRows:
             stamps = stamps_of(_time_cells(blocks, time_name[0]), unit, seconds)
         elif not blocks:
             stamps = stamps_of([], unit, seconds)
-        return Rows(blocks, q, seconds, lines, unit, by_kind.get("pair-position", np.zeros((0, 3))), stamps)
+        rows = Rows(blocks, q, seconds, lines, unit, by_kind.get("pair-position", np.zeros((0, 3))), stamps)
+        if key_name and blocks:
+            rows.keys = row_keys(blocks, key_name[0])
+        return rows
 
     def paired(self, rows: Rows, reference, pairing):
         return None  # evaluate pairs the rows it holds
@@ -108,9 +112,10 @@ class SpooledRows:
         self.lines: list[np.ndarray] = []
         self.seconds: list[np.ndarray] = []
         self.stamps = []
+        self.keys: list[np.ndarray] = []
         self.any = False
 
-    def add(self, result, unit: str, time_name: list[str]) -> None:
+    def add(self, result, unit: str, time_name: list[str], key_name: list[str]) -> None:
         if not result.rows:
             return
         self.any = True
@@ -120,6 +125,8 @@ class SpooledRows:
         self.seconds.append(seconds)
         if time_name:
             self.stamps.append(stamps_of(_time_cells(result.blocks, time_name[0]), unit, seconds))
+        if key_name:  # --match-key: each row's key as bytes (numpy's widest when joined, as the text joined is)
+            self.keys.append(row_keys(result.blocks, key_name[0]))
         blocks = result.blocks if self.keep_text else [b for b in result.blocks if b.kind.startswith("pair-")]
         try:
             pickle.dump((len(result.lines), blocks), self.file, protocol=pickle.HIGHEST_PROTOCOL)
@@ -138,7 +145,7 @@ class SpooledRows:
             yield start, blocks
             start += n
 
-    def rows(self, unit: str, time_name: list[str]) -> Rows:
+    def rows(self, unit: str, time_name: list[str], key_name: list[str]) -> Rows:
         try:
             self.file.flush()
         except OSError as exc:
@@ -151,7 +158,10 @@ class SpooledRows:
             stamps_of([], unit, seconds) if not self.any else None
         self.stamps = []
         # Blocks stand for "some rows were read" (a marker: the rows themselves are spooled).
-        return Rows([None] if self.any else [], np.zeros((0, 4)), seconds, lines, unit, None, stamps)
+        rows = Rows([None] if self.any else [], np.zeros((0, 4)), seconds, lines, unit, None, stamps)
+        if key_name and self.any:
+            rows.keys, self.keys = np.concatenate(self.keys), []
+        return rows
 
     def paired(self, rows: Rows, reference, pairing):
         """(FILE's indices, the rows', and the paired rows' rotations and
