@@ -13,6 +13,7 @@ from ..io.table import Block
 from ..io.writer import STATELESS_FORMATS
 from ..engine.keyframe_columns import parse_duration
 from ..core.pose_errors import POSITIONAL, RELATIONS
+from ..engine.trajectories import refuse_trajectory_format
 from ..engine.association import key_column, world_to_camera
 from ..engine.evaluation import Pairing, Reading, Reference, evaluate, report_unmatched
 from ..engine.paired_rows import collector, relative_blocks
@@ -93,6 +94,7 @@ def distance(rotations, against, match_time, match_key, against_columns, against
     --align-origin move the rows onto FILE first as evo_ape's -a, -as, -s
     and --align_origin do (the alignment is printed on stderr).
     """
+    refuse_trajectory_format(settings, "distance", "measures (an angle, evo's relations)")
     reporter = Reporter(settings)
     targets = tuple(targets or ())
     pairing = pose_pairing(match_time, time_offset, relations, align, correct_scale, align_origin, n_to_align, delta,

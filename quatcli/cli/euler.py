@@ -10,6 +10,7 @@ from ..io.table import Block
 from .options import ROTATION, QuatcliCommand, inverse_option, shared_options, stream_options, to_option
 from ..engine.keyframe_columns import Unwrapper
 from ..engine.plan import build_plan, reading
+from ..engine.trajectories import refuse_trajectory_format
 from ..engine.runtime import Reporter, argument_label, emit, wants_stream
 
 
@@ -43,9 +44,11 @@ def euler(rotations, all_seqs, gimbal_tol, unwrap, targets, inverse, stream, set
     Order of operations (SPEC §16): read → --inverse → axes in → out →
     --scale → --to (--explain prints the steps).
     """
+    writes_euler = "euler" in targets
+    if writes_euler or not targets:
+        refuse_trajectory_format(settings, "euler", "Euler angles (convert --to quat --format … writes the poses)")
     reporter = Reporter(settings)
     conv = settings.conv = replace(settings.conv, gimbal_tol=gimbal_tol)
-    writes_euler = "euler" in targets
     plan = build_plan(conv, targets, inverse=inverse)
     read_in = reading(conv)
     if wants_stream(rotations, stream):

@@ -48,3 +48,14 @@ def check_trajectory_targets(settings: Settings, targets) -> None:
     if trajectory is not None and tuple(targets) != (trajectory.kind,):
         raise click.UsageError(f"--format {trajectory.name} writes {'[R|t]' if trajectory.kind == 'pose' else 'quaternions'}"
                                f" by position: drop --to {','.join(targets)}")
+
+
+def refuse_trajectory_format(settings: Settings, command: str, writes: str) -> None:
+    """``--format tum|kitti|euroc`` writes poses (a time, a position and a
+    rotation by position): a usage error for a command whose rows are
+    something else (``distance``'s angles, ``euler``'s Euler angles)."""
+    trajectory = TRAJECTORIES.get(settings.fmt)
+    if trajectory is not None:
+        what = "[R|t], 12 numbers a row" if trajectory.kind == "pose" else "a time, a position and a quaternion"
+        raise click.UsageError(f"--format {trajectory.name} writes poses ({what}); {command} writes {writes}: "
+                               "--format csv, tsv, plain, json or jsonl")
