@@ -166,20 +166,24 @@ def test_fast_json_lines_are_the_row_by_row_path_byte_for_byte(monkeypatch, data
     assert_same(*both(monkeypatch, command, data))
 
 
-def test_the_fast_path_takes_the_usual_rows(monkeypatch):
+@pytest.mark.parametrize("from_bytes", [True, False])
+def test_the_fast_path_takes_the_usual_rows(monkeypatch, from_bytes):
     """The columns path is the one taken for plain ROS rows (else the test
-    above would compare the row-by-row path with itself)."""
-    from quatcli.io.formats import jsonfast
+    above would compare the row-by-row path with itself): read from the
+    bytes (jsonbytes.py), or with that off, from the decoded objects."""
+    from quatcli.io.formats import jsonbytes, jsonfast
 
     taken = []
-    real = jsonfast.JsonBlock.chunk
+    spied = (jsonbytes, "block_chunk") if from_bytes else (jsonfast.JsonBlock, "chunk")
+    real = getattr(*spied)
 
-    def spy(self, layout):
-        chunk = real(self, layout)
+    def spy(*args):
+        chunk = real(*args)
         taken.append(chunk is not None)
         return chunk
 
-    monkeypatch.setattr(jsonfast.JsonBlock, "chunk", spy)
+    monkeypatch.setattr(*spied, spy)
+    monkeypatch.setattr(jsonfast, "BYTES", from_bytes)
     monkeypatch.setenv("QUATCLI_WORKERS", "1")  # the spy sees this process's chunks
     lines = [json.dumps({"t": i * 0.1, "orientation": {"x": 0.0, "y": 0.0, "z": np.sin(i / 2), "w": np.cos(i / 2)}})
              for i in range(50)]

@@ -36,14 +36,20 @@ def _safe(texts: list[str]) -> bool:
 _NUMBER, _STRING = frozenset((int, float)), frozenset((str,))
 
 
+#: False: blocks are decoded by json first (the byte path's own reference in tests).
+BYTES = True
+
+
 class JsonLayout:
     """The first object's layout: its containers (dict keys, list lengths)
     by path, and for each flattened name the path of the leaf it comes from
     and whether that leaf is a number or a string."""
 
-    def __init__(self, dicts, lists, names, leaves, kinds):
+    def __init__(self, dicts, lists, names, leaves, kinds, places=(), n_leaves=0):
         self.dicts, self.lists = dicts, lists
         self.names, self.leaves, self.kinds = names, leaves, kinds
+        #: Each name's leaf by its place in the object's text (document order), of ``n_leaves``.
+        self.places, self.n_leaves = tuple(places), n_leaves
 
     @classmethod
     def of(cls, first: dict, header: list[str], scalar_last: bool) -> JsonLayout | None:
@@ -77,7 +83,7 @@ class JsonLayout:
             return None
         if list(fields) != header or set(shape.packed.values()) & {"4x4", "flat4x4"}:
             return None  # a 4×4's last row is checked by value
-        paths, kinds = [], []
+        paths, kinds, places = [], [], []
         for name in header:
             text = fields[name].strip("\x01")
             if not text.isdigit():
@@ -87,9 +93,15 @@ class JsonLayout:
                 return None
             paths.append(leaves[k][0])
             kinds.append(leaves[k][1])
+            places.append(k)
         if len(set(paths)) != len(paths):
             return None
-        return cls(dicts, lists, header, paths, kinds)
+        return cls(dicts, lists, header, paths, kinds, places, len(leaves))
+
+    def same(self, other: JsonLayout) -> bool:
+        """Whether two objects have one layout (their leaves' kinds too)."""
+        return (self.dicts, self.lists, self.leaves, self.kinds, self.places) == \
+            (other.dicts, other.lists, other.leaves, other.kinds, other.places)
 
     def block(self, first_line: int, values: list) -> JsonBlock | None:
         """The block's fields column by column, or None unless every object
@@ -160,6 +172,9 @@ class JsonLines(RawRows):
         """The chunk of ``layout``'s columns, exactly as the rows' text parses."""
         from ..fastparse import parse
 
+        chunk = self._from_bytes(layout)
+        if chunk is not None:
+            return chunk
         objects = self._objects()
         if self.layout is not None and len(objects) == self.count and objects and \
                 objects[-1][0] - objects[0][0] == self.count - 1:
@@ -168,6 +183,27 @@ class JsonLines(RawRows):
             if chunk is not None:
                 return chunk
         return parse(self._text_rows(objects), layout)
+
+    def _from_bytes(self, layout) -> Chunk | None:
+        """The chunk read from the bytes by the first line's fixed text
+        (:mod:`.jsonbytes`) when that line's object has the stream's first
+        object's layout, or None."""
+        if self.layout is None or not BYTES:
+            return None
+        import json
+
+        from .jsonbytes import ByteTemplate, block_chunk
+
+        line = self.text[:self.text.find(b"\n")] if self.count > 1 else self.text
+        try:
+            value = json.loads(line)
+        except (ValueError, UnicodeDecodeError):
+            return None
+        own = JsonLayout.of(value, self.header, self.scalar_last) if isinstance(value, dict) else None
+        if own is None or not own.same(self.layout):
+            return None
+        template = ByteTemplate.of(line, own)
+        return block_chunk(template, self.text, self.count, self.start, layout) if template is not None else None
 
     def split(self) -> RawRows:
         if self.rows is None:

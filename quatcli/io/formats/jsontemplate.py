@@ -56,9 +56,14 @@ class LineTemplate:
         cells: list[np.ndarray] = []
         for block in blocks:
             if block.kind in ("text", "trailer"):
+                slots = getattr(block.values, "columns", None)  # the byte path's TextSlots
                 for j, name in enumerate(block.names):
-                    column = [row[j] for row in block.values]
                     string = block.kind == "trailer" or name in strings
+                    spliced = _slot_literals(slots[j], string) if slots is not None else None
+                    if spliced is not None:
+                        cells.append(spliced)
+                        continue
+                    column = [row[j] for row in block.values]
                     cells.append(_packed(list(map(encode_basestring_ascii, column)) if string else _values(column)))
             elif len(block.names):
                 if not isinstance(block.values, np.ndarray) or block.values.shape[1:] != (len(block.names),):
@@ -79,6 +84,25 @@ class LineTemplate:
         parts.append(np.full((n, 1), ord("\n"), dtype=np.uint8))
         flat = np.concatenate(parts, axis=1).reshape(-1)
         return flat[flat != 0].tobytes()
+
+
+def _slot_literals(slots: np.ndarray, string: bool) -> np.ndarray | None:
+    """A passed-through column's byte slots as JSON literals, as
+    encode_basestring_ascii (a string) or json_value (a number) spells each
+    cell, without a Python string per cell: a string of printable ASCII with
+    no quote or backslash in quotes, a JSON number as it is; None for any
+    other column (it goes cell by cell)."""
+    if not string:
+        from .jsonbytes import json_numbers
+
+        return slots if json_numbers(slots)[0] else None
+    if np.any(((slots < 32) & (slots != 0)) | (slots > 126) | (slots == 34) | (slots == 92)):
+        return None  # TextSlots hold no NUL (it pads them)
+    # Slots pad with 0, which the rendering drops: the closing quote may stand last.
+    out = np.zeros((len(slots), slots.shape[1] + 2), dtype=np.uint8)
+    out[:, 0] = out[:, -1] = ord('"')
+    out[:, 1:-1] = slots
+    return out
 
 
 def _values(column: list[str]) -> list[str]:
