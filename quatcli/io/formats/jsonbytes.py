@@ -63,6 +63,8 @@ class ByteTemplate:
         """(starts, ends) of every value place, (n, k) each, and the bytes,
         when each of the blob's n lines (joined by ``\\n``, no last one) is
         this template with valid values in its places; else None."""
+        if b"\\" in blob:
+            return None  # an escape: a string's bytes are not its text, and a quote may not end it
         k = len(self.strings)
         longest = max(len(c) for c in self.constants)
         codes = np.frombuffer(blob + b"\n" + bytes(longest + 16), dtype=np.uint8)
@@ -181,35 +183,54 @@ def block_chunk(template: ByteTemplate, blob: bytes, n: int, first_line: int, la
         return None
     starts, ends, codes = found
     numbers = [j for j, s in enumerate(template.strings) if not s]
-    # Every number place parsed (floats checks a decimal's form), then what JSON adds to it.
-    s, e = starts[:, numbers].ravel(), ends[:, numbers].ravel()
-    if len(s) and (e - s).max() > _LONGEST:
+    column_of = {j: i for i, j in enumerate(numbers)}
+    s, e = starts[:, numbers], ends[:, numbers]
+    if s.size and (e - s).max() > _LONGEST:
         return None
-    values = parse_fields(codes, s, e)
-    if values is None or not np.isfinite(values).all():
+    if not _json_form(codes, s.ravel(), e.ravel()):
         return None
-    if not _json_form(codes, s, e):
+    # Parsed: the numbers read, and the floats passed through (written as Python's repr of them).
+    read = np.zeros(s.shape, dtype=bool)
+    read[:, [column_of[j] for j in wanted]] = True
+    passed = {}
+    for c in layout.passthrough:
+        j = template.places[c]
+        if not template.strings[j] and j not in passed:
+            cells = _cells(codes, starts[:, j], ends[:, j])
+            floats = ((cells == 46) | ((cells | np.uint8(0x20)) == 101)).any(axis=1)
+            if not _integers(cells[~floats]):
+                return None
+            read[:, column_of[j]] |= floats
+            passed[j] = cells, floats
+    parsed = parse_fields(codes, s[read], e[read])  # in text order, as floats wants them; it checks their form
+    if parsed is None or not np.isfinite(parsed).all():
         return None
-    values = values.reshape(n, len(numbers))
+    values = np.zeros(s.shape)
+    values[read] = parsed
     # "-0" is the integer 0 to Python's json: +0.0, and "0" when passed through.
     minus_zero = ((e - s) == 2) & (codes[s] == 45) & (codes[s + 1] == 48)
-    minus_zero = minus_zero.reshape(n, len(numbers))
     values[minus_zero] = 0.0
-    column_of = {j: i for i, j in enumerate(numbers)}
     text = None
     if layout.passthrough:
         columns = []
         for c in layout.passthrough:
             j = template.places[c]
-            cells = _cells(codes, starts[:, j], ends[:, j])
-            if not template.strings[j]:
-                i = column_of[j]
-                if minus_zero[:, i].any():
-                    return None
-                cells = _as_json_reads(cells, ends[:, j] - starts[:, j], values[:, i])
-            columns.append(cells)
+            if template.strings[j]:
+                columns.append(_cells(codes, starts[:, j], ends[:, j]))
+                continue
+            i = column_of[j]
+            if minus_zero[:, i].any():
+                return None
+            cells, floats = passed[j]
+            columns.append(_as_json_reads(cells, ends[:, j] - starts[:, j], floats, values[:, i]))
         text = TextSlots(columns)
     return Chunk(np.arange(first_line, first_line + n), values[:, [column_of[j] for j in wanted]], {}, text)
+
+
+def _integers(cells: NDArray[np.uint8]) -> bool:
+    """Whether every cell is digits, a ``-`` first allowed."""
+    digits = ((cells - np.uint8(48)) < 10) | (cells == 0)
+    return bool(digits[:, 1:].all() and (digits[:, 0] | (cells[:, 0] == 45)).all()) if cells.size else True
 
 
 def _json_form(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> bool:
@@ -237,19 +258,18 @@ def _place_of(at: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarra
     return np.where(held, place, -1)
 
 
-def _as_json_reads(cells: NDArray[np.uint8], length: np.ndarray, values: np.ndarray) -> NDArray[np.uint8]:
+def _as_json_reads(cells: NDArray[np.uint8], length: np.ndarray, floats: np.ndarray,
+                   values: np.ndarray) -> NDArray[np.uint8]:
     """A passed-through number column's slots as the row path spells them:
     an integer as written, a float (a point or an exponent) as Python's
     repr of its value: the bytes as they are where they are that already
     (:func:`_repr_spelled`), else spelled by repr."""
-    point = cells == 46
-    exponent = (cells | np.uint8(0x20)) == 101
-    has_point, has_exponent = point.any(axis=1), exponent.any(axis=1)
-    if not (has_point | has_exponent).any():
+    if not floats.any():
         return cells
-    at = np.where(has_point & ~has_exponent, np.argmax(point, axis=1), -1)
+    point = cells == 46
+    at = np.where(floats & ~((cells | np.uint8(0x20)) == 101).any(axis=1), np.argmax(point, axis=1), -1)
     last_zero = cells[np.arange(len(cells)), length - 1] == 48
-    rows = np.flatnonzero((has_point | has_exponent) & ~_repr_spelled(length - at - 1, at, last_zero, values))
+    rows = np.flatnonzero(floats & ~_repr_spelled(length - at - 1, at, last_zero, values))
     if not len(rows):
         return cells
     spelled = np.array(list(map(float.__repr__, values[rows].tolist())), dtype="S")
