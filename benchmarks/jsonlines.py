@@ -83,6 +83,7 @@ def main() -> None:
         cases = [("ROS records, `convert --to euler`", [quatcli, "convert", "--to", "euler", "--quiet"], ros),
                  ("ROS records, `convert --to quat`", [quatcli, "convert", "--to", "quat", "--quiet"], ros),
                  ("`quat` records, `convert --to euler`", [quatcli, "convert", "--to", "euler", "--quiet"], own),
+                 ("`quat` records, `convert --to quat`", [quatcli, "convert", "--to", "quat", "--quiet"], own),
                  ("json + scipy script (ROS records → euler)", [sys.executable, str(script)], ros)]
         if not args.no_reference:
             cases.append(("row-by-row path (ROS records → euler)",
@@ -97,7 +98,7 @@ def main() -> None:
         for label, runs in times.items():
             print(f"| {label} | {statistics.median(t for t, _ in runs):.2f} s | {max(m for _, m in runs):.0f} MiB |")
         ours = statistics.median(t for t, _ in times[cases[0][0]])
-        theirs = statistics.median(t for t, _ in times[cases[3][0]])
+        theirs = statistics.median(t for t, _ in times[cases[4][0]])
         print(f"\nquatcli / json+scipy script = {ours / theirs:.2f}")
     finally:
         shutil.rmtree(tmp)

@@ -202,11 +202,15 @@ def block_chunk(template: ByteTemplate, blob: bytes, n: int, first_line: int, la
                 return None
             read[:, column_of[j]] |= floats
             passed[j] = cells, floats
-    parsed = parse_fields(codes, s[read], e[read])  # in text order, as floats wants them; it checks their form
+    every = bool(read.all())  # the usual case: no passed-through integers, no masks
+    parsed = parse_fields(codes, *((s.ravel(), e.ravel()) if every else (s[read], e[read])))
     if parsed is None or not np.isfinite(parsed).all():
-        return None
-    values = np.zeros(s.shape)
-    values[read] = parsed
+        return None  # in text order, as floats wants them; it checks their form
+    if every:
+        values = parsed.reshape(s.shape)
+    else:
+        values = np.zeros(s.shape)
+        values[read] = parsed
     # "-0" is the integer 0 to Python's json: +0.0, and "0" when passed through.
     minus_zero = ((e - s) == 2) & (codes[s] == 45) & (codes[s + 1] == 48)
     values[minus_zero] = 0.0
