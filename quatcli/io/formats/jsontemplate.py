@@ -18,7 +18,7 @@ from json.encoder import encode_basestring_ascii
 
 import numpy as np
 
-from ..numbers import spelled_slots
+from ..numbers import number_slots, spelled_slots
 from ..table import block_precision, json_value
 
 #: False: every row through its object (the tests' reference).
@@ -69,9 +69,14 @@ class LineTemplate:
                 if not isinstance(block.values, np.ndarray) or block.values.shape[1:] != (len(block.names),):
                     return None
                 width = block.values.shape[1]
-                slots = spelled_slots(block.values, block_precision(block, precision))
-                if not _all_numbers(slots):
-                    return None
+                decimals = block_precision(block, precision)
+                # The decimals path spells finite numbers only, each a JSON number; anything
+                # else (repr, exponent forms) is checked.
+                slots = number_slots(block.values, decimals)
+                if slots is None:
+                    slots = spelled_slots(block.values, decimals)
+                    if not _all_numbers(slots):
+                        return None
                 slots = slots.reshape(n, width, -1)
                 cells += [slots[:, j, :] for j in range(width)]
         if len(cells) != len(self.names):
