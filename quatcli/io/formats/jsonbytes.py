@@ -11,8 +11,9 @@ checked here: no ``+1``, ``01``, ``.5``, ``NaN``) or a string of printable
 ASCII without escapes (nor a space or ``#`` at its edges, which the CSV round
 trip of that path would change), and every other byte is the first line's.
 Anything else in a block (a blank or comment line, another key order, other
-white space, an escape, a bool or null, non-ASCII text, ``-0`` passed
-through) sends the whole block the decoding path of :mod:`.jsonfast`.
+white space, an escape, a bool or null, non-ASCII text, a number of more
+than 19 digits or past a double's normal range, ``-0`` passed through) sends
+the whole block the decoding path of :mod:`.jsonfast`.
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
-"""JSON lines a block at a time (SPEC §4, §18): when every object of a block
-has the first object's layout (the same keys in the same order, the same
-list lengths, numbers where it has numbers and plain strings where it has
-strings), its fields are taken column by column from the decoded objects
-and handed on as numbers, never spelled as CSV text and parsed again.
+"""JSON lines a block at a time (SPEC §4, §18). A block whose lines all
+share its first line's fixed text is read from its bytes (:mod:`.jsonbytes`);
+else, when every object of a block has the first object's layout (the same
+keys in the same order, the same list lengths, numbers where it has numbers
+and plain strings where it has strings), its fields are taken column by
+column from the decoded objects and handed on as numbers, never spelled as
+CSV text and parsed again.
 
 What the rows would have been on the row-by-row path (:mod:`.jsonrows`
 flattening each object into delimited text) decides everything: a block
