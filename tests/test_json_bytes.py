@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import quatcli.io.formats.jsonrows as jsonrows
 import quatcli.io.formats.jsontemplate as jsontemplate
-from tests.cli_helpers import process, run
+from tests.cli_helpers import in_line_order, process, run
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "60")), deadline=None,
                 suppress_health_check=list(HealthCheck))
@@ -42,24 +42,15 @@ def both(monkeypatch, args: list[str], data: bytes):
     return fast, slow
 
 
-def assert_same(fast, slow):
+def assert_same(fast, slow, command=()):
+    """Output, errors and exit status the same; the messages in the same
+    order too except under --on-error skip (see in_line_order)."""
     assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
     assert fast.stdout_bytes == slow.stdout_bytes
-    assert in_line_order(fast.stderr_bytes) == in_line_order(slow.stderr_bytes)
-
-
-def in_line_order(stderr: bytes) -> list[bytes]:
-    """The messages by the line they name (stable: one line's in their
-    order). A chunk's warnings are reported before its skipped rows, and
-    the paths cut chunks in different places (a last line without a line
-    break is a chunk of its own on the fast path): under --on-error skip a
-    note and a skipped row of nearby lines may come in either order, on
-    main's JSON path as on this one."""
-    import re
-
-    messages = stderr.splitlines()
-    return sorted(messages, key=lambda m: int(found.group(1)) if (found := re.search(rb"line (\d+):", m))
-                  else 1 << 62)
+    if "skip" in command:
+        assert in_line_order(fast.stderr_bytes) == in_line_order(slow.stderr_bytes)
+    else:
+        assert fast.stderr_bytes == slow.stderr_bytes
 
 
 def sometimes(draw, rate: int) -> bool:
@@ -179,7 +170,7 @@ COMMANDS = [["convert", "--to", "euler"], ["convert", "--to", "quat"], ["convert
 @FUZZ
 @given(data=template_lines(), command=st.sampled_from(COMMANDS))
 def test_lines_of_one_template_are_the_row_by_row_path_byte_for_byte(monkeypatch, data, command):
-    assert_same(*both(monkeypatch, command, data))
+    assert_same(*both(monkeypatch, command, data), command)
 
 
 def test_the_byte_path_takes_blocks_of_one_template(monkeypatch):

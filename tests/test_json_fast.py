@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import quatcli.io.formats.jsonrows as jsonrows
 import quatcli.io.formats.jsontemplate as jsontemplate
-from tests.cli_helpers import process, run
+from tests.cli_helpers import in_line_order, process, run
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "40")), deadline=None,
                 suppress_health_check=list(HealthCheck))
@@ -34,10 +34,15 @@ def both(monkeypatch, args: list[str], data: bytes):
     return fast, slow
 
 
-def assert_same(fast, slow):
+def assert_same(fast, slow, command=()):
+    """Output, errors and exit status the same; the messages in the same
+    order too except under --on-error skip (see in_line_order)."""
     assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
     assert fast.stdout_bytes == slow.stdout_bytes
-    assert fast.stderr_bytes == slow.stderr_bytes
+    if "skip" in command:
+        assert in_line_order(fast.stderr_bytes) == in_line_order(slow.stderr_bytes)
+    else:
+        assert fast.stderr_bytes == slow.stderr_bytes
 
 
 # --- numbers as JSON spells them, and as people write them -----------------
@@ -163,7 +168,7 @@ COMMANDS = [["convert", "--to", "euler"], ["convert", "--to", "quat", "--precisi
 @FUZZ
 @given(data=json_lines(), command=st.sampled_from(COMMANDS))
 def test_fast_json_lines_are_the_row_by_row_path_byte_for_byte(monkeypatch, data, command):
-    assert_same(*both(monkeypatch, command, data))
+    assert_same(*both(monkeypatch, command, data), command)
 
 
 @pytest.mark.parametrize("from_bytes", [True, False])
