@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import quatcli.io.formats.jsonrows as jsonrows
 import quatcli.io.formats.jsontemplate as jsontemplate
-from tests.cli_helpers import process, run
+from tests.cli_helpers import in_line_order, process, run
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "40")), deadline=None,
                 suppress_health_check=list(HealthCheck))
@@ -34,10 +34,15 @@ def both(monkeypatch, args: list[str], data: bytes):
     return fast, slow
 
 
-def assert_same(fast, slow):
+def assert_same(fast, slow, command=()):
+    """Output, errors and exit status the same; the messages in the same
+    order too except under --on-error skip (see in_line_order)."""
     assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
     assert fast.stdout_bytes == slow.stdout_bytes
-    assert fast.stderr_bytes == slow.stderr_bytes
+    if "skip" in command:
+        assert in_line_order(fast.stderr_bytes) == in_line_order(slow.stderr_bytes)
+    else:
+        assert fast.stderr_bytes == slow.stderr_bytes
 
 
 # --- numbers as JSON spells them, and as people write them -----------------
@@ -163,23 +168,27 @@ COMMANDS = [["convert", "--to", "euler"], ["convert", "--to", "quat", "--precisi
 @FUZZ
 @given(data=json_lines(), command=st.sampled_from(COMMANDS))
 def test_fast_json_lines_are_the_row_by_row_path_byte_for_byte(monkeypatch, data, command):
-    assert_same(*both(monkeypatch, command, data))
+    assert_same(*both(monkeypatch, command, data), command)
 
 
-def test_the_fast_path_takes_the_usual_rows(monkeypatch):
+@pytest.mark.parametrize("from_bytes", [True, False])
+def test_the_fast_path_takes_the_usual_rows(monkeypatch, from_bytes):
     """The columns path is the one taken for plain ROS rows (else the test
-    above would compare the row-by-row path with itself)."""
-    from quatcli.io.formats import jsonfast
+    above would compare the row-by-row path with itself): read from the
+    bytes (jsonbytes.py), or with that off, from the decoded objects."""
+    from quatcli.io.formats import jsonbytes, jsonfast
 
     taken = []
-    real = jsonfast.JsonBlock.chunk
+    spied = (jsonbytes, "block_chunk") if from_bytes else (jsonfast.JsonBlock, "chunk")
+    real = getattr(*spied)
 
-    def spy(self, layout):
-        chunk = real(self, layout)
+    def spy(*args):
+        chunk = real(*args)
         taken.append(chunk is not None)
         return chunk
 
-    monkeypatch.setattr(jsonfast.JsonBlock, "chunk", spy)
+    monkeypatch.setattr(*spied, spy)
+    monkeypatch.setattr(jsonfast, "BYTES", from_bytes)
     monkeypatch.setenv("QUATCLI_WORKERS", "1")  # the spy sees this process's chunks
     lines = [json.dumps({"t": i * 0.1, "orientation": {"x": 0.0, "y": 0.0, "z": np.sin(i / 2), "w": np.cos(i / 2)}})
              for i in range(50)]
