@@ -60,7 +60,9 @@ def block(draw) -> bytes:
     """A header and up to 40 rows, mostly well formed (so that the plain
     blocks pyarrow takes are common), with odd lines and fields drawn in."""
     names, text_at = draw(st.sampled_from(LAYOUTS))
-    delimiter = draw(st.sampled_from([",", "\t", ";"]))
+    # " " and "  ": white-space-separated rows (TUM, KITTI), which pyarrow
+    # reads when every gap is one space and declines otherwise.
+    delimiter = draw(st.sampled_from([",", "\t", ";", " ", "  "]))
     end = draw(st.sampled_from(["\n", "\n", "\r\n"]))
     odd = draw(st.floats(0, 0.3))
     lines = [delimiter.join(names)]
@@ -120,6 +122,48 @@ def test_a_block_pyarrow_takes_holds_the_numpy_paths_values_and_bytes(monkeypatc
     assert np.array_equal(got[0].view(np.int64), want[0].view(np.int64))
     if text_at:
         assert [bytes(c.tobytes()) for c in got[1].columns] == [bytes(c.tobytes()) for c in want[1].columns]
+
+
+@CASES
+@given(st.sampled_from(LAYOUTS), st.lists(st.lists(NUMBER, min_size=8, max_size=8), min_size=1, max_size=30),
+       st.lists(st.sampled_from(["r1", "a", "1305031102.175304", "x#"]), min_size=4, max_size=4),
+       st.lists(st.sampled_from([" ", " ", " ", "  ", "\t", " \t"]), min_size=8, max_size=8))
+def test_a_white_space_block_pyarrow_takes_holds_the_numpy_paths_values_and_bytes(monkeypatch, layout, rows, texts,
+                                                                                   gaps):
+    """White-space-separated rows (TUM, KITTI: the layout's delimiter None):
+    pyarrow takes a block only where every gap is one space, and then its
+    floats and text are the numpy path's, which splits at runs of white space."""
+    names, text_at = layout
+    lines = ["".join((texts[i % 4] if i in text_at else row[i]).strip() + (gaps[i] if i < len(names) - 1 else "")
+                     for i in range(len(names))) for row in rows]
+    blob = ("\n".join(lines) + "\n").encode("utf-8", "surrogateescape")
+    spaced = Layout(None, len(names), names, "quat", None, [i for i in range(len(names)) if i not in text_at],
+                    passthrough=list(text_at))
+    monkeypatch.setenv("QUATCLI_READER", "arrow")
+    assert arrowparse.wanted(len(blob))
+    got = arrowparse.parse_blob(blob, spaced, len(lines))
+    if got is None:
+        return
+    assert set(gaps[:len(names) - 1]) == {" "}, blob  # only single spaces are pyarrow's
+    want = fastparse._parse_blob(blob, spaced, len(lines))
+    assert want is not None, blob
+    assert np.array_equal(got[0].view(np.int64), want[0].view(np.int64))
+    if text_at:
+        assert [bytes(c.tobytes()) for c in got[1].columns] == [bytes(c.tobytes()) for c in want[1].columns]
+
+
+def test_a_tum_file_as_its_tools_write_it_is_read_by_pyarrow_as_float_reads_it(monkeypatch):
+    """Not vacuous: single-spaced TUM rows are pyarrow's, their stamps kept as written."""
+    rows = [f"{1403715524 + i * 0.01:.6f} {i * 0.5:.6f} 0.000000 1.5e-3 0 0 0.7071067811865476 0.7071067811865476"
+            for i in range(500)]
+    blob = ("\n".join(rows) + "\n").encode()
+    layout = Layout(None, 8, None, "quat", None, [1, 2, 3, 4, 5, 6, 7, 0], passthrough=[0])
+    monkeypatch.setenv("QUATCLI_READER", "arrow")
+    got = arrowparse.parse_blob(blob, layout, len(rows))
+    assert got is not None
+    want = np.array([[float(x) for x in r.split()[1:] + r.split()[:1]] for r in rows])
+    assert np.array_equal(got[0].view(np.int64), want.view(np.int64))
+    assert got[1][499] == [rows[499].split()[0]]
 
 
 @CASES

@@ -11,6 +11,8 @@ the row rules must see), NUL, a CR that does not end a line, a byte-order
 mark, a line that is not exactly the layout's fields, a value that is not a
 finite number, or a passed-through field with white space at its edges
 (SPEC §5: passed-through text is written as read; the row path keeps it).
+White-space-separated rows (TUM, KITTI) are its when every gap is one
+space, where splitting at a space is splitting at white space.
 
 The choice (:func:`wanted`): ``QUATCLI_READER=numpy`` never uses it,
 ``QUATCLI_READER=arrow`` uses it on every block (the tests' switch), and by
@@ -95,12 +97,25 @@ def _plain(blob: bytes) -> bool:
     return b"\r" not in blob or blob.count(b"\r") == blob.count(b"\r\n")
 
 
+def _single_spaced(blob: bytes) -> bool:
+    """Whether white-space-separated rows split at single spaces as they
+    split at runs of white space: no tab, no two spaces together, none at
+    a line's start or end (TUM and KITTI files as their tools write them)."""
+    return not (b"\t" in blob or b"  " in blob or b" \n" in blob or b"\n " in blob or b" \r" in blob
+                or blob.startswith(b" "))
+
+
 def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
     """As :func:`quatcli.io.fastparse._parse_blob`: the value columns of a
     block of ``n`` lines as floats, the passed-through ones as
     :class:`TextSlots`; None when the block must go the numpy path."""
-    if layout.delimiter is None or not _plain(blob):
+    if not _plain(blob):
         return None
+    delimiter = layout.delimiter
+    if delimiter is None:  # white space (TUM, KITTI): pyarrow's when every gap is one space
+        if not _single_spaced(blob):
+            return None
+        delimiter = " "
     csv, pa = _state["csv"], _state["pa"]
     k = layout.n_fields
     names = [f"c{i}" for i in range(k)]
@@ -114,7 +129,7 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
         table = csv.read_csv(
             io.BytesIO(blob),
             read_options=csv.ReadOptions(column_names=names, use_threads=False, block_size=len(blob) + 1),
-            parse_options=csv.ParseOptions(delimiter=layout.delimiter, quote_char=False, double_quote=False,
+            parse_options=csv.ParseOptions(delimiter=delimiter, quote_char=False, double_quote=False,
                                            escape_char=False, newlines_in_values=False, ignore_empty_lines=False),
             convert_options=csv.ConvertOptions(column_types=types, include_columns=[names[c] for c in kept],
                                                null_values=[], true_values=[], false_values=[],

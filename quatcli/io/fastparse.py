@@ -22,11 +22,10 @@ def parse(raw: RawRows, layout: Layout) -> Chunk:
     if raw.rows is None and _fast_layout(layout):
         n = raw.count
         parsed = None
-        if layout.delimiter is not None:
-            from . import arrowparse  # small, and it imports pyarrow only for a big block
+        from . import arrowparse  # small, and it imports pyarrow only for a big block
 
-            if arrowparse.wanted(len(raw.blob)):
-                parsed = arrowparse.parse_blob(raw.blob, layout, n)
+        if arrowparse.wanted(len(raw.blob)):
+            parsed = arrowparse.parse_blob(raw.blob, layout, n)
         if parsed is None:
             parsed = _parse_blob(raw.blob, layout, n)
         if parsed is not None:
