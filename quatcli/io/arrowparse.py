@@ -12,7 +12,8 @@ mark, a line that is not exactly the layout's fields, a value that is not a
 finite number, or a passed-through field with white space at its edges
 (SPEC §5: passed-through text is written as read; the row path keeps it).
 White-space-separated rows (TUM, KITTI) are its when every gap is one
-space, where splitting at a space is splitting at white space.
+space, where splitting at a space is splitting at white space (any other
+gap makes an empty field, which sends the block back).
 
 The choice (:func:`wanted`): ``QUATCLI_READER=numpy`` never uses it,
 ``QUATCLI_READER=arrow`` uses it on every block (the tests' switch), and by
@@ -97,14 +98,6 @@ def _plain(blob: bytes) -> bool:
     return b"\r" not in blob or blob.count(b"\r") == blob.count(b"\r\n")
 
 
-def _single_spaced(blob: bytes) -> bool:
-    """Whether white-space-separated rows split at single spaces as they
-    split at runs of white space: no tab, no two spaces together, none at
-    a line's start or end (TUM and KITTI files as their tools write them)."""
-    return not (b"\t" in blob or b"  " in blob or b" \n" in blob or b"\n " in blob or b" \r" in blob
-                or blob.startswith(b" "))
-
-
 def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlots | None] | None:
     """As :func:`quatcli.io.fastparse._parse_blob`: the value columns of a
     block of ``n`` lines as floats, the passed-through ones as
@@ -112,8 +105,13 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
     if not _plain(blob):
         return None
     delimiter = layout.delimiter
-    if delimiter is None:  # white space (TUM, KITTI): pyarrow's when every gap is one space
-        if not _single_spaced(blob):
+    spaced = delimiter is None
+    if spaced:
+        # White space (TUM, KITTI), split at single spaces: any other gap (two
+        # spaces, one at a line's edge) makes an empty field, which is no
+        # number and no passed-through cell here, or a line of too many
+        # fields; either sends the block back. A tab is looked for at once.
+        if b"\t" in blob:
             return None
         delimiter = " "
     csv, pa = _state["csv"], _state["pa"]
@@ -138,7 +136,7 @@ def parse_blob(blob: bytes, layout: Layout, n: int) -> tuple[FloatArray, TextSlo
         return None  # a line of other width, a value that is no number: the numpy path names it
     if table.num_rows != n:
         return None
-    cells = {c: _bounds(table.column(names[c]), n) for c in texts}
+    cells = {c: _bounds(table.column(names[c]), n, empty=not spaced) for c in texts}
     if any(b is None for b in cells.values()):
         return None
     values = np.empty((n, len(values_in)), dtype=np.float64)
@@ -169,10 +167,11 @@ def _whole(column):
     return column.chunk(0) if column.num_chunks == 1 else None
 
 
-def _bounds(column, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def _bounds(column, n: int, *, empty: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """A binary column's bytes and each cell's (start, end) in them, or
-    None when a cell has white space at an edge (or the column came in
-    pieces pyarrow's block size should have kept whole)."""
+    None when a cell has white space at an edge, is empty where ``empty``
+    is False (white-space-separated rows have no empty field), or the
+    column came in pieces pyarrow's block size should have kept whole."""
     column = _whole(column)
     if column is None:
         return None
@@ -181,6 +180,8 @@ def _bounds(column, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     data = np.frombuffer(data, dtype=np.uint8) if data is not None and data.size else np.zeros(1, dtype=np.uint8)
     starts, ends = offsets[:-1], offsets[1:]
     full = starts < ends
+    if not empty and not full.all():
+        return None
     if full.any() and (_BLANK[data[starts[full]]].any() or _BLANK[data[ends[full] - 1]].any()):
         return None
     return data, starts, ends
