@@ -48,15 +48,3 @@ def named(text: str, names: list[str] | str, delimiter: str = ",") -> np.ndarray
     missing = [n for n in wanted if n not in header]
     assert not missing, f"no column {missing} in {header}"
     return np.array([[float(row[header.index(n)]) for n in wanted] for row in rows[1:]], dtype=float)
-
-
-def in_line_order(stderr: bytes) -> list[bytes]:
-    """Messages by the input line they name (stable: one line's in their
-    order; those naming none last). A chunk's warnings are reported before
-    its skipped rows, and the JSON paths cut chunks in different places (a
-    last line without a line break is a chunk of its own on the fast
-    paths), so under --on-error skip a note and a skipped row of nearby
-    lines may come in either order: a differential test compares these."""
-    messages = stderr.splitlines()
-    return sorted(messages, key=lambda m: int(found.group(1)) if (found := re.search(rb"line (\d+):", m))
-                  else 1 << 62)

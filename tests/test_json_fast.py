@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import quatcli.io.formats.jsonrows as jsonrows
 import quatcli.io.formats.jsontemplate as jsontemplate
-from tests.cli_helpers import in_line_order, process, run
+from tests.cli_helpers import process, run
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "40")), deadline=None,
                 suppress_health_check=list(HealthCheck))
@@ -35,14 +35,12 @@ def both(monkeypatch, args: list[str], data: bytes):
 
 
 def assert_same(fast, slow, command=()):
-    """Output, errors and exit status the same; the messages in the same
-    order too except under --on-error skip (see in_line_order)."""
+    """Output, errors (in the same order, --on-error skip included: a skipped
+    row is said in line order among the warnings, wherever the blocks are
+    cut) and exit status the same."""
     assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
     assert fast.stdout_bytes == slow.stdout_bytes
-    if "skip" in command:
-        assert in_line_order(fast.stderr_bytes) == in_line_order(slow.stderr_bytes)
-    else:
-        assert fast.stderr_bytes == slow.stderr_bytes
+    assert fast.stderr_bytes == slow.stderr_bytes
 
 
 # --- numbers as JSON spells them, and as people write them -----------------

@@ -357,14 +357,30 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
 
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
     """Report a chunk's warnings, write its rows, then account for its bad rows
-    (which stops the stream under --on-error fail)."""
+    (which stops the stream under --on-error fail). Rows skipped are said
+    among the warnings, in line order: where a stream's blocks are cut (a
+    worker's, a reader's) then changes nothing on stderr."""
+    if result.bad and result.warnings and accounting.on_error != "fail":
+        merged = sorted([(line, 0, note) for line, note in result.warnings] +
+                        [(line, 1, message) for line, message in result.bad], key=lambda event: event[0])
+        for line, bad, said in merged:
+            if bad:
+                accounting.bad(line, said)
+            else:
+                accounting.reporter.note(accounting.where(line), said)
+        _write(result, writer, rendered)
+        return
     for line, note in result.warnings:
         accounting.reporter.note(accounting.where(line), note)
+    _write(result, writer, rendered)
+    accounting.report_bad(result)
+
+
+def _write(result: ChunkResult, writer: Writer, rendered: bytes | None) -> None:
     if rendered is not None:
         writer.write_rendered(rendered)
     elif result.rows:
         writer.write(result.blocks)
-    accounting.report_bad(result)
 
 
 def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, writer: Writer,
