@@ -39,3 +39,10 @@ def test_a_json_stream_says_the_same_whether_its_last_line_ends_or_not():
     assert ended.exit_code == unended.exit_code == 0
     assert lines_named(ended.stderr) == lines_named(unended.stderr) == [2, 3], (ended.stderr, unended.stderr)
     assert ended.stderr == unended.stderr
+
+
+@pytest.mark.parametrize("command", [["distance", "q:1,0,0,0"], ["mean"]])
+def test_commands_that_use_the_rows_say_them_in_line_order_too(command):
+    result = run(*command, "--on-error", "skip", input=ROWS)
+    assert result.exit_code == 0, result.stderr
+    assert lines_named(result.stderr) == [3, 4, 5, 6, 7], result.stderr

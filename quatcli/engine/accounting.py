@@ -32,6 +32,25 @@ class RowAccounting:
         self.skipped += 1
         self.reporter.warn(f"{self.where(line)}: {message} (row skipped)", strict_applies=False)
 
+    def say_notes(self, result: "ChunkResult") -> None:
+        """A chunk's warnings; under --on-error skip with its bad rows among
+        them in line order (then taken off the result, so that
+        :meth:`report_bad` has nothing left to say): where a stream's blocks
+        are cut (1 MiB reads, the JSON paths' unended last line, workers)
+        then changes nothing on stderr."""
+        if result.bad and result.warnings and self.on_error != "fail":
+            merged = sorted([(line, 0, note) for line, note in result.warnings] +
+                            [(line, 1, message) for line, message in result.bad], key=lambda event: event[0])
+            for line, bad, said in merged:
+                if bad:
+                    self.bad(line, said)
+                else:
+                    self.reporter.note(self.where(line), said)
+            result.bad = []
+            return
+        for line, note in result.warnings:
+            self.reporter.note(self.where(line), note)
+
     def report_bad(self, result: "ChunkResult") -> None:
         """A chunk's bad rows, after its good ones were used (stops the
         stream under --on-error fail)."""

@@ -33,8 +33,7 @@ def attached(reader, layout, accounting, step, settings, on_error: str, attach: 
                                                                on_error, render, attached=True):
                 result.rendered = rendered
                 accounting.seen += seen
-                for line, note in result.warnings:
-                    accounting.reporter.note(accounting.where(line), note)
+                accounting.say_notes(result)
                 yield result
             if failed:
                 raise failed[0]
@@ -45,8 +44,7 @@ def attached(reader, layout, accounting, step, settings, on_error: str, attach: 
         accounting.seen += len(chunk.lines)
         chunk.values = np.hstack((chunk.values, attach(len(chunk.lines))))
         result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=on_error)
-        for line, note in result.warnings:
-            accounting.reporter.note(accounting.where(line), note)
+        accounting.say_notes(result)
         yield result
 
 

@@ -264,8 +264,7 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
         if workers_wanted() > 1:
             for seen, result, _ in evaluated_in_workers(reader.chunks(), 1, layout, step, settings.strict, on_error):
                 accounting.seen += seen
-                for line, note in result.warnings:
-                    accounting.reporter.note(accounting.where(line), note)
+                accounting.say_notes(result)
                 yield result
             return
     for raw in reader.chunks():
@@ -274,8 +273,7 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
         if prepare is not None:
             prepare(chunk)
         result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=on_error)
-        for line, note in result.warnings:
-            accounting.reporter.note(accounting.where(line), note)
+        accounting.say_notes(result)
         yield result
 
 
@@ -357,30 +355,14 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
 
 def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
     """Report a chunk's warnings, write its rows, then account for its bad rows
-    (which stops the stream under --on-error fail). Rows skipped are said
-    among the warnings, in line order: where a stream's blocks are cut (a
-    worker's, a reader's) then changes nothing on stderr."""
-    if result.bad and result.warnings and accounting.on_error != "fail":
-        merged = sorted([(line, 0, note) for line, note in result.warnings] +
-                        [(line, 1, message) for line, message in result.bad], key=lambda event: event[0])
-        for line, bad, said in merged:
-            if bad:
-                accounting.bad(line, said)
-            else:
-                accounting.reporter.note(accounting.where(line), said)
-        _write(result, writer, rendered)
-        return
-    for line, note in result.warnings:
-        accounting.reporter.note(accounting.where(line), note)
-    _write(result, writer, rendered)
-    accounting.report_bad(result)
-
-
-def _write(result: ChunkResult, writer: Writer, rendered: bytes | None) -> None:
+    (which stops the stream under --on-error fail; under skip they were
+    said among the warnings, in line order)."""
+    accounting.say_notes(result)
     if rendered is not None:
         writer.write_rendered(rendered)
     elif result.rows:
         writer.write(result.blocks)
+    accounting.report_bad(result)
 
 
 def _process_chunk(chunk: Chunk, layout: Layout, step, settings: Settings, writer: Writer,
