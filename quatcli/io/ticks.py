@@ -188,6 +188,14 @@ def common_ticks(*columns: Decimals, also: int | None = None) -> tuple[list[IntA
         return [c.ticks(k) for c in columns], k
     origin = math.floor(min(float(np.min(np.asarray(c.mantissa, dtype=np.float64) * 10.0 ** c.exponent))
                             for c in present))
+    # Each try below is a Python loop over every stamp: the units in which
+    # the span is over twice the limit by floats (their error is nowhere near
+    # a factor of two) cannot hold it and are skipped, so the first try is the
+    # finest unit that may (%.18e stamps from 0 tried six, 14 s at 1e6 rows).
+    span = max(float(np.max(np.abs(np.asarray(c.mantissa, dtype=np.float64) * 10.0 ** c.exponent - origin)))
+               for c in present)
+    if span > 0 and math.isfinite(span):
+        k = max(k, math.ceil(math.log10(span / (2 * _LIMIT))))
     while True:
         exact = [[int(m) * 10 ** (e - k) - origin * 10 ** -k if e >= k else
                   _rounded(int(m) * 10 ** 0 - origin * 10 ** -e, 10 ** (k - e))
