@@ -20,9 +20,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-import quatcli.io.formats.jsonrows as jsonrows
-import quatcli.io.formats.jsontemplate as jsontemplate
 from tests.cli_helpers import process, run
+from tests.json_reference import assert_same, both
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "60")), deadline=None,
                 suppress_health_check=list(HealthCheck))
@@ -31,24 +30,6 @@ FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "60")),
 ROW_BY_ROW = ("import sys; import quatcli.io.formats.jsonrows as r, quatcli.io.formats.jsontemplate as t; "
               "r.FAST = t.FAST = False; from quatcli.launcher import main; sys.argv = ['quatcli', *sys.argv[1:]]; "
               "main()")
-
-
-def both(monkeypatch, args: list[str], data: bytes):
-    fast = run(*args, input=data)
-    with monkeypatch.context() as m:
-        m.setattr(jsonrows, "FAST", False)
-        m.setattr(jsontemplate, "FAST", False)
-        slow = run(*args, input=data)
-    return fast, slow
-
-
-def assert_same(fast, slow, command=()):
-    """Output, errors (in the same order, --on-error skip included: a skipped
-    row is said in line order among the warnings, wherever the blocks are
-    cut) and exit status the same."""
-    assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
-    assert fast.stdout_bytes == slow.stdout_bytes
-    assert fast.stderr_bytes == slow.stderr_bytes
 
 
 def sometimes(draw, rate: int) -> bool:
@@ -168,7 +149,7 @@ COMMANDS = [["convert", "--to", "euler"], ["convert", "--to", "quat"], ["convert
 @FUZZ
 @given(data=template_lines(), command=st.sampled_from(COMMANDS))
 def test_lines_of_one_template_are_the_row_by_row_path_byte_for_byte(monkeypatch, data, command):
-    assert_same(*both(monkeypatch, command, data), command)
+    assert_same(*both(monkeypatch, command, data))
 
 
 def test_the_byte_path_takes_blocks_of_one_template(monkeypatch):

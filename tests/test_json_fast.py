@@ -16,31 +16,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-import quatcli.io.formats.jsonrows as jsonrows
-import quatcli.io.formats.jsontemplate as jsontemplate
 from tests.cli_helpers import process, run
+from tests.json_reference import assert_same, both
 
 FUZZ = settings(max_examples=int(os.environ.get("QUATCLI_FUZZ_EXAMPLES", "40")), deadline=None,
                 suppress_health_check=list(HealthCheck))
-
-
-def both(monkeypatch, args: list[str], data: bytes):
-    """(fast, row by row) results of one command on the same input."""
-    fast = run(*args, input=data)
-    with monkeypatch.context() as m:
-        m.setattr(jsonrows, "FAST", False)
-        m.setattr(jsontemplate, "FAST", False)
-        slow = run(*args, input=data)
-    return fast, slow
-
-
-def assert_same(fast, slow, command=()):
-    """Output, errors (in the same order, --on-error skip included: a skipped
-    row is said in line order among the warnings, wherever the blocks are
-    cut) and exit status the same."""
-    assert fast.exit_code == slow.exit_code, (fast.output, slow.output)
-    assert fast.stdout_bytes == slow.stdout_bytes
-    assert fast.stderr_bytes == slow.stderr_bytes
 
 
 # --- numbers as JSON spells them, and as people write them -----------------
@@ -166,7 +146,7 @@ COMMANDS = [["convert", "--to", "euler"], ["convert", "--to", "quat", "--precisi
 @FUZZ
 @given(data=json_lines(), command=st.sampled_from(COMMANDS))
 def test_fast_json_lines_are_the_row_by_row_path_byte_for_byte(monkeypatch, data, command):
-    assert_same(*both(monkeypatch, command, data), command)
+    assert_same(*both(monkeypatch, command, data))
 
 
 @pytest.mark.parametrize("from_bytes", [True, False])
