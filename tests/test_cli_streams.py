@@ -396,3 +396,17 @@ def test_json_streams_are_valid_with_times_as_numbers():
 def test_keyframe_header_alone_gives_the_output_header():
     assert ok("slerp", "--fps", "2", input="t,qw,qx,qy,qz\n").stdout == "t,qw,qx,qy,qz\n"
     assert ok("slerp", "--fps", "2", "--to", "euler", input="t,qw,qx,qy,qz\n").stdout == "t,Z1,Y2,X3\n"
+
+
+def test_a_peeked_stream_reads_into_a_buffer_head_first():
+    """The reader fills one reused buffer (readinto): the bytes peeked to
+    choose a reader come first, then the stream's, none lost or repeated."""
+    import io
+
+    from quatcli.io.rows import Peeked
+
+    for inner in (io.BytesIO(b"3,4\n5,6\n"), io.BufferedReader(io.BytesIO(b"3,4\n5,6\n"))):
+        stream, buffer, got = Peeked(inner, b"w,x\n1,2\n"), bytearray(5), b""
+        while n := stream.readinto(buffer):
+            got += bytes(buffer[:n])
+        assert got == b"w,x\n1,2\n3,4\n5,6\n"

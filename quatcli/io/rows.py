@@ -255,6 +255,16 @@ class Peeked:
             return data
         return self.stream.read(n)
 
+    def readinto(self, buffer) -> int:
+        """As :meth:`read` of ``len(buffer)`` bytes, into ``buffer``: the
+        reader's one reused block, filled by the stream itself once the
+        head is handed out."""
+        if self.head or not hasattr(self.stream, "readinto"):
+            data = self.read(len(buffer))
+            buffer[:len(data)] = data
+            return len(data)
+        return self.stream.readinto(buffer)
+
     def readline(self) -> bytes:
         if self.head:
             cut = self.head.find(b"\n") + 1
