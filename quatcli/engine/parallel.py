@@ -15,6 +15,7 @@ exit handlers.
 
 from __future__ import annotations
 
+import itertools
 import os
 import pickle
 import signal
@@ -199,6 +200,13 @@ class WorkerPool:
         self.workers = []
 
 
+def long_stream(chunks: Iterator) -> tuple[bool, Iterator]:
+    """Whether a source is long enough for workers (a second block), and
+    its chunks again, the two read ahead first."""
+    ahead = list(itertools.islice(chunks, 2))
+    return len(ahead) == 2, itertools.chain(ahead, chunks)
+
+
 def in_order(tasks: Iterable, work: Callable, workers: int) -> Iterator:
     """``work(task)`` for each task, computed on ``workers`` forked processes
     and yielded in task order, each worker kept busy while the caller uses
@@ -231,8 +239,8 @@ def in_order(tasks: Iterable, work: Callable, workers: int) -> Iterator:
 def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: bool, on_error: str,
                          render: Callable | None = None, *, attached: bool = False) -> Iterator:
     """Each raw chunk of rows parsed and evaluated through ``step`` (and with
-    ``render`` rendered, its blocks then dropped) by ``workers`` forked
-    processes, in chunk order: (rows seen, result, rendered bytes or None).
+    ``render`` rendered into the result's ``rendered``, its blocks then
+    dropped) by ``workers`` forked processes, in chunk order: (rows seen, result).
     ``attached``: each task is (raw chunk or parsed Chunk, values), the
     values (one row per data row) appended to the chunk's before ``step``
     (a FILE's partner poses, paired by position)."""
@@ -244,10 +252,9 @@ def evaluated_in_workers(chunks: Iterable, workers: int, layout, step, strict: b
         else:
             chunk = parse_kept(task, layout)
         result = evaluate_chunk(chunk, layout, step, strict=strict, on_error=on_error)
-        rendered = None
         if render is not None:
-            rendered, result.blocks = render(result.blocks), []
-        return len(chunk.lines), result, rendered
+            result.rendered, result.blocks = render(result.blocks), []
+        return len(chunk.lines), result
 
     sys.stdout.flush()  # nothing buffered here is written twice, or out of order
     sys.stderr.flush()

@@ -6,46 +6,49 @@ of the stream being read here, one block after another."""
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable, Iterable, Iterator
 
 import numpy as np
 
 from ..io.rows import RawRows
-from .chunks import ChunkResult, evaluate_chunk
+from .chunks import ChunkResult
 from .where import parse_kept
 
 
-def attached(reader, layout, accounting, step, settings, on_error: str, attach: Callable[[int], np.ndarray],
-             render: Callable | None = None) -> Iterator[ChunkResult]:
-    """:func:`evaluated` with ``attach``: in workers when the stream is long,
-    where ``render`` (a writer's) renders each chunk's rows (``rendered``)."""
-    from .parallel import evaluated_in_workers, workers_wanted
+def in_workers(chunks: Iterator, reader, layout, accounting, step, settings, on_error: str,
+               attach: Callable[[int], np.ndarray], render: Callable | None = None) -> tuple[Iterator | None, Iterator]:
+    """(results, chunks): the results of :func:`~.streaming.evaluated` with
+    ``attach``, from worker processes, where ``render`` (a writer's) renders
+    each chunk's rows (``rendered``); None when the stream is not theirs
+    (short, filtered by --where, line by line), and the chunks, none lost."""
+    from .parallel import evaluated_in_workers, long_stream, workers_wanted
 
-    chunks = reader.chunks()
-    if layout.where is None and not getattr(reader, "line_buffered", False) and workers_wanted() > 1:
-        first, second = next(chunks, None), next(chunks, None)
-        ahead = [c for c in (first, second) if c is not None]
-        if second is not None:
-            failed: list[Exception] = []
-            tasks = _until_failure(_with_partners(itertools.chain(ahead, chunks), layout, attach), failed)
-            for seen, result, rendered in evaluated_in_workers(tasks, workers_wanted(), layout, step, settings.strict,
-                                                               on_error, render, attached=True):
-                result.rendered = rendered
-                accounting.seen += seen
-                accounting.say_notes(result)
-                yield result
-            if failed:
-                raise failed[0]
-            return
-        chunks = itertools.chain(ahead, chunks)
-    for raw in chunks:
-        chunk = parse_kept(raw, layout)
-        accounting.seen += len(chunk.lines)
+    if layout.where is not None or getattr(reader, "line_buffered", False) or workers_wanted() < 2:
+        return None, chunks
+    long, chunks = long_stream(chunks)
+    if not long:
+        return None, chunks
+
+    def results() -> Iterator[ChunkResult]:
+        failed: list[Exception] = []
+        tasks = _until_failure(_with_partners(chunks, layout, attach), failed)
+        for seen, result in evaluated_in_workers(tasks, workers_wanted(), layout, step, settings.strict, on_error,
+                                                 render, attached=True):
+            accounting.seen += seen
+            accounting.say_notes(result)
+            yield result
+        if failed:
+            raise failed[0]
+
+    return results(), chunks
+
+
+def partners_appended(attach: Callable[[int], np.ndarray]) -> Callable:
+    """A ``prepare`` that appends FILE's partners to a parsed chunk's values
+    (in this process, as a worker does to the chunks it is sent)."""
+    def prepare(chunk) -> None:
         chunk.values = np.hstack((chunk.values, attach(len(chunk.lines))))
-        result = evaluate_chunk(chunk, layout, step, strict=settings.strict, on_error=on_error)
-        accounting.say_notes(result)
-        yield result
+    return prepare
 
 
 def _until_failure(tasks: Iterator, failed: list[Exception]) -> Iterator:

@@ -5,7 +5,6 @@ or warnings (``skip``), always with their line numbers."""
 
 from __future__ import annotations
 
-import itertools
 import sys
 from collections.abc import Callable
 from contextlib import closing, nullcontext
@@ -253,21 +252,25 @@ def evaluated(reader: RowReader, layout: Layout, accounting: RowAccounting, step
     each chunk sent with its partners, while this one reads FILE; there
     ``render`` (a writer's) renders the rows too (the result's ``rendered``)."""
     on_error = on_error or accounting.on_error
+    chunks = reader.chunks()
     if attach is not None:
-        from .row_partners import attached
+        from .row_partners import in_workers, partners_appended
 
-        yield from attached(reader, layout, accounting, step, settings, on_error, attach, render)
-        return
-    if helper and prepare is None and not getattr(reader, "line_buffered", False):
+        results, chunks = in_workers(chunks, reader, layout, accounting, step, settings, on_error, attach, render)
+        if results is not None:
+            yield from results
+            return
+        prepare = partners_appended(attach)
+    elif helper and prepare is None and not getattr(reader, "line_buffered", False):
         from .parallel import evaluated_in_workers, workers_wanted
 
         if workers_wanted() > 1:
-            for seen, result, _ in evaluated_in_workers(reader.chunks(), 1, layout, step, settings.strict, on_error):
+            for seen, result in evaluated_in_workers(chunks, 1, layout, step, settings.strict, on_error):
                 accounting.seen += seen
                 accounting.say_notes(result)
                 yield result
             return
-    for raw in reader.chunks():
+    for raw in chunks:
         chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
         if prepare is not None:
@@ -286,15 +289,13 @@ def _run_source(reader, layout, writer, accounting, settings, options, step, sta
         prepare(None, layout)  # the source's layout, once
         stateless = False
     if stateless and not options.line_buffered and writer.fmt in STATELESS_FORMATS:
-        from .parallel import workers_wanted
+        from .parallel import long_stream, workers_wanted
 
-        first, second = next(chunks, None), next(chunks, None)
-        ahead = [c for c in (first, second) if c is not None]
+        long, chunks = long_stream(chunks)
         workers = workers_wanted()
-        if second is not None and workers > 1:
-            _run_parallel(itertools.chain(ahead, chunks), workers, layout, step, settings, writer, accounting)
+        if long and workers > 1:
+            _run_parallel(chunks, workers, layout, step, settings, writer, accounting)
             return
-        chunks = itertools.chain(ahead, chunks)
     for raw in chunks:
         chunk = parse_kept(raw, layout)
         accounting.seen += len(chunk.lines)
@@ -347,19 +348,19 @@ def _run_parallel(chunks, workers: int, layout: Layout, step, settings: Settings
     from .parallel import evaluated_in_workers
 
     writer.out.flush()
-    for seen, result, rendered in evaluated_in_workers(chunks, workers, layout, step, settings.strict,
-                                                       accounting.on_error, writer.render):
+    for seen, result in evaluated_in_workers(chunks, workers, layout, step, settings.strict, accounting.on_error,
+                                             writer.render):
         accounting.seen += seen
-        apply_result(result, writer, accounting, rendered)
+        apply_result(result, writer, accounting)
 
 
-def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting, rendered: bytes | None = None) -> None:
+def apply_result(result: ChunkResult, writer: Writer, accounting: RowAccounting) -> None:
     """Report a chunk's warnings, write its rows, then account for its bad rows
     (which stops the stream under --on-error fail; under skip they were
     said among the warnings, in line order)."""
     accounting.say_notes(result)
-    if rendered is not None:
-        writer.write_rendered(rendered)
+    if result.rendered is not None:
+        writer.write_rendered(result.rendered)
     elif result.rows:
         writer.write(result.blocks)
     accounting.report_bad(result)
