@@ -20,7 +20,7 @@ from ..io.rows import TextSlots
 from ..io.schema import TIME_UNITS
 from ..io.table import Block
 from ..io.ticks import Decimals, joined_decimals
-from .joined_rows import joined, joined_text, row_keys, taken  # noqa: F401  (imported from here too)
+from .joined_rows import joined_text
 from .association import associate_exact, driven_pairs, duration_seconds, key_pairs, stamps_of
 from .keyframe_columns import parse_duration, time_text
 from .runtime import DataError, StreamOptions

@@ -17,7 +17,8 @@ from ..io.schema import TIME_UNITS
 from ..io.table import Block
 from ..core.poses import inverse_pose
 from .association import key_column, stamps_of, world_to_camera
-from .evaluation import Pairing, Reading, Reference, Rows, joined, paired_indices, report_unmatched, row_keys, taken
+from .evaluation import Pairing, Reading, Reference, Rows, paired_indices, report_unmatched
+from .joined_rows import joined, row_keys, taken
 from .runtime import DataError, representation_blocks
 
 

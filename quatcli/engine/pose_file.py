@@ -19,7 +19,7 @@ from .runtime import DataError, StreamOptions
 def read_table(path: str, settings, reporter, match: Match, option: str) -> PoseTable:
     """FILE's rows as a table, for ``match``; a bad row of FILE is an error
     (what it holds must be sound), and so is a FILE of no rows."""
-    from .evaluation import joined_text
+    from .joined_rows import joined_text
     from .plan import reading
     from .streaming import evaluated, open_sources, quats_of, translation_of
     from .where import find_column
