@@ -159,6 +159,7 @@ def test_a_tum_file_as_its_tools_write_it_is_read_by_pyarrow_as_float_reads_it(m
     blob = ("\n".join(rows) + "\n").encode()
     layout = Layout(None, 8, None, "quat", None, [1, 2, 3, 4, 5, 6, 7, 0], passthrough=[0])
     monkeypatch.setenv("QUATCLI_READER", "arrow")
+    assert arrowparse.wanted(len(blob))  # pyarrow loaded, whichever test ran first in this process
     got = arrowparse.parse_blob(blob, layout, len(rows))
     assert got is not None
     want = np.array([[float(x) for x in r.split()[1:] + r.split()[:1]] for r in rows])
