@@ -233,23 +233,32 @@ def format_lines(values: FloatArray, precision: int | None, delimiter: str,
     # once at the end: a column spelled by number_rows goes in as it is.
     parts, start = [], 0
     for width, decimals in groups:
-        block = values[:, start:start + width]
+        parts += delimited_cells(values[:, start:start + width], decimals, ord(delimiter))
         start += width
-        if decimals is not None and np.ndim(decimals) == 0:
-            columns = [number_rows(block[:, j], int(decimals), spare=1) for j in range(width)]
-            if all(c is not None for c in columns):
-                for column in columns:
-                    column[-1] = ord(delimiter)
-                parts += columns
-                continue
-        slots = spelled_slots(block, decimals, spare=1)
-        cells = slots.reshape(n, width, -1)
-        cells[:, :, -1] = ord(delimiter)
-        parts.append(slots.reshape(n, -1).T)
     rows = np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
     rows[-1] = ord("\n")  # the last delimiter of each row ends it
     flat = rows.T.reshape(-1)
     return flat[flat != ZERO].tobytes()
+
+
+def delimited_cells(values: FloatArray, precision, separator: int) -> list[NDArray[np.uint8]]:
+    """Numbers (n, k) spelled as the cells of text lines, transposed: byte
+    rows (W + 1, n) whose last row is ``separator``, one array a column
+    where :func:`number_rows` spells them (one decimals for all), else one
+    for the whole block (:func:`spelled_slots`: per-value decimals, the
+    shortest form). Concatenated along axis 0 (or, turned, along axis 1 of
+    (n, …) rows), their non-zero bytes are the lines."""
+    n, k = values.shape
+    if precision is not None and np.ndim(precision) == 0:
+        columns = [number_rows(values[:, j], int(precision), spare=1) for j in range(k)]
+        if all(c is not None for c in columns):
+            for column in columns:
+                column[-1] = separator
+            return columns
+    slots = spelled_slots(values, precision, spare=1)
+    cells = slots.reshape(n, k, -1)
+    cells[:, :, -1] = separator
+    return [slots.reshape(n, -1).T]
 
 
 def _strip_point_zero(text: str) -> str:

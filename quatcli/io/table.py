@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.quaternion import FloatArray
-from .numbers import ZERO, format_lines, format_numbers, number_rows, spelled_slots, time_decimals
+from .numbers import ZERO, delimited_cells, format_lines, format_numbers, time_decimals
 
 FORMATS = ("table", "csv", "tsv", "json", "jsonl", "plain")
 
@@ -96,18 +96,8 @@ def slot_lines(blocks: Sequence[Block], precision: int | None, delimiter: str) -
         elif b.kind == "trailer":
             return None
         else:
-            width, decimals = b.values.shape[1], block_precision(b, precision)
-            if decimals is not None and np.ndim(decimals) == 0:
-                columns = [number_rows(b.values[:, j], int(decimals), spare=1) for j in range(width)]
-                if all(c is not None for c in columns):
-                    for column in columns:
-                        column[-1] = sep
-                    parts += [column.T for column in columns]  # views: the one copy is the concatenation's
-                    continue
-            slots = spelled_slots(b.values, decimals, spare=1)
-            cells = slots.reshape(n, width, -1)
-            cells[:, :, -1] = sep
-            parts.append(cells.reshape(n, -1))
+            # Turned back (views): the one copy is the concatenation's.
+            parts += [cells.T for cells in delimited_cells(b.values, block_precision(b, precision), sep)]
     rows = np.concatenate(parts, axis=1)
     rows[:, -1] = ord("\n")
     flat = rows.reshape(-1)
