@@ -165,10 +165,6 @@ def json_numbers(cells: NDArray[np.uint8]) -> tuple[bool, NDArray[np.bool_]]:
     return bool(ok.all()), has_dot | has_exp
 
 
-def _cells(codes: NDArray[np.uint8], starts: np.ndarray, ends: np.ndarray) -> NDArray[np.uint8]:
-    return TextSlots.cells(codes, starts, ends)
-
-
 def block_chunk(template: ByteTemplate, blob: bytes, n: int, first_line: int, layout) -> Chunk | None:
     """The chunk of ``layout``'s columns from the blob's n lines, or None
     unless each line is sure to read as its text on the row-by-row path."""
@@ -197,7 +193,7 @@ def block_chunk(template: ByteTemplate, blob: bytes, n: int, first_line: int, la
     for c in layout.passthrough:
         j = template.places[c]
         if not template.strings[j] and j not in passed:
-            cells = _cells(codes, starts[:, j], ends[:, j])
+            cells = TextSlots.cells(codes, starts[:, j], ends[:, j])
             floats = ((cells == 46) | ((cells | np.uint8(0x20)) == 101)).any(axis=1)
             if not _integers(cells[~floats]):
                 return None
@@ -221,7 +217,7 @@ def block_chunk(template: ByteTemplate, blob: bytes, n: int, first_line: int, la
         for c in layout.passthrough:
             j = template.places[c]
             if template.strings[j]:
-                columns.append(_cells(codes, starts[:, j], ends[:, j]))
+                columns.append(TextSlots.cells(codes, starts[:, j], ends[:, j]))
                 continue
             i = column_of[j]
             if minus_zero[:, i].any():
